@@ -1,0 +1,50 @@
+//! The face model: 28 generating curves of 23 points, their JSON format and
+//! validation, and the closed curves and meshes the solver makes of them.
+//!
+//! This module knows the solver, but nothing of GPUs or JavaScript.
+
+mod model;
+mod test_face;
+
+pub use model::{
+    FaceCurve, FaceModel, ModelError, ModelMeta, CURVES, FORMAT, FORMAT_VERSION, MIDLINE_POINT, POINTS, SAMPLES,
+};
+pub use test_face::analytic_test_face;
+
+use crate::pde::{BoundaryCurve, Mesh, MeshOptions, Mesher, SolveError, SolverOptions, Surface};
+
+/// Solves and meshes faces again and again with the same options, reusing
+/// its plan and storage (see [`Mesher`]).
+#[derive(Clone, Debug)]
+pub struct FaceMesher {
+    mesher: Mesher,
+    curves: Vec<BoundaryCurve>,
+}
+
+impl FaceMesher {
+    pub fn new(options: &SolverOptions, mesh_options: &MeshOptions) -> Result<Self, SolveError> {
+        Ok(Self { mesher: Mesher::new(CURVES, SAMPLES, options, mesh_options)?, curves: Vec::new() })
+    }
+
+    /// A new mesh of `face`.
+    pub fn mesh(&mut self, face: &FaceModel) -> Result<Mesh, SolveError> {
+        let mut mesh = self.mesher.new_mesh();
+        self.update(face, &mut mesh)?;
+        Ok(mesh)
+    }
+
+    /// Rewrites `mesh` (from this mesher) with the surface of `face`.
+    pub fn update(&mut self, face: &FaceModel, mesh: &mut Mesh) -> Result<(), SolveError> {
+        face.boundary_curves_into(&mut self.curves);
+        self.mesher.update(&self.curves, mesh)
+    }
+
+    pub fn mesher(&self) -> &Mesher {
+        &self.mesher
+    }
+}
+
+/// The PDE surface of `face`: nine patches, for evaluation point by point.
+pub fn surface(face: &FaceModel, options: &SolverOptions) -> Result<Surface, SolveError> {
+    Surface::new(&face.boundary_curves(), options)
+}

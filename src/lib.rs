@@ -1,0 +1,22 @@
+//! # pde-face
+//!
+//! A human face built from Bloor–Wilson PDE surfaces, after González Castro,
+//! Ugail, Willis and Sheng, *Parametric Representations of Facial Expressions
+//! on PDE-Based Surfaces* (2008). Equation numbers in the docs are the paper's.
+//!
+//! - [`pde`]: the solver. Closed boundary curves in, surfaces and meshes out.
+//! - [`face`]: the face model. 28 generating curves of 23 points, their JSON
+//!   format, validation, and the closed curves the solver takes.
+//!
+//! ```
+//! use pde_face::face::{analytic_test_face, FaceMesher};
+//! use pde_face::pde::{MeshOptions, SolverOptions};
+//!
+//! let face = analytic_test_face();
+//! let mut mesher = FaceMesher::new(&SolverOptions::default(), &MeshOptions::default()).unwrap();
+//! let mesh = mesher.mesh(&face).unwrap();
+//! assert_eq!(mesh.positions().len(), (9 * 30 + 1) * 41);
+//! ```
+
+pub mod face;
+pub mod pde;

@@ -1,0 +1,30 @@
+//! The Bloor–Wilson PDE solver (the paper's section 2, eqs. 1–6).
+//!
+//! A patch is the solution of `(∂²/∂u² + a² ∂²/∂v²)² X = 0` (eq. 1) through
+//! four closed boundary curves, approximated by the spectral series of eq. 2
+//! with a remainder term (eq. 6) that makes it meet every curve sample exactly.
+//! A chain of `3 P + 1` curves gives P patches that share their end curves.
+//!
+//! This module knows nothing of faces, GPUs or JavaScript: it takes closed
+//! curves as samples and gives surfaces and meshes.
+
+mod basis;
+mod error;
+mod fourier;
+mod mesh;
+mod options;
+mod spline;
+mod surface;
+#[cfg(test)]
+pub(crate) mod test_curves;
+
+pub use basis::{Group, GroupKind, UBasis};
+pub use error::SolveError;
+pub use fourier::{sample_parameter, BoundaryCurve, CurveSeries, SeriesPlan};
+pub use mesh::{Mesh, Mesher};
+pub use options::{
+    MeshOptions, SolverOptions, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV, DEFAULT_U_KNOTS, DEFAULT_V_RANGE,
+    MAX_GRID,
+};
+pub use spline::Stencil;
+pub use surface::{PatchCoefficients, Surface, SurfacePoint, CURVES_PER_PATCH};

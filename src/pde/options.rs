@@ -1,0 +1,199 @@
+//! Options of the solve and of the mesh, with their documented defaults.
+
+use std::f64::consts::PI;
+
+use crate::pde::SolveError;
+
+/// Default number of Fourier modes N in eq. 2 (the paper's N = 3).
+pub const DEFAULT_MODES: usize = 3;
+/// Default smoothing parameter a of eq. 1 (the paper: a ≥ 1).
+pub const DEFAULT_A: f64 = 1.0;
+/// Default u-positions at which a patch meets its four curves (conventions §3).
+pub const DEFAULT_U_KNOTS: [f64; 4] = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0];
+/// Default mesh points per patch along u (the paper's 31).
+pub const DEFAULT_NU: usize = 31;
+/// Default mesh points per patch along v (the paper's 41).
+pub const DEFAULT_NV: usize = 41;
+/// Default v-range of the mesh: the face half of the closed curves.
+pub const DEFAULT_V_RANGE: [f64; 2] = [0.0, PI];
+/// Largest accepted `nu` or `nv`. A bound, so that a typo cannot ask for
+/// gigabytes; 4097² points per patch is already far past any display.
+pub const MAX_GRID: usize = 4097;
+
+/// Options of the Bloor–Wilson solve (conventions §3, eqs. 1–6).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolverOptions {
+    /// Fourier modes N of eq. 2. Default [`DEFAULT_MODES`] (3). Must satisfy
+    /// `N < S / 2` for curves of `S` samples, so that every mode is resolved
+    /// below the Nyquist frequency of the samples.
+    pub modes: usize,
+    /// The parameter a of eq. 1, which sets the decay rate `a n` of mode n in
+    /// eqs. 4–5 and `w = a (N + 1)` of eq. 6. Default [`DEFAULT_A`] (1). Any
+    /// finite a > 0 is accepted; the paper uses a ≥ 1.
+    pub a: f64,
+    /// The u-positions at which a patch meets its four curves. Default
+    /// [`DEFAULT_U_KNOTS`] (0, 1/3, 2/3, 1). The first must be 0 and the last 1,
+    /// so that neighbouring patches meet on their shared curve; the inner two
+    /// must lie strictly between, in order.
+    pub u_knots: [f64; 4],
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        Self { modes: DEFAULT_MODES, a: DEFAULT_A, u_knots: DEFAULT_U_KNOTS }
+    }
+}
+
+impl SolverOptions {
+    /// These options with `modes` Fourier modes.
+    pub fn with_modes(mut self, modes: usize) -> Self {
+        self.modes = modes;
+        self
+    }
+
+    /// These options with the PDE parameter `a`.
+    pub fn with_a(mut self, a: f64) -> Self {
+        self.a = a;
+        self
+    }
+
+    /// These options with the given u-positions of the four curves.
+    pub fn with_u_knots(mut self, u_knots: [f64; 4]) -> Self {
+        self.u_knots = u_knots;
+        self
+    }
+
+    /// The decay rate of the remainder term, `w = a (N + 1)` (below eq. 6).
+    pub fn w(&self) -> f64 {
+        self.a * (self.modes as f64 + 1.0)
+    }
+
+    /// Checks the options for curves of `samples` samples each.
+    pub fn validate(&self, samples: usize) -> Result<(), SolveError> {
+        let max = (samples / 2).saturating_sub(1);
+        if self.modes > max {
+            return Err(SolveError::ModesOutOfRange { modes: self.modes, max, samples });
+        }
+        if !(self.a.is_finite() && self.a > 0.0) {
+            return Err(SolveError::InvalidA { a: self.a });
+        }
+        let k = self.u_knots;
+        let ordered = k.iter().all(|x| x.is_finite()) && k[0] < k[1] && k[1] < k[2] && k[2] < k[3];
+        if !(ordered && k[0] == 0.0 && k[3] == 1.0) {
+            return Err(SolveError::InvalidUKnots { u_knots: k });
+        }
+        Ok(())
+    }
+}
+
+/// Options of the mesh drawn on a solved surface (conventions §3, "Mesh").
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeshOptions {
+    /// Points per patch along u, evenly spaced on [0, 1], ends included.
+    /// Default [`DEFAULT_NU`] (31); at least 2, at most [`MAX_GRID`].
+    pub nu: usize,
+    /// Points per patch along v, evenly spaced on `v_range`, ends included.
+    /// Default [`DEFAULT_NV`] (41); at least 2, at most [`MAX_GRID`].
+    pub nv: usize,
+    /// The range of v that is meshed. Default [`DEFAULT_V_RANGE`] ([0, π]),
+    /// the face half of each closed curve. Finite, increasing, and at most
+    /// 2π long. The texture coordinate stays `V = v / π` whatever the range,
+    /// so a texture baked for the face keeps its place.
+    pub v_range: [f64; 2],
+}
+
+impl Default for MeshOptions {
+    fn default() -> Self {
+        Self { nu: DEFAULT_NU, nv: DEFAULT_NV, v_range: DEFAULT_V_RANGE }
+    }
+}
+
+impl MeshOptions {
+    /// These options with an `nu × nv` grid per patch.
+    pub fn with_grid(mut self, nu: usize, nv: usize) -> Self {
+        self.nu = nu;
+        self.nv = nv;
+        self
+    }
+
+    /// These options with the given v-range.
+    pub fn with_v_range(mut self, v_range: [f64; 2]) -> Self {
+        self.v_range = v_range;
+        self
+    }
+
+    /// Checks the options.
+    pub fn validate(&self) -> Result<(), SolveError> {
+        let ok = |n: usize| (2..=MAX_GRID).contains(&n);
+        if !ok(self.nu) || !ok(self.nv) {
+            return Err(SolveError::InvalidGrid { nu: self.nu, nv: self.nv, max: MAX_GRID });
+        }
+        let [v0, v1] = self.v_range;
+        if !(v0.is_finite() && v1.is_finite() && v0 < v1 && v1 - v0 <= 2.0 * PI + 1e-12) {
+            return Err(SolveError::InvalidVRange { v_range: self.v_range });
+        }
+        Ok(())
+    }
+
+    /// The i-th of `nu` evenly spaced u-values on [0, 1].
+    pub fn u_at(&self, i: usize) -> f64 {
+        i as f64 / (self.nu - 1) as f64
+    }
+
+    /// The j-th of `nv` evenly spaced v-values on `v_range`.
+    pub fn v_at(&self, j: usize) -> f64 {
+        let [v0, v1] = self.v_range;
+        v0 + (v1 - v0) * j as f64 / (self.nv - 1) as f64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::*;
+
+    #[test]
+    fn defaults_are_the_papers() {
+        let o = SolverOptions::default();
+        assert_eq!((o.modes, o.a, o.u_knots), (3, 1.0, [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0]));
+        assert_eq!(o.w(), 4.0);
+        let m = MeshOptions::default();
+        assert_eq!((m.nu, m.nv, m.v_range), (31, 41, [0.0, PI]));
+        assert!(o.validate(46).is_ok() && m.validate().is_ok());
+    }
+
+    #[test]
+    fn each_bad_option_has_its_own_error() {
+        let o = SolverOptions::default();
+        assert!(matches!(
+            o.clone().with_modes(23).validate(46),
+            Err(SolveError::ModesOutOfRange { modes: 23, max: 22, samples: 46 })
+        ));
+        assert!(o.clone().with_modes(22).validate(46).is_ok());
+        for a in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(matches!(o.clone().with_a(a).validate(46), Err(SolveError::InvalidA { .. })), "a = {a}");
+        }
+        for k in [[0.0, 0.5, 0.5, 1.0], [0.1, 0.3, 0.6, 1.0], [0.0, 0.3, 0.6, 0.9], [0.0, f64::NAN, 0.6, 1.0]] {
+            assert!(
+                matches!(o.clone().with_u_knots(k).validate(46), Err(SolveError::InvalidUKnots { .. })),
+                "knots {k:?}"
+            );
+        }
+        let m = MeshOptions::default();
+        for (nu, nv) in [(1, 41), (31, 0), (MAX_GRID + 1, 2)] {
+            assert!(matches!(m.clone().with_grid(nu, nv).validate(), Err(SolveError::InvalidGrid { .. })));
+        }
+        for r in [[1.0, 1.0], [0.0, 7.0], [f64::NAN, 1.0], [2.0, 1.0]] {
+            assert!(matches!(m.clone().with_v_range(r).validate(), Err(SolveError::InvalidVRange { .. })));
+        }
+    }
+
+    #[test]
+    fn grid_ends_are_exact() {
+        let m = MeshOptions::default();
+        assert_eq!((m.u_at(0), m.u_at(30)), (0.0, 1.0));
+        assert_eq!((m.v_at(0), m.v_at(40)), (0.0, PI));
+    }
+}

@@ -1,0 +1,306 @@
+//! A chain of Bloor–Wilson patches through boundary curves, evaluated point
+//! by point with exact partial derivatives.
+
+use glam::DVec3;
+
+use crate::pde::basis::{GroupKind, UBasis};
+use crate::pde::fourier::{validate_curves, CurveSeries, SeriesPlan};
+use crate::pde::spline::Stencil;
+use crate::pde::{sample_parameter, BoundaryCurve, SolveError, SolverOptions};
+
+/// Curves per patch: each patch meets four consecutive curves.
+pub const CURVES_PER_PATCH: usize = 4;
+
+/// A surface point with its partial derivatives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfacePoint {
+    /// `X(u, v)`.
+    pub position: DVec3,
+    /// `∂X/∂u`.
+    pub du: DVec3,
+    /// `∂X/∂v`.
+    pub dv: DVec3,
+}
+
+impl SurfacePoint {
+    /// The unit normal `X_v × X_u / |X_v × X_u|`, or zero where the surface is
+    /// singular. For curves that run across a face from its right to its left
+    /// (v) and patches that climb from chin to forehead (u), it points out of
+    /// the face.
+    pub fn normal(&self) -> DVec3 {
+        self.dv.cross(self.du).normalize_or_zero()
+    }
+}
+
+/// The paper's coefficients of one patch, as solved from its four curves.
+///
+/// Each coefficient is a vector in x, y, z. See [`Surface::coefficients`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct PatchCoefficients {
+    /// `a00, a01, a02, a03` of eq. 3.
+    pub a0: [DVec3; 4],
+    /// For n = 1..N (index n − 1), the scaled `(c1, c2, c3, c4)` of `A_n` (eq. 4).
+    pub a: Vec<[DVec3; 4]>,
+    /// For n = 1..N, the scaled coefficients of `B_n` (eq. 5).
+    pub b: Vec<[DVec3; 4]>,
+    /// At each sample `v_m`, the scaled `r_1..r_4(v_m)` of eq. 6.
+    pub r: Vec<[DVec3; 4]>,
+    /// The decay rates `a n` for n = 1..N, then `w`.
+    pub rates: Vec<f64>,
+}
+
+/// The Bloor–Wilson surface through a chain of `3 P + 1` closed curves: P
+/// patches, patch p (from 0) meeting curves `3p .. 3p + 3` at the u-knots, so
+/// that neighbours share a curve (conventions §3).
+///
+/// Every patch is eq. 2, `X(u, v) = A_0(u) + Σ_{n=1}^{N} [A_n(u) cos nv + B_n(u) sin nv] + R(u, v)`,
+/// with each u-function fixed by its values at the four knots (all positional
+/// conditions: the paper's modified formulation), and the remainder
+/// `R = r_1 e^{wu} + r_2 e^{−wu} + r_3 u e^{wu} + r_4 u e^{−wu}` (eq. 6) solved at
+/// each sample so that the surface meets every sample of every curve.
+#[derive(Clone, Debug)]
+pub struct Surface {
+    options: SolverOptions,
+    samples: usize,
+    basis: UBasis,
+    series: Vec<CurveSeries>,
+}
+
+impl Surface {
+    /// Solves the surface through `curves` (validated: see [`SolveError`]).
+    pub fn new(curves: &[BoundaryCurve], options: &SolverOptions) -> Result<Self, SolveError> {
+        let samples = validate_curves(curves)?;
+        options.validate(samples)?;
+        let basis = UBasis::new(options.modes, options.a, options.u_knots)?;
+        let plan = SeriesPlan::new(samples, options.modes);
+        let series = curves.iter().map(|c| plan.fit(c)).collect();
+        Ok(Self { options: options.clone(), samples, basis, series })
+    }
+
+    pub fn options(&self) -> &SolverOptions {
+        &self.options
+    }
+
+    /// Number of patches, P.
+    pub fn patch_count(&self) -> usize {
+        (self.series.len() - 1) / 3
+    }
+
+    /// Samples per curve, S.
+    pub fn samples(&self) -> usize {
+        self.samples
+    }
+
+    /// `X(u, v)` of patch `patch` (from 0) with its exact partial derivatives.
+    ///
+    /// Writing each u-function in the cardinal basis of its group (see
+    /// [`basis`](crate::pde::basis)), eq. 2 becomes
+    /// `X(u, v) = Σ_l [ψ_{0,l}(u) a_{0,l} + Σ_n ψ_{n,l}(u) (a_{n,l} cos nv + b_{n,l} sin nv) + ψ_{w,l}(u) d_l(v)]`
+    /// over the patch's four curves l, where `a_{n,l}, b_{n,l}` are curve l's
+    /// Fourier coefficients and `d_l(v)` its residual, carried between samples
+    /// by the periodic Catmull–Rom spline. `X_u` and `X_v` differentiate this
+    /// term by term.
+    ///
+    /// # Panics
+    /// If `patch >= self.patch_count()`.
+    pub fn eval(&self, patch: usize, u: f64, v: f64) -> SurfacePoint {
+        assert!(patch < self.patch_count(), "patch {patch} of {}", self.patch_count());
+        let stencil = Stencil::at(v, self.samples);
+        let mut point = SurfacePoint { position: DVec3::ZERO, du: DVec3::ZERO, dv: DVec3::ZERO };
+        for (g, group) in self.basis.groups().iter().enumerate() {
+            let (psi, dpsi) = group.eval(u);
+            for l in 0..CURVES_PER_PATCH {
+                let (h, hv) = self.v_term(3 * patch + l, g, v, &stencil);
+                point.position += h * psi[l];
+                point.du += h * dpsi[l];
+                point.dv += hv * psi[l];
+            }
+        }
+        point
+    }
+
+    /// The v-part of group g of curve c at v, and its v-derivative.
+    fn v_term(&self, c: usize, g: usize, v: f64, stencil: &Stencil) -> (DVec3, DVec3) {
+        let s = &self.series[c];
+        let modes = self.options.modes;
+        if g == 0 {
+            (s.mean, DVec3::ZERO)
+        } else if g <= modes {
+            let n = g as f64;
+            let (sin, cos) = (n * v).sin_cos();
+            let (a, b) = (s.cos[g - 1], s.sin[g - 1]);
+            (a * cos + b * sin, (b * cos - a * sin) * n)
+        } else {
+            stencil.apply(&s.residual)
+        }
+    }
+
+    /// The paper's coefficients of patch `patch`: the solutions of its 4×4
+    /// systems for `A_0` (eq. 3), `A_n`, `B_n` (eqs. 4–5) and, at every sample,
+    /// `r_k` (eq. 6), with the exponential ones in the scaled form of
+    /// [`Group::coefficients`](crate::pde::basis::Group::coefficients).
+    ///
+    /// # Panics
+    /// If `patch >= self.patch_count()`.
+    pub fn coefficients(&self, patch: usize) -> PatchCoefficients {
+        assert!(patch < self.patch_count(), "patch {patch} of {}", self.patch_count());
+        let curves = &self.series[3 * patch..3 * patch + 4];
+        let knot_values = |f: &dyn Fn(&CurveSeries) -> DVec3| -> [DVec3; 4] { std::array::from_fn(|l| f(&curves[l])) };
+        let groups = self.basis.groups();
+        let modes = self.options.modes;
+        let a0 = groups[0].coefficients(knot_values(&|s| s.mean));
+        let a = (1..=modes).map(|n| groups[n].coefficients(knot_values(&|s| s.cos[n - 1]))).collect();
+        let b = (1..=modes).map(|n| groups[n].coefficients(knot_values(&|s| s.sin[n - 1]))).collect();
+        let r = (0..self.samples)
+            .map(|m| groups[modes + 1].coefficients(knot_values(&|s| s.residual[m])))
+            .collect();
+        let rates = groups[1..]
+            .iter()
+            .map(|g| match g.kind() {
+                GroupKind::Exponential { rate } => rate,
+                GroupKind::Cubic => unreachable!("only group 0 is cubic"),
+            })
+            .collect();
+        PatchCoefficients { a0, a, b, r, rates }
+    }
+
+    /// The parameter of sample m: `v_m = 2π (m + ½) / S`.
+    pub fn sample_parameter(&self, m: usize) -> f64 {
+        sample_parameter(m, self.samples)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::*;
+    use crate::pde::test_curves::{smooth_chain, CurveShape};
+
+    #[test]
+    fn meets_every_sample_of_every_curve() {
+        let curves = smooth_chain(28, 46, CurveShape::Wavy);
+        let s = Surface::new(&curves, &SolverOptions::default()).unwrap();
+        for (c, curve) in curves.iter().enumerate() {
+            let (patch, u) = if c == 27 { (8, 1.0) } else { (c / 3, (c % 3) as f64 / 3.0) };
+            for (m, &p) in curve.samples().iter().enumerate() {
+                let got = s.eval(patch, u, s.sample_parameter(m)).position;
+                assert!((got - p).length() < 1e-12, "curve {} sample {m}: {got} vs {p}", c + 1);
+            }
+        }
+    }
+
+    #[test]
+    fn the_papers_formula_with_the_solved_coefficients_gives_the_same_surface() {
+        // Evaluate eq. 2 literally, with the coefficients from `coefficients`,
+        // and compare with the cardinal-basis evaluation.
+        let curves = smooth_chain(7, 46, CurveShape::Wavy);
+        let options = SolverOptions::default().with_modes(4).with_a(1.3);
+        let s = Surface::new(&curves, &options).unwrap();
+        for patch in 0..2 {
+            let k = s.coefficients(patch);
+            for (u, m) in [(0.1, 3), (0.5, 20), (0.9, 40)] {
+                let v = s.sample_parameter(m);
+                let a0 = k.a0[0] + k.a0[1] * u + k.a0[2] * u * u + k.a0[3] * u * u * u;
+                let exp_term = |c: &[DVec3; 4], rate: f64| {
+                    // Scaled form: (c1 + c3 u) e^{λ(u−1)} + (c2 + c4 u) e^{−λu}.
+                    (c[0] + c[2] * u) * (rate * (u - 1.0)).exp() + (c[1] + c[3] * u) * (-rate * u).exp()
+                };
+                let mut x = a0;
+                for n in 1..=4 {
+                    let nv = n as f64 * v;
+                    x += exp_term(&k.a[n - 1], k.rates[n - 1]) * nv.cos() + exp_term(&k.b[n - 1], k.rates[n - 1]) * nv.sin();
+                }
+                x += exp_term(&k.r[m], k.rates[4]);
+                let got = s.eval(patch, u, v).position;
+                assert!((x - got).length() < 1e-10, "patch {patch} u {u} m {m}: {x} vs {got}");
+            }
+        }
+        let rates = s.coefficients(0).rates;
+        assert!(rates.iter().zip([1.3, 2.6, 3.9, 5.2, 6.5]).all(|(r, want)| (r - want).abs() < 1e-12), "{rates:?}");
+    }
+
+    #[test]
+    fn partial_derivatives_match_finite_differences() {
+        let curves = smooth_chain(28, 46, CurveShape::Wavy);
+        let s = Surface::new(&curves, &SolverOptions::default()).unwrap();
+        let h = 1e-6;
+        for patch in [0, 4, 8] {
+            for (u, v) in [(0.05, 0.3), (0.5, 1.57), (0.77, 2.9), (0.33, 4.4)] {
+                let p = s.eval(patch, u, v);
+                let fu = (s.eval(patch, u + h, v).position - s.eval(patch, u - h, v).position) / (2.0 * h);
+                let fv = (s.eval(patch, u, v + h).position - s.eval(patch, u, v - h).position) / (2.0 * h);
+                let scale = 1.0 + p.du.length() + p.dv.length();
+                assert!((fu - p.du).length() < 1e-6 * scale, "X_u at p{patch} ({u},{v}): {fu} vs {}", p.du);
+                assert!((fv - p.dv).length() < 1e-6 * scale, "X_v at p{patch} ({u},{v}): {fv} vs {}", p.dv);
+            }
+        }
+    }
+
+    #[test]
+    fn neighbouring_patches_agree_on_their_shared_curve() {
+        let curves = smooth_chain(28, 46, CurveShape::Wavy);
+        let s = Surface::new(&curves, &SolverOptions::default()).unwrap();
+        for p in 0..8 {
+            for k in 0..=60 {
+                let v = std::f64::consts::TAU * k as f64 / 60.0;
+                let (a, b) = (s.eval(p, 1.0, v), s.eval(p + 1, 0.0, v));
+                assert!((a.position - b.position).length() < 1e-12, "join {p}/{} at v {v}", p + 1);
+                assert!((a.dv - b.dv).length() < 1e-10, "X_v along the shared curve at join {p}");
+            }
+        }
+    }
+
+    #[test]
+    fn identical_circles_give_a_cylinder() {
+        // Circles of radius 2 at heights spaced evenly in u: the residual is
+        // zero (a circle is mode 1 exactly), so every ring of the surface is an
+        // exact circle about the axis. Its radius is eq. 4's interpolant of the
+        // constant 2, which the exponential basis reproduces only to its
+        // interpolation error, about 2 · 5e-4 at a = 1.
+        let radius = 2.0;
+        let curves: Vec<BoundaryCurve> = (0..10)
+            .map(|k| {
+                let y = k as f64;
+                BoundaryCurve::new(
+                    (0..46)
+                        .map(|m| {
+                            let v = sample_parameter(m, 46);
+                            DVec3::new(radius * v.cos(), y, radius * v.sin())
+                        })
+                        .collect(),
+                )
+            })
+            .collect();
+        let s = Surface::new(&curves, &SolverOptions::default()).unwrap();
+        for p in 0..3 {
+            for u in [0.0, 0.1, 0.25, 0.5, 0.9] {
+                let ring: Vec<DVec3> = (0..24).map(|k| s.eval(p, u, k as f64 * 0.26).position).collect();
+                let r0 = ring[0].x.hypot(ring[0].z);
+                for q in &ring {
+                    let r = q.x.hypot(q.z);
+                    assert!((r - r0).abs() < 1e-12, "ring p{p} u {u} is not round: {r} vs {r0}");
+                    assert!((q.y - (3 * p) as f64 - 3.0 * u).abs() < 1e-12, "height is linear in u");
+                }
+                assert!((r0 - radius).abs() < 2e-3 * radius, "radius {r0} at p{p} u {u}");
+            }
+        }
+    }
+
+    #[test]
+    fn translating_the_curves_translates_the_surface() {
+        let curves = smooth_chain(10, 46, CurveShape::Wavy);
+        let offset = DVec3::new(3.0, -7.5, 0.25);
+        let moved: Vec<_> = curves.iter().map(|c| c.translated(offset)).collect();
+        let (a, b) = (
+            Surface::new(&curves, &SolverOptions::default()).unwrap(),
+            Surface::new(&moved, &SolverOptions::default()).unwrap(),
+        );
+        for (p, u, v) in [(0, 0.2, 0.4), (1, 0.6, 2.0), (2, 0.95, 5.0)] {
+            let (pa, pb) = (a.eval(p, u, v), b.eval(p, u, v));
+            assert!((pb.position - pa.position - offset).length() < 1e-12);
+            assert!((pb.du - pa.du).length() < 1e-11 && (pb.dv - pa.dv).length() < 1e-11);
+        }
+    }
+}

@@ -1,0 +1,36 @@
+//! Smooth test curves for the solver's own tests.
+
+use glam::DVec3;
+
+use crate::pde::{sample_parameter, BoundaryCurve};
+
+/// The shapes of [`smooth_chain`].
+#[derive(Clone, Copy, Debug)]
+pub enum CurveShape {
+    /// A wavy, bumpy tube: several Fourier modes and a part that no truncated
+    /// series holds (`|sin v|³`), so the remainder term has work to do.
+    Wavy,
+}
+
+/// `count` closed curves of `samples` samples, one unit apart in y.
+pub fn smooth_chain(count: usize, samples: usize, shape: CurveShape) -> Vec<BoundaryCurve> {
+    (0..count)
+        .map(|k| {
+            let t = k as f64;
+            BoundaryCurve::new(
+                (0..samples)
+                    .map(|m| {
+                        let v = sample_parameter(m, samples);
+                        match shape {
+                            CurveShape::Wavy => DVec3::new(
+                                (2.0 + 0.3 * t.sin()) * v.cos() + 0.2 * (3.0 * v + t).cos(),
+                                t + 0.1 * (2.0 * v).sin(),
+                                (1.5 + 0.2 * (0.7 * t).cos()) * v.sin() + 0.3 * v.sin().abs().powi(3),
+                            ),
+                        }
+                    })
+                    .collect(),
+            )
+        })
+        .collect()
+}
