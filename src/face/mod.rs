@@ -7,7 +7,8 @@ mod model;
 mod test_face;
 
 pub use model::{
-    FaceCurve, FaceModel, ModelError, ModelMeta, CURVES, FORMAT, FORMAT_VERSION, MIDLINE_POINT, POINTS, SAMPLES,
+    FaceCurve, FaceModel, ModelError, ModelMeta, CURVES, FORMAT, FORMAT_VERSION, MIDLINE_POINT,
+    POINTS, SAMPLES,
 };
 pub use test_face::analytic_test_face;
 
@@ -23,7 +24,10 @@ pub struct FaceMesher {
 
 impl FaceMesher {
     pub fn new(options: &SolverOptions, mesh_options: &MeshOptions) -> Result<Self, SolveError> {
-        Ok(Self { mesher: Mesher::new(CURVES, SAMPLES, options, mesh_options)?, curves: Vec::new() })
+        Ok(Self {
+            mesher: Mesher::new(CURVES, SAMPLES, options, mesh_options)?,
+            curves: Vec::new(),
+        })
     }
 
     /// A new mesh of `face`.
@@ -47,4 +51,15 @@ impl FaceMesher {
 /// The PDE surface of `face`: nine patches, for evaluation point by point.
 pub fn surface(face: &FaceModel, options: &SolverOptions) -> Result<Surface, SolveError> {
     Surface::new(&face.boundary_curves(), options)
+}
+
+/// The names of the built-in models, the default first.
+pub const BUILTIN_MODELS: &[&str] = &["analytic-test-face"];
+
+/// The built-in model called `name`, if there is one.
+pub fn builtin(name: &str) -> Option<FaceModel> {
+    match name {
+        "analytic-test-face" => Some(analytic_test_face()),
+        _ => None,
+    }
 }

@@ -4,6 +4,7 @@ use std::f64::consts::TAU;
 
 use glam::DVec3;
 
+use crate::pde::gemm::Gemm;
 use crate::pde::SolveError;
 
 /// A closed boundary curve given by `S` samples at the parameters
@@ -24,6 +25,12 @@ impl BoundaryCurve {
         &self.samples
     }
 
+    /// Replaces the samples, reusing the storage.
+    pub fn assign(&mut self, samples: impl IntoIterator<Item = DVec3>) {
+        self.samples.clear();
+        self.samples.extend(samples);
+    }
+
     /// The curve moved by `offset`.
     pub fn translated(&self, offset: DVec3) -> Self {
         Self::new(self.samples.iter().map(|&p| p + offset).collect())
@@ -39,19 +46,32 @@ pub fn sample_parameter(m: usize, samples: usize) -> f64 {
 /// (at least 4) of finite samples. Returns the sample count.
 pub fn validate_curves(curves: &[BoundaryCurve]) -> Result<usize, SolveError> {
     if curves.len() < 4 || (curves.len() - 1) % 3 != 0 {
-        return Err(SolveError::CurveCount { count: curves.len() });
+        return Err(SolveError::CurveCount {
+            count: curves.len(),
+        });
     }
     let expected = curves[0].samples.len();
     if expected < 4 || expected % 2 != 0 {
-        return Err(SolveError::TooFewSamples { curve: 1, found: expected });
+        return Err(SolveError::TooFewSamples {
+            curve: 1,
+            found: expected,
+        });
     }
     for (c, curve) in curves.iter().enumerate() {
         if curve.samples.len() != expected {
-            return Err(SolveError::SampleCount { curve: c + 1, found: curve.samples.len(), expected });
+            return Err(SolveError::SampleCount {
+                curve: c + 1,
+                found: curve.samples.len(),
+                expected,
+            });
         }
         if let Some(m) = curve.samples.iter().position(|p| !p.is_finite()) {
             let value = curve.samples[m].to_array();
-            return Err(SolveError::NonFiniteSample { curve: c + 1, sample: m + 1, value });
+            return Err(SolveError::NonFiniteSample {
+                curve: c + 1,
+                sample: m + 1,
+                value,
+            });
         }
     }
     Ok(expected)
@@ -88,77 +108,123 @@ impl CurveSeries {
 }
 
 /// The discrete Fourier transform of closed curves of `S` samples, truncated
-/// to N modes, with its cosine and sine tables precomputed.
+/// to N modes, done for many curves at once as two matrix products.
+///
+/// With the samples of C curves as the columns of `Y` (`S × 3C`, one column
+/// per curve and axis), the coefficients are `A = T Y` (`(2N + 1) × 3C`),
+/// where row 0 of T is `1/S`, row n is `(2/S) cos(n v_m)` and row `N + n` is
+/// `(2/S) sin(n v_m)` (conventions §3: the mean, then `a_n`, `b_n` for
+/// n = 1..N < S/2). The residual is `Y − E A`, where E (`S × (2N + 1)`)
+/// evaluates the series at the samples: `1, cos(n v_m), sin(n v_m)`.
 #[derive(Clone, Debug)]
 pub struct SeriesPlan {
     samples: usize,
     modes: usize,
-    /// `cos(n v_m)` at `[m * modes + (n − 1)]`.
-    cos: Vec<f64>,
-    /// `sin(n v_m)`, laid out as `cos`.
-    sin: Vec<f64>,
+    /// T, `(2N + 1) × S`.
+    transform: Vec<f64>,
+    /// E, `S × (2N + 1)`.
+    synthesis: Vec<f64>,
+    /// Y, then the residual, `S × 3C`.
+    columns: Vec<f64>,
+    /// A, `(2N + 1) × 3C`.
+    coefficients: Vec<f64>,
 }
 
 impl SeriesPlan {
     pub fn new(samples: usize, modes: usize) -> Self {
-        let mut cos = Vec::with_capacity(samples * modes);
-        let mut sin = Vec::with_capacity(samples * modes);
+        let terms = 2 * modes + 1;
+        let mut transform = vec![0.0; terms * samples];
+        let mut synthesis = vec![0.0; samples * terms];
+        let scale = 2.0 / samples as f64;
         for m in 0..samples {
             let v = sample_parameter(m, samples);
+            transform[m] = 1.0 / samples as f64;
+            synthesis[m * terms] = 1.0;
             for n in 1..=modes {
-                let (s, c) = (n as f64 * v).sin_cos();
-                cos.push(c);
-                sin.push(s);
+                let (sin, cos) = (n as f64 * v).sin_cos();
+                transform[n * samples + m] = scale * cos;
+                transform[(modes + n) * samples + m] = scale * sin;
+                synthesis[m * terms + n] = cos;
+                synthesis[m * terms + modes + n] = sin;
             }
         }
-        Self { samples, modes, cos, sin }
+        Self {
+            samples,
+            modes,
+            transform,
+            synthesis,
+            columns: Vec::new(),
+            coefficients: Vec::new(),
+        }
     }
 
     pub fn samples(&self) -> usize {
         self.samples
     }
 
-    /// Fits `series` to `curve` (which must have `S` samples), reusing its storage.
-    ///
-    /// The coefficients are the DFT of the samples (conventions §3):
-    /// `a_0 = (1/S) Σ c(v_m)`, `a_n = (2/S) Σ c(v_m) cos(n v_m)`,
-    /// `b_n = (2/S) Σ c(v_m) sin(n v_m)`, for n = 1..N < S/2. The residual is
-    /// then `d_m = c(v_m) − F(v_m)`.
-    pub fn fit_into(&self, curve: &BoundaryCurve, series: &mut CurveSeries) {
-        let (s, n) = (self.samples, self.modes);
-        debug_assert_eq!(curve.samples.len(), s);
-        series.cos.clear();
-        series.cos.resize(n, DVec3::ZERO);
-        series.sin.clear();
-        series.sin.resize(n, DVec3::ZERO);
-        let mut sum = DVec3::ZERO;
-        for (m, &p) in curve.samples.iter().enumerate() {
-            sum += p;
-            let (cos, sin) = (&self.cos[m * n..(m + 1) * n], &self.sin[m * n..(m + 1) * n]);
-            for k in 0..n {
-                series.cos[k] += p * cos[k];
-                series.sin[k] += p * sin[k];
-            }
-        }
-        let scale = 2.0 / s as f64;
-        series.mean = sum / s as f64;
-        series.cos.iter_mut().chain(series.sin.iter_mut()).for_each(|c| *c *= scale);
-        series.residual.clear();
-        series.residual.extend(curve.samples.iter().enumerate().map(|(m, &p)| {
-            let (cos, sin) = (&self.cos[m * n..(m + 1) * n], &self.sin[m * n..(m + 1) * n]);
-            let mut f = series.mean;
-            for k in 0..n {
-                f += series.cos[k] * cos[k] + series.sin[k] * sin[k];
-            }
-            p - f
-        }));
+    /// The residuals of the last [`SeriesPlan::fit_all`], `S × 3C`: row m
+    /// holds `d_m` of every curve, `[x, y, z]` of curve 0, then curve 1, ….
+    pub fn residual_rows(&self) -> &[f64] {
+        &self.columns
     }
 
-    /// Fits a new series to `curve`.
-    pub fn fit(&self, curve: &BoundaryCurve) -> CurveSeries {
-        let mut series = CurveSeries::default();
-        self.fit_into(curve, &mut series);
-        series
+    /// Fits `series[c]` to `curves[c]` for every curve (each of `S` samples),
+    /// reusing the storage of both.
+    pub fn fit_all(&mut self, curves: &[BoundaryCurve], series: &mut Vec<CurveSeries>) {
+        let (s, n, terms, width) = (
+            self.samples,
+            self.modes,
+            2 * self.modes + 1,
+            3 * curves.len(),
+        );
+        self.columns.resize(s * width, 0.0);
+        self.coefficients.resize(terms * width, 0.0);
+        for (c, curve) in curves.iter().enumerate() {
+            debug_assert_eq!(curve.samples.len(), s);
+            for (m, p) in curve.samples.iter().enumerate() {
+                self.columns[m * width + 3 * c..m * width + 3 * c + 3]
+                    .copy_from_slice(&p.to_array());
+            }
+        }
+        f64::gemm(
+            terms,
+            s,
+            width,
+            &self.transform,
+            &self.columns,
+            &mut self.coefficients,
+        );
+        f64::gemm_into(
+            s,
+            terms,
+            width,
+            -1.0,
+            &self.synthesis,
+            &self.coefficients,
+            1.0,
+            &mut self.columns,
+        );
+        series.resize_with(curves.len(), CurveSeries::default);
+        let at =
+            |table: &[f64], row: usize, c: usize| DVec3::from_slice(&table[row * width + 3 * c..]);
+        for (c, out) in series.iter_mut().enumerate() {
+            out.mean = at(&self.coefficients, 0, c);
+            out.cos.clear();
+            out.cos
+                .extend((1..=n).map(|k| at(&self.coefficients, k, c)));
+            out.sin.clear();
+            out.sin
+                .extend((1..=n).map(|k| at(&self.coefficients, n + k, c)));
+            out.residual.clear();
+            out.residual.extend((0..s).map(|m| at(&self.columns, m, c)));
+        }
+    }
+
+    /// Fits a new series to one curve.
+    pub fn fit(&mut self, curve: &BoundaryCurve) -> CurveSeries {
+        let mut series = Vec::with_capacity(1);
+        self.fit_all(std::slice::from_ref(curve), &mut series);
+        series.pop().expect("one curve, one series")
     }
 }
 
@@ -170,7 +236,11 @@ mod tests {
     use super::*;
 
     fn curve(f: impl Fn(f64) -> DVec3, samples: usize) -> BoundaryCurve {
-        BoundaryCurve::new((0..samples).map(|m| f(sample_parameter(m, samples))).collect())
+        BoundaryCurve::new(
+            (0..samples)
+                .map(|m| f(sample_parameter(m, samples)))
+                .collect(),
+        )
     }
 
     #[test]
@@ -185,13 +255,22 @@ mod tests {
     #[test]
     fn a_trigonometric_polynomial_is_recovered_exactly_with_no_residual() {
         let f = |v: f64| {
-            DVec3::new(1.0 + 2.0 * v.cos() - 0.5 * (3.0 * v).sin(), 4.0, 0.25 * (2.0 * v).cos() + v.sin())
+            DVec3::new(
+                1.0 + 2.0 * v.cos() - 0.5 * (3.0 * v).sin(),
+                4.0,
+                0.25 * (2.0 * v).cos() + v.sin(),
+            )
         };
         let series = SeriesPlan::new(46, 3).fit(&curve(f, 46));
         let close = |a: DVec3, b: DVec3| (a - b).length() < 1e-13;
         assert!(close(series.mean, DVec3::new(1.0, 4.0, 0.0)));
-        assert!(close(series.cos[0], DVec3::new(2.0, 0.0, 0.0)) && close(series.sin[0], DVec3::new(0.0, 0.0, 1.0)));
-        assert!(close(series.cos[1], DVec3::new(0.0, 0.0, 0.25)) && close(series.sin[1], DVec3::ZERO));
+        assert!(
+            close(series.cos[0], DVec3::new(2.0, 0.0, 0.0))
+                && close(series.sin[0], DVec3::new(0.0, 0.0, 1.0))
+        );
+        assert!(
+            close(series.cos[1], DVec3::new(0.0, 0.0, 0.25)) && close(series.sin[1], DVec3::ZERO)
+        );
         assert!(close(series.sin[2], DVec3::new(-0.5, 0.0, 0.0)));
         assert!(series.residual.iter().all(|d| d.length() < 1e-13));
         for v in [0.0, 0.7, 2.0, 5.5] {
@@ -206,13 +285,19 @@ mod tests {
         let series = SeriesPlan::new(46, 3).fit(&c);
         for (m, &p) in c.samples().iter().enumerate() {
             let (value, _) = series.eval(sample_parameter(m, 46));
-            assert!((value + series.residual[m] - p).length() < 1e-13, "sample {m}");
+            assert!(
+                (value + series.residual[m] - p).length() < 1e-13,
+                "sample {m}"
+            );
         }
     }
 
     #[test]
     fn the_series_derivative_matches_finite_differences() {
-        let c = curve(|v| DVec3::new(v.cos() + (2.0 * v).sin(), (3.0 * v).cos(), 0.0), 46);
+        let c = curve(
+            |v| DVec3::new(v.cos() + (2.0 * v).sin(), (3.0 * v).cos(), 0.0),
+            46,
+        );
         let series = SeriesPlan::new(46, 3).fit(&c);
         let h = 1e-6;
         for v in [0.3, 1.9] {
@@ -224,16 +309,39 @@ mod tests {
     #[test]
     fn bad_chains_are_refused_with_their_own_error() {
         let ok = curve(|v| DVec3::new(v.cos(), 0.0, v.sin()), 46);
-        assert!(matches!(validate_curves(&vec![ok.clone(); 3]), Err(SolveError::CurveCount { count: 3 })));
-        assert!(matches!(validate_curves(&vec![ok.clone(); 5]), Err(SolveError::CurveCount { count: 5 })));
+        assert!(matches!(
+            validate_curves(&vec![ok.clone(); 3]),
+            Err(SolveError::CurveCount { count: 3 })
+        ));
+        assert!(matches!(
+            validate_curves(&vec![ok.clone(); 5]),
+            Err(SolveError::CurveCount { count: 5 })
+        ));
         assert_eq!(validate_curves(&vec![ok.clone(); 28]), Ok(46));
         let mut bad = vec![ok.clone(); 7];
-        bad[4] = curve(|v| DVec3::splat(v), 44);
-        assert!(matches!(validate_curves(&bad), Err(SolveError::SampleCount { curve: 5, found: 44, expected: 46 })));
+        bad[4] = curve(DVec3::splat, 44);
+        assert!(matches!(
+            validate_curves(&bad),
+            Err(SolveError::SampleCount {
+                curve: 5,
+                found: 44,
+                expected: 46
+            })
+        ));
         let mut bad = vec![ok.clone(); 7];
         bad[2].samples[9].y = f64::NAN;
-        assert!(matches!(validate_curves(&bad), Err(SolveError::NonFiniteSample { curve: 3, sample: 10, .. })));
-        let odd = curve(|v| DVec3::splat(v), 5);
-        assert!(matches!(validate_curves(&vec![odd; 4]), Err(SolveError::TooFewSamples { curve: 1, found: 5 })));
+        assert!(matches!(
+            validate_curves(&bad),
+            Err(SolveError::NonFiniteSample {
+                curve: 3,
+                sample: 10,
+                ..
+            })
+        ));
+        let odd = curve(DVec3::splat, 5);
+        assert!(matches!(
+            validate_curves(&vec![odd; 4]),
+            Err(SolveError::TooFewSamples { curve: 1, found: 5 })
+        ));
     }
 }

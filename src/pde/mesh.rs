@@ -12,10 +12,11 @@
 
 use std::f64::consts::PI;
 
-use glam::DVec3;
+use glam::{DVec3, Vec3};
 
 use crate::pde::basis::UBasis;
 use crate::pde::fourier::{validate_curves, CurveSeries, SeriesPlan};
+use crate::pde::gemm::Gemm;
 use crate::pde::spline::Stencil;
 use crate::pde::surface::CURVES_PER_PATCH;
 use crate::pde::{BoundaryCurve, MeshOptions, SolveError, SolverOptions};
@@ -83,38 +84,80 @@ impl Mesh {
     /// An iterator over the unwelded points, patch by patch, each patch
     /// u-major then v: `P · nu · nv` welded-vertex indices.
     pub fn unwelded(&self) -> impl Iterator<Item = usize> + '_ {
-        (0..self.patches)
-            .flat_map(move |p| (0..self.nu).flat_map(move |i| (0..self.nv).map(move |j| self.vertex(p, i, j))))
+        (0..self.patches).flat_map(move |p| {
+            (0..self.nu).flat_map(move |i| (0..self.nv).map(move |j| self.vertex(p, i, j)))
+        })
     }
 }
 
 /// The plan and working storage for meshing a chain of curves again and
 /// again (for example as an expression changes).
+///
+/// The products of many patches are done at once: the v-tables of the
+/// patches stand side by side, `H = [H_0 | H_1 | … | H_{P−1}]`, each `K × 3nv`
+/// (a curve shared by two patches appears in both), so that `X = B H` is one
+/// product of `nu × K` by `K × 3nv P`, taken in blocks of patches whose
+/// products fit in [`PRODUCT_CACHE_BYTES`].
+///
+/// Mode 0 (the cubic `A_0`) is constant along v, so its part is added row by
+/// row rather than through the products, which carry the N modes and the
+/// remainder, `K = 4 (N + 1)` columns. Positions are computed in f64 and
+/// rounded to f32 at the end. `X_u` and `X_v` serve only the normals, which
+/// need far less than f32's precision, so their products run in f32, at twice
+/// the speed; the f64 derivatives are [`Surface::eval`](crate::pde::Surface::eval)'s.
+/// The bytes of products that one block of patches may fill: about half a
+/// core's L2 cache, so that the products are still there to be written out.
+pub const PRODUCT_CACHE_BYTES: usize = 1 << 20;
+
 #[derive(Clone, Debug)]
 pub struct Mesher {
     options: SolverOptions,
     mesh_options: MeshOptions,
     curves: usize,
+    patches: usize,
     plan: SeriesPlan,
-    /// Groups per curve, `N + 2`.
+    /// Exponential groups per curve, `N + 1`: modes 1..N, then the remainder.
     groups: usize,
-    /// `B` then `B'`: `2 nu` rows of `K = 4 (N + 2)` columns, column `l G + g`
-    /// holding group g's cardinal function for curve l at `u_i`.
+    /// Patches per block of products.
+    block: usize,
+    /// Rows of the products: `nu` rounded up to a multiple of 8, so that the
+    /// matrix kernels work on whole tiles; the extra rows of `B` are zero.
+    rows: usize,
+    /// `L_l(u_i)` and `L_l'(u_i)`, the cardinal cubics of mode 0.
+    lagrange: Vec<([f64; 4], [f64; 4])>,
+    /// `B`: `rows × K`, column `l G + g` holding exponential group g's
+    /// cardinal function for curve l at `u_i`.
     basis: Vec<f64>,
+    /// `B` in f32.
+    basis32: Vec<f32>,
+    /// `B'` in f32.
+    dbasis32: Vec<f32>,
     stencils: Vec<Stencil>,
-    /// `(cos n v_j, sin n v_j)` at `[j N + n − 1]`.
-    trig: Vec<(f64, f64)>,
+    /// `cos n v_j` at `[(n − 1) nv + j]`.
+    cos: Vec<f64>,
+    /// `sin n v_j`, laid out as `cos`.
+    sin: Vec<f64>,
     series: Vec<CurveSeries>,
-    /// `H` of every curve: row `c G + g`, `3 nv` columns `[x_j…, y_j…, z_j…]`.
+    /// `d(v_j)` of every curve, `nv × 3C`, as [`SeriesPlan::residual_rows`].
+    residual: Vec<f64>,
+    /// `d'(v_j)`, laid out as `residual`.
+    dresidual: Vec<f64>,
+    /// `H`: `K × 3nv P`; patch p's block holds, in row `l G + g`, group g of
+    /// curve `3p + l` as `[x_j…, y_j…, z_j…]`.
     h: Vec<f64>,
-    /// `H_v`, laid out as `h`.
-    hv: Vec<f64>,
-    /// `[X; X_u]` of one patch: `2 nu` rows of `3 nv`.
-    x_xu: Vec<f64>,
-    /// `X_v` of one patch: `nu` rows of `3 nv`.
-    xv: Vec<f64>,
-    /// Unit normals of the last row of the previous patch.
-    seam: Vec<DVec3>,
+    /// `H` in f32, for `X_u`.
+    h32: Vec<f32>,
+    /// `H_v` in f32, laid out as `h`.
+    hv32: Vec<f32>,
+    /// The products of one block of patches, `rows × 3nv block`: `X` and
+    /// `X_u` less mode 0, and `X_v`.
+    x: Vec<f64>,
+    xu: Vec<f32>,
+    xv: Vec<f32>,
+    /// Unit normals of the row being written, coordinate-major.
+    normal_row: Vec<f32>,
+    /// `normal_row` of the last row of the previous patch.
+    seam: Vec<f32>,
 }
 
 impl Mesher {
@@ -129,50 +172,78 @@ impl Mesher {
             return Err(SolveError::CurveCount { count: curves });
         }
         if samples < 4 || samples % 2 != 0 {
-            return Err(SolveError::TooFewSamples { curve: 1, found: samples });
+            return Err(SolveError::TooFewSamples {
+                curve: 1,
+                found: samples,
+            });
         }
         options.validate(samples)?;
         mesh_options.validate()?;
         let ubasis = UBasis::new(options.modes, options.a, options.u_knots)?;
-        let (nu, nv, groups) = (mesh_options.nu, mesh_options.nv, ubasis.len());
-        let k = CURVES_PER_PATCH * groups;
-        let mut basis = vec![0.0; 2 * nu * k];
+        let (nu, nv, groups) = (mesh_options.nu, mesh_options.nv, ubasis.group_count() - 1);
+        let (patches, rows, k) = (
+            (curves - 1) / 3,
+            nu.next_multiple_of(8),
+            CURVES_PER_PATCH * groups,
+        );
+        let mut lagrange = Vec::with_capacity(nu);
+        let (mut basis, mut dbasis) = (vec![0.0; rows * k], vec![0.0; rows * k]);
         for i in 0..nu {
             let u = mesh_options.u_at(i);
-            for (g, group) in ubasis.groups().iter().enumerate() {
+            lagrange.push(ubasis.group(0).eval(u));
+            for (g, group) in ubasis.groups()[1..].iter().enumerate() {
                 let (psi, dpsi) = group.eval(u);
                 for l in 0..CURVES_PER_PATCH {
                     basis[i * k + l * groups + g] = psi[l];
-                    basis[(nu + i) * k + l * groups + g] = dpsi[l];
+                    dbasis[i * k + l * groups + g] = dpsi[l];
                 }
             }
         }
-        if basis.iter().any(|b| !b.is_finite()) {
+        if basis
+            .iter()
+            .chain(&dbasis)
+            .any(|b| !b.is_finite() || b.abs() > f32::MAX as f64)
+        {
             return Err(SolveError::BasisOverflow { rate: options.w() });
         }
         let vs: Vec<f64> = (0..nv).map(|j| mesh_options.v_at(j)).collect();
         let stencils = vs.iter().map(|&v| Stencil::at(v, samples)).collect();
-        let trig = vs
-            .iter()
-            .flat_map(|&v| (1..=options.modes).map(move |n| (n as f64 * v).sin_cos()))
-            .map(|(s, c)| (c, s))
-            .collect();
-        let row = 3 * nv;
+        let trig = |f: fn(f64) -> f64| -> Vec<f64> {
+            (1..=options.modes)
+                .flat_map(|n| vs.iter().map(move |&v| f(n as f64 * v)))
+                .collect()
+        };
+        let (cos, sin) = (trig(f64::cos), trig(f64::sin));
+        let (row, wide) = (3 * nv, 3 * nv * patches);
+        let per_patch = rows * row * (size_of::<f64>() + 2 * size_of::<f32>());
+        let block = (PRODUCT_CACHE_BYTES / per_patch).clamp(1, patches);
         Ok(Self {
             options: options.clone(),
             mesh_options: mesh_options.clone(),
             curves,
+            patches,
+            block,
             plan: SeriesPlan::new(samples, options.modes),
             groups,
+            rows,
+            lagrange,
+            basis32: basis.iter().map(|&b| b as f32).collect(),
+            dbasis32: dbasis.iter().map(|&b| b as f32).collect(),
             basis,
             stencils,
-            trig,
+            cos,
+            sin,
             series: vec![CurveSeries::default(); curves],
-            h: vec![0.0; curves * groups * row],
-            hv: vec![0.0; curves * groups * row],
-            x_xu: vec![0.0; 2 * nu * row],
-            xv: vec![0.0; nu * row],
-            seam: vec![DVec3::ZERO; nv],
+            residual: vec![0.0; nv * 3 * curves],
+            dresidual: vec![0.0; nv * 3 * curves],
+            h: vec![0.0; k * wide],
+            h32: vec![0.0; k * wide],
+            hv32: vec![0.0; k * wide],
+            x: vec![0.0; rows * row * block],
+            xu: vec![0.0; rows * row * block],
+            xv: vec![0.0; rows * row * block],
+            normal_row: vec![0.0; row],
+            seam: vec![0.0; row],
         })
     }
 
@@ -187,14 +258,16 @@ impl Mesher {
     /// A mesh of the planned size, with its texture coordinates and triangles
     /// (which never change) filled in and every position at the origin.
     pub fn new_mesh(&self) -> Mesh {
-        let (nu, nv) = (self.mesh_options.nu, self.mesh_options.nv);
-        let patches = (self.curves - 1) / 3;
+        let (nu, nv, patches) = (self.mesh_options.nu, self.mesh_options.nv, self.patches);
         let rows = patches * (nu - 1) + 1;
         let mut uvs = Vec::with_capacity(rows * nv);
         for r in 0..rows {
             let u_global = r as f64 / (nu - 1) as f64;
             for j in 0..nv {
-                uvs.push([(u_global / patches as f64) as f32, (self.mesh_options.v_at(j) / PI) as f32]);
+                uvs.push([
+                    (u_global / patches as f64) as f32,
+                    (self.mesh_options.v_at(j) / PI) as f32,
+                ]);
             }
         }
         let mut indices = Vec::with_capacity((rows - 1) * (nv - 1) * 6);
@@ -226,6 +299,9 @@ impl Mesher {
     /// Solves the surface through `curves` and writes its positions and
     /// normals into `mesh` (made by [`Mesher::new_mesh`]). On error, `mesh`
     /// is left as it was.
+    ///
+    /// # Panics
+    /// If `mesh` was not made by a mesher of the same plan.
     pub fn update(&mut self, curves: &[BoundaryCurve], mesh: &mut Mesh) -> Result<(), SolveError> {
         let samples = validate_curves(curves)?;
         if curves.len() != self.curves || samples != self.plan.samples() {
@@ -236,132 +312,224 @@ impl Mesher {
                 samples,
             });
         }
-        assert_eq!(
-            (mesh.nu, mesh.nv, mesh.positions.len()),
-            (self.mesh_options.nu, self.mesh_options.nv, self.new_mesh_len()),
+        let (nu, nv) = (self.mesh_options.nu, self.mesh_options.nv);
+        assert!(
+            (mesh.patches, mesh.nu, mesh.nv, mesh.positions.len())
+                == (self.patches, nu, nv, mesh.rows() * nv),
             "the mesh was not made by this mesher"
         );
-        for (c, curve) in curves.iter().enumerate() {
-            self.plan.fit_into(curve, &mut self.series[c]);
+        self.plan.fit_all(curves, &mut self.series);
+        self.interpolate_residuals();
+        for c in 0..curves.len() {
             self.fill_v_tables(c);
         }
-        for p in 0..mesh.patches {
-            self.products(p);
-            self.write_patch(p, mesh);
+        for first in (0..self.patches).step_by(self.block) {
+            let patches = first..(first + self.block).min(self.patches);
+            self.products(patches.clone());
+            for p in patches {
+                self.write_patch(p, p - first, mesh);
+            }
         }
         Ok(())
     }
 
-    fn new_mesh_len(&self) -> usize {
-        ((self.curves - 1) / 3 * (self.mesh_options.nu - 1) + 1) * self.mesh_options.nv
+    /// The Catmull–Rom residual `d(v_j)` and its slope, for every curve at
+    /// once: each is a combination of four rows of the residual table.
+    fn interpolate_residuals(&mut self) {
+        let width = 3 * self.curves;
+        let rows = self.plan.residual_rows();
+        for (j, stencil) in self.stencils.iter().enumerate() {
+            let (d, dd) = (
+                &mut self.residual[j * width..(j + 1) * width],
+                &mut self.dresidual[j * width..(j + 1) * width],
+            );
+            d.fill(0.0);
+            dd.fill(0.0);
+            for k in 0..4 {
+                let r = &rows[stencil.indices[k] * width..(stencil.indices[k] + 1) * width];
+                let (w, s) = (stencil.weights[k], stencil.slopes[k]);
+                for q in 0..width {
+                    d[q] += w * r[q];
+                    dd[q] += s * r[q];
+                }
+            }
+        }
     }
 
-    /// Fills the rows of `H` and `H_v` of curve c from its series: group 0
-    /// the mean, group n `a_n cos nv + b_n sin nv`, the last group the
-    /// Catmull–Rom residual `d(v)`.
+    /// Fills the rows of `H` and `H_v` of curve c from its series, in each
+    /// patch block that uses the curve: group n (from 1)
+    /// `a_n cos nv + b_n sin nv`, the last group the Catmull–Rom residual `d(v)`.
     fn fill_v_tables(&mut self, c: usize) {
         let (nv, modes, groups) = (self.mesh_options.nv, self.options.modes, self.groups);
-        let row = 3 * nv;
+        let (row, wide) = (3 * nv, 3 * nv * self.patches);
         let series = &self.series[c];
-        let base = c * groups * row;
-        let (h, hv) = (&mut self.h[base..base + groups * row], &mut self.hv[base..base + groups * row]);
-        for j in 0..nv {
-            let put = |table: &mut [f64], g: usize, value: DVec3| {
-                for (axis, x) in value.to_array().into_iter().enumerate() {
-                    table[g * row + axis * nv + j] = x;
+        // (patch, l) of every patch that meets curve c.
+        let mut places = (c.div_ceil(3).saturating_sub(1)..=(c / 3).min(self.patches - 1))
+            .map(|p| (p, c - 3 * p));
+        let (p, l) = places.next().expect("every curve is in a patch");
+        let at = |g: usize, axis: usize| (l * groups + g) * wide + p * row + axis * nv;
+        let (h, h32, hv32) = (&mut self.h, &mut self.h32, &mut self.hv32);
+        for n in 1..=modes {
+            let (cos, sin) = (
+                &self.cos[(n - 1) * nv..n * nv],
+                &self.sin[(n - 1) * nv..n * nv],
+            );
+            let (a, b) = (series.cos[n - 1].to_array(), series.sin[n - 1].to_array());
+            for axis in 0..3 {
+                let span = at(n - 1, axis)..at(n - 1, axis) + nv;
+                let (h, h32, hv32) = (
+                    &mut h[span.clone()],
+                    &mut h32[span.clone()],
+                    &mut hv32[span],
+                );
+                let (a, b, nf) = (a[axis], b[axis], n as f64);
+                for j in 0..nv {
+                    let value = a * cos[j] + b * sin[j];
+                    h[j] = value;
+                    h32[j] = value as f32;
+                    hv32[j] = ((b * cos[j] - a * sin[j]) * nf) as f32;
                 }
-            };
-            put(h, 0, series.mean);
-            put(hv, 0, DVec3::ZERO);
-            for n in 1..=modes {
-                let (cos, sin) = self.trig[j * modes + n - 1];
-                let (a, b) = (series.cos[n - 1], series.sin[n - 1]);
-                put(h, n, a * cos + b * sin);
-                put(hv, n, (b * cos - a * sin) * n as f64);
             }
-            let (d, dd) = self.stencils[j].apply(&series.residual);
-            put(h, modes + 1, d);
-            put(hv, modes + 1, dd);
+        }
+        let width = 3 * self.curves;
+        for axis in 0..3 {
+            let span = at(modes, axis)..at(modes, axis) + nv;
+            let (h, h32, hv32) = (
+                &mut h[span.clone()],
+                &mut h32[span.clone()],
+                &mut hv32[span],
+            );
+            for j in 0..nv {
+                let (d, dd) = (
+                    self.residual[j * width + 3 * c + axis],
+                    self.dresidual[j * width + 3 * c + axis],
+                );
+                (h[j], h32[j], hv32[j]) = (d, d as f32, dd as f32);
+            }
+        }
+        // The curve's copy in the other patch that shares it.
+        for (p2, l2) in places {
+            for g in 0..groups {
+                let from = (l * groups + g) * wide + p * row;
+                let to = (l2 * groups + g) * wide + p2 * row;
+                h.copy_within(from..from + row, to);
+                h32.copy_within(from..from + row, to);
+                hv32.copy_within(from..from + row, to);
+            }
         }
     }
 
-    /// `[X; X_u] = [B; B'] H_p` and `X_v = B H_{v,p}` for patch p, whose rows
-    /// of `H` are those of curves `3p .. 3p + 3`, contiguous.
-    fn products(&mut self, p: usize) {
-        let (nu, row) = (self.mesh_options.nu, 3 * self.mesh_options.nv);
-        let k = CURVES_PER_PATCH * self.groups;
-        let start = 3 * p * self.groups * row;
-        let (h, hv) = (&self.h[start..start + k * row], &self.hv[start..start + k * row]);
-        assert!(self.basis.len() == 2 * nu * k && self.x_xu.len() == 2 * nu * row && self.xv.len() == nu * row);
-        // SAFETY: each matrix is a dense row-major slice whose length was
-        // checked just above against the dimensions and strides passed.
-        unsafe {
-            matrixmultiply::dgemm(
-                2 * nu,
-                k,
-                row,
-                1.0,
-                self.basis.as_ptr(),
-                k as isize,
-                1,
-                h.as_ptr(),
-                row as isize,
-                1,
-                0.0,
-                self.x_xu.as_mut_ptr(),
-                row as isize,
-                1,
-            );
-            matrixmultiply::dgemm(
-                nu,
-                k,
-                row,
-                1.0,
-                self.basis.as_ptr(),
-                k as isize,
-                1,
-                hv.as_ptr(),
-                row as isize,
-                1,
-                0.0,
-                self.xv.as_mut_ptr(),
-                row as isize,
-                1,
-            );
-        }
+    /// `X = B H`, `X_u = B' H` and `X_v = B H_v`, less mode 0, for a block
+    /// of patches.
+    fn products(&mut self, patches: std::ops::Range<usize>) {
+        let row = 3 * self.mesh_options.nv;
+        let (m, k, n, wide) = (
+            self.rows,
+            CURVES_PER_PATCH * self.groups,
+            row * patches.len(),
+            row * self.patches,
+        );
+        let (x, xu, xv) = (
+            &mut self.x[..m * n],
+            &mut self.xu[..m * n],
+            &mut self.xv[..m * n],
+        );
+        let from = patches.start * row;
+        f64::gemm_strided(m, k, n, 1.0, &self.basis, &self.h[from..], wide, 0.0, x);
+        f32::gemm_strided(
+            m,
+            k,
+            n,
+            1.0,
+            &self.dbasis32,
+            &self.h32[from..],
+            wide,
+            0.0,
+            xu,
+        );
+        f32::gemm_strided(
+            m,
+            k,
+            n,
+            1.0,
+            &self.basis32,
+            &self.hv32[from..],
+            wide,
+            0.0,
+            xv,
+        );
     }
 
-    /// Copies patch p's products into the welded mesh, with unit normals
-    /// `X_v × X_u`, averaged with the previous patch's on the shared row.
-    fn write_patch(&mut self, p: usize, mesh: &mut Mesh) {
+    /// Copies patch p's products (at place `b` of its block) into the welded
+    /// mesh, adding mode 0, with unit normals `X_v × X_u`, averaged with the
+    /// previous patch's on the shared row.
+    fn write_patch(&mut self, p: usize, b: usize, mesh: &mut Mesh) {
         let (nu, nv) = (self.mesh_options.nu, self.mesh_options.nv);
         let row = 3 * nv;
-        let last_patch = p + 1 == mesh.patches;
+        let wide = row * (self.patches - (p - b)).min(self.block);
+        let last_patch = p + 1 == self.patches;
+        let means: [DVec3; 4] = std::array::from_fn(|l| self.series[3 * p + l].mean);
         for i in 0..nu {
-            let (x, xu, xv) = (
-                &self.x_xu[i * row..(i + 1) * row],
-                &self.x_xu[(nu + i) * row..(nu + i + 1) * row],
-                &self.xv[i * row..(i + 1) * row],
+            let (lagrange, dlagrange) = self.lagrange[i];
+            let mode0 = (0..4).fold(DVec3::ZERO, |s, l| s + means[l] * lagrange[l]);
+            let dmode0 = (0..4)
+                .fold(DVec3::ZERO, |s, l| s + means[l] * dlagrange[l])
+                .as_vec3();
+            let span = i * wide + b * row..i * wide + (b + 1) * row;
+            unit_normals(
+                &self.xu[span.clone()],
+                dmode0.to_array(),
+                &self.xv[span.clone()],
+                &mut self.normal_row,
             );
+            if i == nu - 1 && !last_patch {
+                // The shared row: written with the next patch's first row.
+                self.seam.copy_from_slice(&self.normal_row);
+                continue;
+            }
+            let n = &mut self.normal_row;
+            if i == 0 && p > 0 {
+                for j in 0..nv {
+                    let sum = Vec3::new(n[j], n[nv + j], n[2 * nv + j])
+                        + Vec3::new(self.seam[j], self.seam[nv + j], self.seam[2 * nv + j]);
+                    let sum = sum.normalize_or_zero();
+                    (n[j], n[nv + j], n[2 * nv + j]) = (sum.x, sum.y, sum.z);
+                }
+            }
+            let x = &self.x[span];
             let first = mesh.vertex(p, i, 0);
-            let joins_previous = i == 0 && p > 0;
-            let joins_next = i == nu - 1 && !last_patch;
+            let positions = &mut mesh.positions[first..first + nv];
+            let normals = &mut mesh.normals[first..first + nv];
             for j in 0..nv {
-                let du = DVec3::new(xu[j], xu[nv + j], xu[2 * nv + j]);
-                let dv = DVec3::new(xv[j], xv[nv + j], xv[2 * nv + j]);
-                let mut n = dv.cross(du).normalize_or_zero();
-                if joins_next {
-                    self.seam[j] = n;
-                    continue;
-                }
-                if joins_previous {
-                    n = (n + self.seam[j]).normalize_or_zero();
-                }
-                let v = first + j;
-                mesh.positions[v] = [x[j] as f32, x[nv + j] as f32, x[2 * nv + j] as f32];
-                mesh.normals[v] = n.as_vec3().to_array();
+                positions[j] = [
+                    (x[j] + mode0.x) as f32,
+                    (x[nv + j] + mode0.y) as f32,
+                    (x[2 * nv + j] + mode0.z) as f32,
+                ];
+                normals[j] = [n[j], n[nv + j], n[2 * nv + j]];
             }
         }
+    }
+}
+
+/// `X_v × X_u / |X_v × X_u|` along one row, from coordinate-major rows
+/// `[x_j…, y_j…, z_j…]` of `X_u` (plus the constant `du0`) and `X_v`, into
+/// `out` laid out alike; zero where the two are parallel. Straight-line
+/// arithmetic on slices, so that it vectorises.
+fn unit_normals(xu: &[f32], du0: [f32; 3], xv: &[f32], out: &mut [f32]) {
+    let nv = out.len() / 3;
+    let (ux, uy, uz) = (&xu[..nv], &xu[nv..2 * nv], &xu[2 * nv..3 * nv]);
+    let (vx, vy, vz) = (&xv[..nv], &xv[nv..2 * nv], &xv[2 * nv..3 * nv]);
+    let (nx, rest) = out.split_at_mut(nv);
+    let (ny, nz) = rest.split_at_mut(nv);
+    for j in 0..nv {
+        let (ux, uy, uz) = (ux[j] + du0[0], uy[j] + du0[1], uz[j] + du0[2]);
+        let cx = vy[j] * uz - vz[j] * uy;
+        let cy = vz[j] * ux - vx[j] * uz;
+        let cz = vx[j] * uy - vy[j] * ux;
+        let len2 = cx * cx + cy * cy + cz * cz;
+        let inv = if len2 > 0.0 { 1.0 / len2.sqrt() } else { 0.0 };
+        (nx[j], ny[j], nz[j]) = (cx * inv, cy * inv, cz * inv);
     }
 }
 
@@ -377,7 +545,10 @@ mod tests {
     fn mesh_of(curves: &[BoundaryCurve], mesh_options: &MeshOptions) -> (Mesh, Surface) {
         let options = SolverOptions::default();
         let mut mesher = Mesher::new(curves.len(), 46, &options, mesh_options).unwrap();
-        (mesher.mesh(curves).unwrap(), Surface::new(curves, &options).unwrap())
+        (
+            mesher.mesh(curves).unwrap(),
+            Surface::new(curves, &options).unwrap(),
+        )
     }
 
     #[test]
@@ -419,10 +590,18 @@ mod tests {
         for p in 0..8 {
             for j in [0, 20, 40] {
                 let v = mo.v_at(j);
-                let want = (surface.eval(p, 1.0, v).normal() + surface.eval(p + 1, 0.0, v).normal()).normalize();
+                let want = (surface.eval(p, 1.0, v).normal()
+                    + surface.eval(p + 1, 0.0, v).normal())
+                .normalize();
                 let got = mesh.normals()[mesh.vertex(p + 1, 0, j)];
-                assert_eq!(mesh.vertex(p + 1, 0, j), mesh.vertex(p, 30, j), "the shared row is welded");
-                let err = (0..3).map(|a| (got[a] - want.as_vec3()[a]).abs()).fold(0.0, f32::max);
+                assert_eq!(
+                    mesh.vertex(p + 1, 0, j),
+                    mesh.vertex(p, 30, j),
+                    "the shared row is welded"
+                );
+                let err = (0..3)
+                    .map(|a| (got[a] - want.as_vec3()[a]).abs())
+                    .fold(0.0, f32::max);
                 assert!(err < 1e-5, "join {p}: {got:?} vs {want}");
             }
         }
@@ -436,7 +615,10 @@ mod tests {
         assert_eq!(uv(0, 0, 0), [0.0, 0.0]);
         assert_eq!(uv(8, 30, 40), [1.0, 1.0]);
         let [u, v] = uv(3, 15, 10);
-        assert!((u - (3.0 + 0.5) / 9.0).abs() < 1e-6 && (v - 0.25).abs() < 1e-6, "{u} {v}");
+        assert!(
+            (u - (3.0 + 0.5) / 9.0).abs() < 1e-6 && (v - 0.25).abs() < 1e-6,
+            "{u} {v}"
+        );
     }
 
     #[test]
@@ -445,25 +627,42 @@ mod tests {
         let (mesh, _) = mesh_of(&curves, &MeshOptions::default().with_grid(5, 6));
         let rows = mesh.rows();
         assert_eq!(mesh.indices().len(), (rows - 1) * 5 * 6);
-        assert!(mesh.indices().iter().all(|&i| (i as usize) < mesh.positions().len()));
+        assert!(mesh
+            .indices()
+            .iter()
+            .all(|&i| (i as usize) < mesh.positions().len()));
         let p = |i: u32| glam::Vec3::from_array(mesh.positions()[i as usize]);
         let n = |i: u32| glam::Vec3::from_array(mesh.normals()[i as usize]);
         for t in mesh.indices().chunks(3) {
             let face = (p(t[1]) - p(t[0])).cross(p(t[2]) - p(t[0]));
-            assert!(face.dot(n(t[0]) + n(t[1]) + n(t[2])) > 0.0, "triangle {t:?} winds against its normals");
+            assert!(
+                face.dot(n(t[0]) + n(t[1]) + n(t[2])) > 0.0,
+                "triangle {t:?} winds against its normals"
+            );
         }
     }
 
     #[test]
     fn a_failed_update_leaves_the_mesh_as_it_was() {
         let curves = smooth_chain(28, 46, CurveShape::Wavy);
-        let mut mesher = Mesher::new(28, 46, &SolverOptions::default(), &MeshOptions::default()).unwrap();
+        let mut mesher =
+            Mesher::new(28, 46, &SolverOptions::default(), &MeshOptions::default()).unwrap();
         let mut mesh = mesher.mesh(&curves).unwrap();
         let before = mesh.clone();
         let mut bad = curves.clone();
         bad[5] = BoundaryCurve::new(vec![DVec3::NAN; 46]);
-        assert!(matches!(mesher.update(&bad, &mut mesh), Err(SolveError::NonFiniteSample { curve: 6, sample: 1, .. })));
-        assert!(matches!(mesher.update(&curves[..10], &mut mesh), Err(SolveError::PlanMismatch { .. })));
+        assert!(matches!(
+            mesher.update(&bad, &mut mesh),
+            Err(SolveError::NonFiniteSample {
+                curve: 6,
+                sample: 1,
+                ..
+            })
+        ));
+        assert!(matches!(
+            mesher.update(&curves[..10], &mut mesh),
+            Err(SolveError::PlanMismatch { .. })
+        ));
         assert_eq!(mesh, before);
     }
 }

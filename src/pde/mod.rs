@@ -10,7 +10,9 @@
 
 mod basis;
 mod error;
+mod export;
 mod fourier;
+mod gemm;
 mod mesh;
 mod options;
 mod spline;
@@ -20,11 +22,12 @@ pub(crate) mod test_curves;
 
 pub use basis::{Group, GroupKind, UBasis};
 pub use error::SolveError;
+pub use export::{write_obj, MeshDocument};
 pub use fourier::{sample_parameter, BoundaryCurve, CurveSeries, SeriesPlan};
 pub use mesh::{Mesh, Mesher};
 pub use options::{
-    MeshOptions, SolverOptions, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV, DEFAULT_U_KNOTS, DEFAULT_V_RANGE,
-    MAX_GRID,
+    MeshOptions, SolverOptions, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV, DEFAULT_U_KNOTS,
+    DEFAULT_V_RANGE, MAX_GRID,
 };
 pub use spline::Stencil;
 pub use surface::{PatchCoefficients, Surface, SurfacePoint, CURVES_PER_PATCH};

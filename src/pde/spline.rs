@@ -4,7 +4,7 @@
 use std::f64::consts::TAU;
 
 /// The four weights that give a periodic Catmull–Rom spline, and its
-/// v-derivative, at one v from the samples `d_{first}, …, d_{first+3}` (indices
+/// v-derivative, at one v from the samples `d_{m−1}, …, d_{m+2}` (indices
 /// taken mod S).
 ///
 /// With the samples at `v_m = 2π (m + ½) / S`, spacing `h = 2π / S`, and
@@ -13,7 +13,8 @@ use std::f64::consts::TAU;
 /// so it passes through every sample and is C¹ with `p'(v_m) = (d_{m+1} − d_{m−1}) / 2h`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Stencil {
-    pub first: usize,
+    /// The sample indices that the weights apply to: `m − 1 .. m + 2` mod S.
+    pub indices: [usize; 4],
     pub weights: [f64; 4],
     pub slopes: [f64; 4],
 }
@@ -38,20 +39,21 @@ impl Stencil {
             0.5 * (-9.0 * s2 + 8.0 * s + 1.0) / h,
             0.5 * (3.0 * s2 - 2.0 * s) / h,
         ];
-        Self { first: (m + samples - 1) % samples, weights, slopes }
+        let indices = std::array::from_fn(|k| (m + samples - 1 + k) % samples);
+        Self {
+            indices,
+            weights,
+            slopes,
+        }
     }
 
-    /// The sample indices that the four weights apply to.
-    pub fn indices(&self, samples: usize) -> [usize; 4] {
-        std::array::from_fn(|k| (self.first + k) % samples)
-    }
-
-    /// The spline and its derivative from `values` (one per sample).
+    /// The spline and its derivative from `values` (one per sample, as many
+    /// as the stencil was made for).
     pub fn apply<T>(&self, values: &[T]) -> (T, T)
     where
         T: Copy + Default + std::ops::Mul<f64, Output = T> + std::ops::Add<Output = T>,
     {
-        let idx = self.indices(values.len());
+        let idx = self.indices;
         let mut value = T::default();
         let mut slope = T::default();
         for k in 0..4 {
@@ -75,7 +77,11 @@ mod tests {
         let values: Vec<f64> = (0..46).map(|m| ((m * 7) % 11) as f64 - 3.0).collect();
         for m in 0..46 {
             let (v, _) = Stencil::at(sample_parameter(m, 46), 46).apply(&values);
-            assert!((v - values[m]).abs() < 1e-12, "sample {m}: {v} vs {}", values[m]);
+            assert!(
+                (v - values[m]).abs() < 1e-12,
+                "sample {m}: {v} vs {}",
+                values[m]
+            );
         }
     }
 
@@ -84,12 +90,18 @@ mod tests {
         // Between the last sample and the first, across v = 0 ≡ 2π.
         let values: Vec<f64> = (0..8).map(|m| m as f64).collect();
         let at_zero = Stencil::at(0.0, 8);
-        assert_eq!(at_zero.indices(8), [6, 7, 0, 1]);
+        assert_eq!(at_zero.indices, [6, 7, 0, 1]);
         let at_tau = Stencil::at(TAU, 8);
         let (a, b) = (at_zero.apply(&values), at_tau.apply(&values));
-        assert!((a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-9, "{a:?} vs {b:?}");
+        assert!(
+            (a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-9,
+            "{a:?} vs {b:?}"
+        );
         // Hand-worked: at s = ½ the weights are (−1, 9, 9, −1)/16.
-        assert_eq!(at_zero.weights, [-1.0 / 16.0, 9.0 / 16.0, 9.0 / 16.0, -1.0 / 16.0]);
+        assert_eq!(
+            at_zero.weights,
+            [-1.0 / 16.0, 9.0 / 16.0, 9.0 / 16.0, -1.0 / 16.0]
+        );
     }
 
     #[test]
@@ -110,13 +122,17 @@ mod tests {
         let values: Vec<f64> = (0..46).map(|m| (m as f64 * 0.9).sin() * 3.0).collect();
         let eps = 1e-7;
         for v in [0.05, 1.234, 4.0] {
-            let fd = (Stencil::at(v + eps, 46).apply(&values).0 - Stencil::at(v - eps, 46).apply(&values).0)
+            let fd = (Stencil::at(v + eps, 46).apply(&values).0
+                - Stencil::at(v - eps, 46).apply(&values).0)
                 / (2.0 * eps);
             assert!((fd - Stencil::at(v, 46).apply(&values).1).abs() < 1e-5);
         }
         let vm = sample_parameter(10, 46);
         let left = Stencil::at(vm - 1e-12, 46).apply(&values).1;
         let right = Stencil::at(vm, 46).apply(&values).1;
-        assert!((left - right).abs() < 1e-6, "C¹ at a sample: {left} vs {right}");
+        assert!(
+            (left - right).abs() < 1e-6,
+            "C¹ at a sample: {left} vs {right}"
+        );
     }
 }
