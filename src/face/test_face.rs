@@ -109,7 +109,7 @@ pub fn analytic_test_face() -> FaceModel {
     let meta = ModelMeta {
         name: "analytic-test-face".into(),
         attribution: "Generated in code by pde-face".into(),
-        license: "MIT OR Apache-2.0".into(),
+        license: "MIT".into(),
         texture: None,
     };
     FaceModel::new(meta, rearmost - 0.5, curves).expect("the analytic face is valid")

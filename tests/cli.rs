@@ -1,0 +1,118 @@
+//! The `pdeface` command line: output shapes and error messages.
+#![cfg(not(target_arch = "wasm32"))]
+
+use std::process::{Command, Output};
+
+use pde_face::face::analytic_test_face;
+
+fn pdeface(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_pdeface"))
+        .args(args)
+        .output()
+        .expect("pdeface runs")
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "stderr: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("stdout is JSON")
+}
+
+fn stderr(out: &Output) -> String {
+    assert!(!out.status.success(), "expected a failure");
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
+    let path = std::env::temp_dir().join(format!("pdeface-test-{}-{name}", std::process::id()));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn curves_prints_28_curves_of_23_points_and_the_mirror() {
+    let doc = json(&pdeface(&["curves"]));
+    let curves = doc["curves"].as_array().unwrap();
+    assert_eq!(curves.len(), 28);
+    assert!(curves.iter().all(|c| c.as_array().unwrap().len() == 23));
+    let face = analytic_test_face();
+    assert_eq!(doc["z_mirror"].as_f64().unwrap(), face.z_mirror());
+    assert_eq!(curves[6][5][0].as_f64().unwrap(), face.point(7, 6).x);
+}
+
+#[test]
+fn mesh_json_lists_every_patch_point() {
+    let doc = json(&pdeface(&["mesh", "--nu", "5", "--nv", "7"]));
+    assert_eq!(
+        (
+            doc["patches"].as_u64(),
+            doc["nu"].as_u64(),
+            doc["nv"].as_u64()
+        ),
+        (Some(9), Some(5), Some(7))
+    );
+    let n = 9 * 5 * 7;
+    for key in ["positions", "normals", "uvs"] {
+        assert_eq!(doc[key].as_array().unwrap().len(), n, "{key}");
+    }
+    assert_eq!(doc["indices"].as_array().unwrap().len(), 9 * 4 * 6 * 6);
+    // Point (patch 0, u 0, v 0) and (patch 8, u 1, v π): the corners of the face.
+    assert_eq!(doc["uvs"][0], serde_json::json!([0.0, 0.0]));
+    assert_eq!(doc["uvs"][n - 1], serde_json::json!([1.0, 1.0]));
+}
+
+#[test]
+fn mesh_obj_is_welded_with_normals_and_texture_coordinates() {
+    let out = pdeface(&["mesh", "--format", "obj"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let count = |p: &str| text.lines().filter(|l| l.starts_with(p)).count();
+    let vertices = (9 * 30 + 1) * 41;
+    assert_eq!(
+        (count("v "), count("vt "), count("vn ")),
+        (vertices, vertices, vertices)
+    );
+    assert_eq!(count("f "), 9 * 30 * 40 * 2);
+}
+
+#[test]
+fn a_model_file_is_read_and_a_bad_one_is_named() {
+    let good = temp_file("good.json", &analytic_test_face().to_json());
+    assert_eq!(
+        json(&pdeface(&["curves", "--model", good.to_str().unwrap()]))["curves"]
+            .as_array()
+            .unwrap()
+            .len(),
+        28
+    );
+
+    let mut doc: serde_json::Value = serde_json::from_str(&analytic_test_face().to_json()).unwrap();
+    doc["curves"][9][3] = serde_json::json!([1.0, 2.0]);
+    let bad = temp_file("bad.json", &doc.to_string());
+    let err = stderr(&pdeface(&["mesh", "--model", bad.to_str().unwrap()]));
+    assert!(
+        err.contains("bad.json") && err.contains("curve 10, point 4"),
+        "{err}"
+    );
+
+    let err = stderr(&pdeface(&["curves", "--model", "no-such-model"]));
+    assert!(
+        err.contains("no-such-model") && err.contains("analytic-test-face"),
+        "{err}"
+    );
+}
+
+#[test]
+fn bad_options_are_refused_with_a_reason() {
+    let err = stderr(&pdeface(&["mesh", "--modes", "23"]));
+    assert!(err.contains("modes N = 23"), "{err}");
+    let err = stderr(&pdeface(&["mesh", "--a", "-2"]));
+    assert!(err.contains("a = -2"), "{err}");
+    let err = stderr(&pdeface(&["mesh", "--nu", "1"]));
+    assert!(err.contains("1 × 41"), "{err}");
+    let err = stderr(&pdeface(&["mesh", "--format", "stl"]));
+    assert!(err.contains("stl"), "{err}");
+}

@@ -1,0 +1,39 @@
+# Installs what the project needs and is missing; quick when all is there.
+# Sourced by tools/test.sh and tools/demo.sh.
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+export PATH="$HOME/.cargo/bin:$PATH"
+
+ensure_wasm_target() {
+  if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
+    echo "setup: adding the wasm32-unknown-unknown target"
+    rustup target add wasm32-unknown-unknown
+  fi
+}
+
+# wasm-bindgen-cli at exactly the wasm-bindgen version in Cargo.lock. Without
+# --locked: with it, resolution fails on a crate the registry lacks.
+ensure_wasm_bindgen() {
+  local want
+  want="$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' "$root/Cargo.lock")"
+  if [ -z "$want" ]; then
+    echo "setup: Cargo.lock names no wasm-bindgen" >&2
+    return 1
+  fi
+  local have=""
+  if command -v wasm-bindgen-test-runner >/dev/null 2>&1 && command -v wasm-bindgen >/dev/null 2>&1; then
+    have="$(wasm-bindgen --version | awk '{ print $2 }')"
+  fi
+  if [ "$have" != "$want" ]; then
+    echo "setup: installing wasm-bindgen-cli $want (found '${have:-none}'); this takes a few minutes once"
+    cargo install wasm-bindgen-cli --version "$want" --force
+  fi
+}
+
+ensure_node() {
+  if ! command -v node >/dev/null 2>&1; then
+    echo "setup: installing Node.js from Debian"
+    apt-get update -qq && apt-get install -y -qq nodejs npm
+  fi
+}

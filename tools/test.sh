@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Runs every test of the project, installing what is missing first.
+source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
+cd "$root"
+
+ensure_wasm_target
+ensure_node
+ensure_wasm_bindgen
+
+echo "== format and lints"
+cargo fmt --check
+cargo clippy --all-targets --quiet -- -D warnings
+cargo clippy --lib --target wasm32-unknown-unknown --no-default-features --quiet -- -D warnings
+
+echo "== the benchmarks build"
+cargo bench --no-run --quiet
+
+# The wasm runner takes no --quiet. Only the test targets that have wasm
+# tests: the others are native-only (CLI, proptest, source checks).
+echo "== wasm tests under Node (variant: solver)"
+features="$(python3 tools/variant.py solver features)"
+cargo test --target wasm32-unknown-unknown --no-default-features --features "$features" --lib --test face_surface
+
+echo "== native tests (unit, integration, CLI, properties, doc)"
+cargo test --quiet
