@@ -17,6 +17,7 @@ use glam::{DVec3, Vec3};
 use crate::pde::basis::UBasis;
 use crate::pde::fourier::{validate_curves, CurveSeries, SeriesPlan};
 use crate::pde::gemm::Gemm;
+use crate::pde::kernels;
 use crate::pde::spline::Stencil;
 use crate::pde::surface::CURVES_PER_PATCH;
 use crate::pde::{BoundaryCurve, MeshOptions, SolveError, SolverOptions};
@@ -339,20 +340,15 @@ impl Mesher {
         let width = 3 * self.curves;
         let rows = self.plan.residual_rows();
         for (j, stencil) in self.stencils.iter().enumerate() {
-            let (d, dd) = (
-                &mut self.residual[j * width..(j + 1) * width],
-                &mut self.dresidual[j * width..(j + 1) * width],
+            let span = j * width..(j + 1) * width;
+            let four = stencil.indices.map(|m| &rows[m * width..(m + 1) * width]);
+            kernels::combine_four(
+                four,
+                stencil.weights,
+                stencil.slopes,
+                &mut self.residual[span.clone()],
+                &mut self.dresidual[span],
             );
-            d.fill(0.0);
-            dd.fill(0.0);
-            for k in 0..4 {
-                let r = &rows[stencil.indices[k] * width..(stencil.indices[k] + 1) * width];
-                let (w, s) = (stencil.weights[k], stencil.slopes[k]);
-                for q in 0..width {
-                    d[q] += w * r[q];
-                    dd[q] += s * r[q];
-                }
-            }
         }
     }
 
@@ -374,7 +370,7 @@ impl Mesher {
                 &self.cos[(n - 1) * nv..n * nv],
                 &self.sin[(n - 1) * nv..n * nv],
             );
-            let (a, b) = (series.cos[n - 1].to_array(), series.sin[n - 1].to_array());
+            let (a, b) = (series.cos[n - 1], series.sin[n - 1]);
             for axis in 0..3 {
                 let span = at(n - 1, axis)..at(n - 1, axis) + nv;
                 let (h, h32, hv32) = (
@@ -382,13 +378,7 @@ impl Mesher {
                     &mut h32[span.clone()],
                     &mut hv32[span],
                 );
-                let (a, b, nf) = (a[axis], b[axis], n as f64);
-                for j in 0..nv {
-                    let value = a * cos[j] + b * sin[j];
-                    h[j] = value;
-                    h32[j] = value as f32;
-                    hv32[j] = ((b * cos[j] - a * sin[j]) * nf) as f32;
-                }
+                kernels::trig_row(a[axis], b[axis], n as f64, cos, sin, h, h32, hv32);
             }
         }
         let width = 3 * self.curves;
@@ -476,7 +466,7 @@ impl Mesher {
                 .fold(DVec3::ZERO, |s, l| s + means[l] * dlagrange[l])
                 .as_vec3();
             let span = i * wide + b * row..i * wide + (b + 1) * row;
-            unit_normals(
+            kernels::unit_normals(
                 &self.xu[span.clone()],
                 dmode0.to_array(),
                 &self.xv[span.clone()],
@@ -496,40 +486,15 @@ impl Mesher {
                     (n[j], n[nv + j], n[2 * nv + j]) = (sum.x, sum.y, sum.z);
                 }
             }
-            let x = &self.x[span];
             let first = mesh.vertex(p, i, 0);
-            let positions = &mut mesh.positions[first..first + nv];
-            let normals = &mut mesh.normals[first..first + nv];
-            for j in 0..nv {
-                positions[j] = [
-                    (x[j] + mode0.x) as f32,
-                    (x[nv + j] + mode0.y) as f32,
-                    (x[2 * nv + j] + mode0.z) as f32,
-                ];
-                normals[j] = [n[j], n[nv + j], n[2 * nv + j]];
-            }
+            kernels::write_row(
+                &self.x[span],
+                mode0.to_array(),
+                n,
+                &mut mesh.positions[first..first + nv],
+                &mut mesh.normals[first..first + nv],
+            );
         }
-    }
-}
-
-/// `X_v × X_u / |X_v × X_u|` along one row, from coordinate-major rows
-/// `[x_j…, y_j…, z_j…]` of `X_u` (plus the constant `du0`) and `X_v`, into
-/// `out` laid out alike; zero where the two are parallel. Straight-line
-/// arithmetic on slices, so that it vectorises.
-fn unit_normals(xu: &[f32], du0: [f32; 3], xv: &[f32], out: &mut [f32]) {
-    let nv = out.len() / 3;
-    let (ux, uy, uz) = (&xu[..nv], &xu[nv..2 * nv], &xu[2 * nv..3 * nv]);
-    let (vx, vy, vz) = (&xv[..nv], &xv[nv..2 * nv], &xv[2 * nv..3 * nv]);
-    let (nx, rest) = out.split_at_mut(nv);
-    let (ny, nz) = rest.split_at_mut(nv);
-    for j in 0..nv {
-        let (ux, uy, uz) = (ux[j] + du0[0], uy[j] + du0[1], uz[j] + du0[2]);
-        let cx = vy[j] * uz - vz[j] * uy;
-        let cy = vz[j] * ux - vx[j] * uz;
-        let cz = vx[j] * uy - vy[j] * ux;
-        let len2 = cx * cx + cy * cy + cz * cz;
-        let inv = if len2 > 0.0 { 1.0 / len2.sqrt() } else { 0.0 };
-        (nx[j], ny[j], nz[j]) = (cx * inv, cy * inv, cz * inv);
     }
 }
 

@@ -13,6 +13,7 @@ mod error;
 mod export;
 mod fourier;
 mod gemm;
+mod kernels;
 mod mesh;
 mod options;
 mod spline;
