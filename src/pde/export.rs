@@ -5,6 +5,7 @@ use std::io::{self, Write};
 
 use serde::Serialize;
 
+use crate::pde::mesh::push_grid_triangles;
 use crate::pde::Mesh;
 
 /// The JSON mesh document: `positions`, `normals` and `uvs` of the unwelded
@@ -26,13 +27,7 @@ impl<'a> MeshDocument<'a> {
         let (nu, nv) = (mesh.nu(), mesh.nv());
         let mut indices = Vec::with_capacity(mesh.patches() * (nu - 1) * (nv - 1) * 6);
         for p in 0..mesh.patches() {
-            for i in 0..nu - 1 {
-                for j in 0..nv - 1 {
-                    let a = (p * nu * nv + i * nv + j) as u32;
-                    let (b, c, d) = (a + 1, a + 1 + nv as u32, a + nv as u32);
-                    indices.extend_from_slice(&[a, b, c, a, c, d]);
-                }
-            }
+            push_grid_triangles(&mut indices, (p * nu * nv) as u32, nu, nv);
         }
         Self {
             patches: mesh.patches(),

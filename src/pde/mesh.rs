@@ -91,6 +91,19 @@ impl Mesh {
     }
 }
 
+/// Appends the triangles of a `rows × nv` vertex grid whose first vertex is
+/// `first`: two per quad, counter-clockwise from the side the normals face
+/// (along v, then up u).
+pub(crate) fn push_grid_triangles(indices: &mut Vec<u32>, first: u32, rows: usize, nv: usize) {
+    for r in 0..rows - 1 {
+        for j in 0..nv - 1 {
+            let a = first + (r * nv + j) as u32;
+            let (b, c, d) = (a + 1, a + 1 + nv as u32, a + nv as u32);
+            indices.extend_from_slice(&[a, b, c, a, c, d]);
+        }
+    }
+}
+
 /// The plan and working storage for meshing a chain of curves again and
 /// again (for example as an expression changes).
 ///
@@ -272,13 +285,7 @@ impl Mesher {
             }
         }
         let mut indices = Vec::with_capacity((rows - 1) * (nv - 1) * 6);
-        for r in 0..rows - 1 {
-            for j in 0..nv - 1 {
-                let a = (r * nv + j) as u32;
-                let (b, c, d) = (a + 1, a + 1 + nv as u32, a + nv as u32);
-                indices.extend_from_slice(&[a, b, c, a, c, d]);
-            }
-        }
+        push_grid_triangles(&mut indices, 0, rows, nv);
         Mesh {
             patches,
             nu,
