@@ -7,6 +7,8 @@
 //! - [`pde`]: the solver. Closed boundary curves in, surfaces and meshes out.
 //! - [`face`]: the face model. 28 generating curves of 23 points, their JSON
 //!   format, validation, and the closed curves the solver takes.
+//! - `import` (feature `import`, native): textured scans and landmarks in,
+//!   face models out.
 //!
 //! ```
 //! use pde_face::face::{analytic_test_face, FaceMesher};
@@ -19,4 +21,6 @@
 //! ```
 
 pub mod face;
+#[cfg(feature = "import")]
+pub mod import;
 pub mod pde;
