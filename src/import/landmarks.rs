@@ -484,101 +484,15 @@ fn extremes(points: &[DVec3], axis: DVec3) -> [DVec3; 2] {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use glam::DQuat;
     use serde_json::json;
 
     use super::*;
 
-    /// 68 iBUG points of an upright face in the conventions' frame (cm), in
-    /// iBUG order: jaw 0–16 (face's right to left), brows 17–26, nose 27–35,
-    /// eyes 36–47, mouth 48–67. The jaw's ends are level with the eyes.
-    pub(crate) fn synthetic_ibug() -> Vec<DVec3> {
-        let mut p = Vec::with_capacity(68);
-        for k in 0..17 {
-            let phi = std::f64::consts::PI * k as f64 / 16.0;
-            p.push(DVec3::new(
-                -6.8 * phi.cos(),
-                1.6 - 12.6 * phi.sin(),
-                1.0 + 7.0 * phi.sin(),
-            ));
-        }
-        for side in [-1.0, 1.0] {
-            let xs: Vec<f64> = if side < 0.0 {
-                vec![5.0, 4.0, 3.0, 2.0, 1.2]
-            } else {
-                vec![1.2, 2.0, 3.0, 4.0, 5.0]
-            };
-            for x in xs {
-                p.push(DVec3::new(
-                    side * x,
-                    3.4 + 0.4 * (1.0 - ((x - 3.2) / 2.0).powi(2)),
-                    8.0,
-                ));
-            }
-        }
-        for k in 0..4 {
-            p.push(DVec3::new(0.0, 1.2 - 1.2 * k as f64, 8.5 + 0.65 * k as f64));
-        }
-        for (x, y) in [
-            (-1.2, -4.3),
-            (-0.6, -4.45),
-            (0.0, -4.6),
-            (0.6, -4.45),
-            (1.2, -4.3),
-        ] {
-            p.push(DVec3::new(x, y, 9.2));
-        }
-        for side in [-1.0, 1.0] {
-            let eye = [
-                (4.5, 1.6),
-                (3.8, 2.0),
-                (2.6, 2.0),
-                (1.5, 1.6),
-                (2.6, 1.2),
-                (3.8, 1.2),
-            ];
-            let order: Vec<usize> = if side < 0.0 {
-                vec![0, 1, 2, 3, 4, 5]
-            } else {
-                vec![3, 2, 1, 0, 5, 4]
-            };
-            for k in order {
-                p.push(DVec3::new(side * eye[k].0, eye[k].1, 7.5));
-            }
-        }
-        let outer = [
-            (-2.5, -6.05),
-            (-1.6, -5.6),
-            (-0.7, -5.35),
-            (0.0, -5.3),
-            (0.7, -5.35),
-            (1.6, -5.6),
-            (2.5, -6.05),
-            (1.6, -6.6),
-            (0.7, -6.85),
-            (0.0, -6.9),
-            (-0.7, -6.85),
-            (-1.6, -6.6),
-        ];
-        let inner = [
-            (-2.2, -6.05),
-            (-1.0, -6.0),
-            (0.0, -6.0),
-            (1.0, -6.0),
-            (2.2, -6.05),
-            (1.0, -6.1),
-            (0.0, -6.1),
-            (-1.0, -6.1),
-        ];
-        for (x, y) in outer.into_iter().chain(inner) {
-            p.push(DVec3::new(x, y, 9.0 - 0.1 * x.abs()));
-        }
-        assert_eq!(p.len(), 68);
-        p
-    }
+    use crate::import::test_data::synthetic_ibug;
 
-    fn ljson(points: &[DVec3], labels: Option<Value>) -> String {
+    pub(crate) fn ljson(points: &[DVec3], labels: Option<Value>) -> String {
         let mut group = json!({ "landmarks": { "points": points.iter().map(|p| p.to_array()).collect::<Vec<_>>() } });
         if let Some(labels) = labels {
             group["labels"] = labels;

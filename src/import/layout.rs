@@ -1,0 +1,444 @@
+//! The landmark layout (conventions §2): where the 28 curves lie on a scan,
+//! and where their 23 points lie along them.
+
+use glam::DVec3;
+
+use crate::face::{FaceCurve, CURVES, POINTS};
+use crate::import::index::ScanIndex;
+use crate::import::{FaceLandmarks, ImportError};
+
+/// Half the gap between curves 7 and 8, which straddle the lip line: the
+/// conventions put curve 8 about 1 mm above curve 7.
+pub const HALF_LIP_GAP: f64 = 0.05;
+
+/// The heights (cm) of the 28 curves: a monotone cubic (Fritsch–Carlson)
+/// through the landmark curves of the layout, so that the curves between
+/// are spaced smoothly and in order:
+///
+/// | curve | height |
+/// |---|---|
+/// | 1 | the bottom of the chin |
+/// | 7, 8 | the lip line ∓ [`HALF_LIP_GAP`]; curves 9 and 10 then follow with gaps growing geometrically (ours) |
+/// | 11 | the base of the nose |
+/// | 18, 19, 20 | lower lids, eye corners, upper lids (means of both eyes) |
+/// | 23, 26 | the brows' ends, the brows' tops |
+/// | 28 | the top of the forehead, given or estimated |
+///
+/// The estimate (ours): the facial thirds put the top of the forehead as
+/// far above the brows' inner ends as they lie above the base of the nose;
+/// but patch 9 then holds the brows' narrow gaps and the forehead's wide
+/// ones, and its cubic `A_0` (eq. 3) through the four heights turns back, so
+/// that the surface folds over itself above the brows. So curves 27 and 28
+/// follow the brows' last gap growing geometrically, by at most
+/// [`MAX_GROWTH`] a gap, which may put the estimated top below the thirds'
+/// (see [`climbs_steadily`]). A given forehead top is kept as it is.
+pub fn curve_heights(lm: &FaceLandmarks) -> Result<[f64; CURVES], ImportError> {
+    let mean_y = |p: &[DVec3]| p.iter().map(|q| q.y).sum::<f64>() / p.len() as f64;
+    let glabella = mean_y(&lm.brow_inner);
+    let brow_tops = mean_y(&lm.brow_top);
+    let thirds = glabella + (glabella - lm.subnasale.y);
+    let heights = |forehead: f64| -> Result<[f64; CURVES], ImportError> {
+        let anchors: [(usize, f64, &str); 10] = [
+            (1, lm.chin.y, "the bottom of the chin"),
+            (7, lm.lip_line.y - HALF_LIP_GAP, "the lip line"),
+            (8, lm.lip_line.y + HALF_LIP_GAP, "the lip line"),
+            (11, lm.subnasale.y, "the base of the nose"),
+            (18, mean_y(&lm.lower_lid), "the lower lids"),
+            (
+                19,
+                mean_y(&[
+                    lm.eye_outer[0],
+                    lm.eye_outer[1],
+                    lm.eye_inner[0],
+                    lm.eye_inner[1],
+                ]),
+                "the eye corners",
+            ),
+            (20, mean_y(&lm.upper_lid), "the upper lids"),
+            (
+                23,
+                mean_y(&[
+                    lm.brow_outer[0],
+                    lm.brow_outer[1],
+                    lm.brow_inner[0],
+                    lm.brow_inner[1],
+                ]),
+                "the brows' ends",
+            ),
+            (26, brow_tops, "the brows' tops"),
+            (28, forehead, "the top of the forehead"),
+        ];
+        for w in anchors.windows(2) {
+            if w[1].1 <= w[0].1 {
+                return Err(ImportError::DegenerateLandmarks {
+                    message: format!(
+                        "{} (y = {:.2} cm) is not above {} (y = {:.2} cm), so curves {} and {} cannot climb the face",
+                        w[1].2, w[1].1, w[0].2, w[0].1, w[0].0, w[1].0
+                    ),
+                });
+            }
+        }
+        let xs: Vec<f64> = anchors.iter().map(|a| a.0 as f64).collect();
+        let ys: Vec<f64> = anchors.iter().map(|a| a.1).collect();
+        let mut h: [f64; CURVES] =
+            std::array::from_fn(|k| monotone_cubic(&xs, &ys, (k + 1) as f64));
+        // Above the lip line the gaps grow geometrically from the lip gap, so
+        // that patch 3, which starts with the 1 mm gap, does not fold.
+        let (y8, y11) = (h[7], h[10]);
+        let r = growth_ratio(2.0 * HALF_LIP_GAP, 3, y11 - y8);
+        let mut y = y8;
+        for (k, gap) in (1..=2).map(|t| 2.0 * HALF_LIP_GAP * r.powi(t)).enumerate() {
+            y += gap;
+            h[8 + k] = y;
+        }
+        Ok(h)
+    };
+    let mut h = heights(lm.forehead_top.map_or(thirds, |p| p.y))?;
+    // Above the brows, curves 27 and 28 follow with gaps growing
+    // geometrically from the brows' last gap; without a given top, at most
+    // by MAX_GROWTH per gap (so that patch 9 climbs steadily).
+    let last = h[25] - h[24];
+    let mut r = growth_ratio(last, 2, h[27] - h[25]);
+    if lm.forehead_top.is_none() {
+        r = r.min(MAX_GROWTH);
+    }
+    h[26] = h[25] + last * r;
+    h[27] = h[26] + last * r * r;
+    Ok(h)
+}
+
+/// The largest ratio of consecutive gaps that the layout uses where it may
+/// choose: gaps `g, 2.5 g, 6.25 g` still climb steadily.
+pub const MAX_GROWTH: f64 = 2.5;
+
+/// The ratio r > 0 with `first (r + r² + … + r^n) = span`: the growth of
+/// n gaps that follow a gap `first` geometrically and add up to `span`.
+pub fn growth_ratio(first: f64, n: i32, span: f64) -> f64 {
+    let sum = |r: f64| (1..=n).map(|t| first * r.powi(t)).sum::<f64>();
+    let (mut lo, mut hi) = (1e-3_f64, 1e3_f64);
+    for _ in 0..200 {
+        let mid = (lo * hi).sqrt();
+        if sum(mid) < span {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    (lo * hi).sqrt()
+}
+
+/// Whether the cubic through heights `y` at the u-knots 0, 1/3, 2/3, 1 (a
+/// patch's `A_0`, eq. 3, along the midline) climbs all the way: its slope
+/// on [0, 1] stays above a tenth of its mean slope, so that the patch
+/// neither folds nor creases.
+pub fn climbs_steadily(y: [f64; 4]) -> bool {
+    // Newton's form in s = 3u: y = y0 + d1 s + d2 s(s−1)/2 + d3 s(s−1)(s−2)/6.
+    let d1 = y[1] - y[0];
+    let d2 = y[2] - 2.0 * y[1] + y[0];
+    let d3 = y[3] - 3.0 * y[2] + 3.0 * y[1] - y[0];
+    let slope = |s: f64| d1 + d2 * (2.0 * s - 1.0) / 2.0 + d3 * (3.0 * s * s - 6.0 * s + 2.0) / 6.0;
+    let mut lowest = slope(0.0).min(slope(3.0));
+    if d3 != 0.0 {
+        let turn = 1.0 - d2 / d3;
+        if (0.0..=3.0).contains(&turn) {
+            lowest = lowest.min(slope(turn));
+        }
+    }
+    lowest > 0.1 * (y[3] - y[0]) / 3.0
+}
+
+/// Which patches (from 1) of a face with these curve heights do not climb
+/// steadily along the midline (see [`climbs_steadily`]): where its surface
+/// may fold.
+pub fn unsteady_patches(heights: &[f64; CURVES]) -> Vec<usize> {
+    (0..9)
+        .filter(|&p| !climbs_steadily(std::array::from_fn(|k| heights[3 * p + k])))
+        .map(|p| p + 1)
+        .collect()
+}
+
+/// The monotone piecewise cubic Hermite interpolant of Fritsch and Carlson
+/// (1980) through `(xs, ys)`, at x: slopes are the harmonic means of the
+/// neighbouring secants where those agree in sign, zero where they do not,
+/// so that monotone data give a monotone curve.
+pub fn monotone_cubic(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    let n = xs.len();
+    let secant = |k: usize| (ys[k + 1] - ys[k]) / (xs[k + 1] - xs[k]);
+    let slope = |k: usize| {
+        if k == 0 {
+            secant(0)
+        } else if k == n - 1 {
+            secant(n - 2)
+        } else {
+            let (a, b) = (secant(k - 1), secant(k));
+            if a * b <= 0.0 {
+                0.0
+            } else {
+                let (h0, h1) = (xs[k] - xs[k - 1], xs[k + 1] - xs[k]);
+                let (w0, w1) = (2.0 * h1 + h0, h1 + 2.0 * h0);
+                (w0 + w1) / (w0 / a + w1 / b)
+            }
+        }
+    };
+    let k = xs.windows(2).position(|w| x <= w[1]).unwrap_or(n - 2);
+    let h = xs[k + 1] - xs[k];
+    let t = (x - xs[k]) / h;
+    let (t2, t3) = (t * t, t * t * t);
+    ys[k] * (2.0 * t3 - 3.0 * t2 + 1.0)
+        + slope(k) * h * (t3 - 2.0 * t2 + t)
+        + ys[k + 1] * (-2.0 * t3 + 3.0 * t2)
+        + slope(k + 1) * h * (t3 - t2)
+}
+
+/// Rays per degree when a curve is cut from the scan.
+const RAYS_PER_DEGREE: usize = 4;
+
+/// The front of the scan at height y: the outermost scan points on rays in
+/// the plane y from the vertical axis x = 0, z = 0, at angles −edge..edge
+/// from straight ahead (negative angles towards the face's right). Returns
+/// the points, right edge to left edge; the middle one is on the midline.
+pub fn cut(
+    index: &ScanIndex,
+    y: f64,
+    edge_degrees: f64,
+    curve: usize,
+) -> Result<Vec<DVec3>, ImportError> {
+    let steps = (edge_degrees * RAYS_PER_DEGREE as f64).round() as usize;
+    let far = 1000.0;
+    (0..=2 * steps)
+        .map(|k| {
+            let angle = (k as f64 - steps as f64) / RAYS_PER_DEGREE as f64;
+            let (s, c) = angle.to_radians().sin_cos();
+            let outward = DVec3::new(s, 0.0, c);
+            // A ray that grazes a shared edge can slip between its two
+            // triangles; a nudge far below the scan's detail finds the surface.
+            [0.0, 1e-7, -1e-7, 1e-5, -1e-5]
+                .iter()
+                .find_map(|dy| {
+                    index.first_hit(DVec3::new(0.0, y + dy, 0.0) + outward * far, -outward, far)
+                })
+                .map(|hit| DVec3::new(hit.position.x, y, hit.position.z))
+                .ok_or(ImportError::Coverage { curve, y, angle })
+        })
+        .collect()
+}
+
+/// Where the points of one half of a curve lie along it: `tau[i − 1]` is
+/// the arc-length fraction from the midline (0) to the edge (1) of point i
+/// (i = 1..12 counted from the edge; point 12 is the midline).
+pub type HalfLayout = [f64; 12];
+
+/// The layout of a half through its anchors `(point i, |x|)`: each anchor's
+/// point where the half first reaches that distance from the midline, and
+/// evenly spaced in arc length between anchors, the midline and the edge.
+pub fn half_layout(
+    half: &[DVec3],
+    anchors: &[(usize, f64)],
+    curve: usize,
+) -> Result<HalfLayout, ImportError> {
+    let lengths = arc_lengths(half);
+    let total = *lengths.last().expect("a half has points");
+    let mut knots: Vec<(usize, f64)> = vec![(12, 0.0)];
+    for &(i, x) in anchors {
+        let k = half
+            .iter()
+            .position(|p| p.x.abs() >= x)
+            .ok_or(ImportError::Coverage {
+                curve,
+                y: half[0].y,
+                angle: f64::NAN,
+            })?;
+        let fraction = if k == 0 {
+            0.0
+        } else {
+            let (a, b) = (half[k - 1].x.abs(), half[k].x.abs());
+            let t = if b > a { (x - a) / (b - a) } else { 0.0 };
+            (lengths[k - 1] + t * (lengths[k] - lengths[k - 1])) / total
+        };
+        knots.push((i, fraction));
+    }
+    knots.push((1, 1.0));
+    knots.sort_by_key(|k| std::cmp::Reverse(k.0));
+    Ok(std::array::from_fn(|k| {
+        let i = k + 1;
+        let w = knots
+            .windows(2)
+            .find(|w| w[0].0 >= i && i >= w[1].0)
+            .expect("knots span 1..=12");
+        let t = (w[0].0 - i) as f64 / (w[0].0 - w[1].0) as f64;
+        w[0].1 + (w[1].1 - w[0].1) * t
+    }))
+}
+
+/// The 23 points of a curve cut as `front` (right edge to left edge), laid
+/// out by the two halves' layouts.
+pub fn place_points(front: &[DVec3], layout: [HalfLayout; 2]) -> FaceCurve {
+    let mid = front.len() / 2;
+    let right: Vec<DVec3> = front[..=mid].iter().rev().copied().collect();
+    let left = &front[mid..];
+    let at = |half: &[DVec3], fraction: f64| {
+        let lengths = arc_lengths(half);
+        let target = fraction * lengths.last().expect("points");
+        let k = lengths
+            .partition_point(|&s| s < target)
+            .clamp(1, half.len() - 1);
+        let t = (target - lengths[k - 1]) / (lengths[k] - lengths[k - 1]).max(f64::MIN_POSITIVE);
+        half[k - 1].lerp(half[k], t.clamp(0.0, 1.0))
+    };
+    std::array::from_fn(|k| {
+        let i = k + 1;
+        if i <= 12 {
+            at(&right, layout[0][i - 1])
+        } else {
+            at(left, layout[1][POINTS - i])
+        }
+    })
+}
+
+/// Cumulative arc length along a polyline, starting at 0.
+fn arc_lengths(points: &[DVec3]) -> Vec<f64> {
+    let mut s = 0.0;
+    std::iter::once(0.0)
+        .chain(points.windows(2).map(|w| {
+            s += (w[1] - w[0]).length();
+            s
+        }))
+        .collect()
+}
+
+/// A band of curves whose point layout landmarks fix: `(first curve, last
+/// curve, anchors `(point i, |x|)` of the face's right half, of its left half)`.
+pub type Band = (usize, usize, [Vec<(usize, f64)>; 2]);
+
+/// The bands of the layout: the mouth (curves 3–11, its corners on points
+/// 6 and 18), the eyes (18–20, corners on 5, 10, 14, 19) and the brows
+/// (23–26, ends on 5, 10, 14, 19).
+pub fn bands(lm: &FaceLandmarks) -> Vec<Band> {
+    let pair = |f: &dyn Fn(usize) -> Vec<(usize, f64)>| [f(0), f(1)];
+    vec![
+        (3, 11, pair(&|s| vec![(6, lm.mouth_corners[s].x.abs())])),
+        (
+            18,
+            20,
+            pair(&|s| vec![(5, lm.eye_outer[s].x.abs()), (10, lm.eye_inner[s].x.abs())]),
+        ),
+        (
+            23,
+            26,
+            pair(&|s| {
+                vec![
+                    (5, lm.brow_outer[s].x.abs()),
+                    (10, lm.brow_inner[s].x.abs()),
+                ]
+            }),
+        ),
+    ]
+}
+
+/// The layouts of all 28 curves: each band curve's own, and for the curves
+/// between bands a blend of the nearest band curves' layouts, linear in the
+/// curve number (beyond the outer bands, the nearest band curve's).
+pub fn layouts(
+    fronts: &[Vec<DVec3>],
+    lm: &FaceLandmarks,
+) -> Result<Vec<[HalfLayout; 2]>, ImportError> {
+    let mut own: Vec<Option<[HalfLayout; 2]>> = vec![None; CURVES];
+    for (first, last, anchors) in bands(lm) {
+        for j in first..=last {
+            let front = &fronts[j - 1];
+            let mid = front.len() / 2;
+            let right: Vec<DVec3> = front[..=mid].iter().rev().copied().collect();
+            own[j - 1] = Some([
+                half_layout(&right, &anchors[0], j)?,
+                half_layout(&front[mid..], &anchors[1], j)?,
+            ]);
+        }
+    }
+    Ok((0..CURVES)
+        .map(|k| {
+            if let Some(layout) = own[k] {
+                return layout;
+            }
+            let below = (0..k).rev().find(|&b| own[b].is_some());
+            let above = (k + 1..CURVES).find(|&a| own[a].is_some());
+            match (below, above) {
+                (Some(b), Some(a)) => {
+                    let t = (k - b) as f64 / (a - b) as f64;
+                    let (lb, la) = (own[b].expect("found"), own[a].expect("found"));
+                    std::array::from_fn(|s| {
+                        std::array::from_fn(|i| lb[s][i] + (la[s][i] - lb[s][i]) * t)
+                    })
+                }
+                (Some(n), None) | (None, Some(n)) => own[n].expect("found"),
+                (None, None) => unreachable!("the bands are not empty"),
+            }
+        })
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_monotone_cubic_passes_through_its_data_and_stays_in_order() {
+        let xs = [1.0, 7.0, 8.0, 11.0, 28.0];
+        let ys = [-12.0, -6.05, -5.95, -4.5, 8.0];
+        for (x, y) in xs.iter().zip(ys) {
+            assert!((monotone_cubic(&xs, &ys, *x) - y).abs() < 1e-12);
+        }
+        let mut last = f64::NEG_INFINITY;
+        for k in 0..=270 {
+            let y = monotone_cubic(&xs, &ys, 1.0 + k as f64 / 10.0);
+            assert!(y > last, "not increasing at {}", 1.0 + k as f64 / 10.0);
+            last = y;
+        }
+        // Hand-worked: halfway between two points with equal secants the
+        // curve is the straight line.
+        assert!((monotone_cubic(&[0.0, 1.0, 2.0], &[0.0, 2.0, 4.0], 0.5) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn growth_ratios_add_up() {
+        let r = growth_ratio(0.1, 3, 1.96);
+        assert!((0.1 * (r + r * r + r * r * r) - 1.96).abs() < 1e-9, "{r}");
+        assert!((growth_ratio(1.0, 2, 2.0) - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn steady_climbs_and_folds_are_told_apart() {
+        assert!(climbs_steadily([0.0, 1.0, 2.0, 3.0]));
+        assert!(
+            climbs_steadily([0.0, 0.1, 0.25, 0.45]),
+            "gently growing gaps"
+        );
+        // Hand-worked: (0, 0.38, 2.71, 6.25) has slope d1 − d2/2 − d3/3 =
+        // 0.38 − 0.975 + 0.247 < 0 at u = 0: the surface turns back.
+        assert!(!climbs_steadily([0.0, 0.38, 2.71, 6.25]));
+        assert!(
+            !climbs_steadily([0.0, 1.0, 1.0, 2.0]),
+            "a flat step creases"
+        );
+    }
+
+    #[test]
+    fn a_half_layout_puts_its_anchor_where_the_half_reaches_its_distance() {
+        // A straight half from the midline out to x = 6, in 61 steps.
+        let half: Vec<DVec3> = (0..=60)
+            .map(|k| DVec3::new(-0.1 * k as f64, 0.0, 5.0))
+            .collect();
+        let tau = half_layout(&half, &[(6, 2.5)], 5).unwrap();
+        assert!(
+            (tau[5] - 2.5 / 6.0).abs() < 1e-12,
+            "point 6 at x = 2.5: {}",
+            tau[5]
+        );
+        assert_eq!((tau[11], tau[0]), (0.0, 1.0));
+        // Evenly spaced between the anchors: points 7..12 from 2.5/6 down to 0.
+        assert!((tau[8] - 2.5 / 6.0 * 3.0 / 6.0).abs() < 1e-12);
+        assert!(matches!(
+            half_layout(&half, &[(6, 7.0)], 5),
+            Err(ImportError::Coverage { curve: 5, .. })
+        ));
+    }
+}
