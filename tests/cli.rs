@@ -34,7 +34,7 @@ fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
 
 #[test]
 fn curves_prints_28_curves_of_23_points_and_the_mirror() {
-    let doc = json(&pdeface(&["curves"]));
+    let doc = json(&pdeface(&["curves", "--model", "analytic-test-face"]));
     let curves = doc["curves"].as_array().unwrap();
     assert_eq!(curves.len(), 28);
     assert!(curves.iter().all(|c| c.as_array().unwrap().len() == 23));
@@ -115,4 +115,72 @@ fn bad_options_are_refused_with_a_reason() {
     assert!(err.contains("1 × 41"), "{err}");
     let err = stderr(&pdeface(&["mesh", "--format", "stl"]));
     assert!(err.contains("stl"), "{err}");
+}
+
+#[test]
+fn models_lists_the_built_ins_default_first() {
+    let out = pdeface(&["models"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(
+        lines[0].starts_with("james (default)\t") && lines[0].contains("BSD-3-Clause"),
+        "{text}"
+    );
+    assert!(lines[1].starts_with("analytic-test-face\t"), "{text}");
+    assert_eq!(
+        json(&pdeface(&["curves"]))["curves"][0][0],
+        json(&pdeface(&["curves", "--model", "james"]))["curves"][0][0]
+    );
+}
+
+#[test]
+fn import_names_each_bad_input() {
+    let quad =
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf 1/1 2/2 3/3 4/4\n";
+    let mesh = temp_file("quad.obj", quad);
+    let bare = temp_file("bare.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    let names = pde_face::import::REQUIRED_NAMES;
+    let all: serde_json::Map<String, serde_json::Value> = names
+        .iter()
+        .enumerate()
+        .map(|(k, n)| (n.to_string(), serde_json::json!([k as f64, 0.0, 1.0])))
+        .collect();
+    let landmarks = temp_file(
+        "named.json",
+        &serde_json::Value::Object(all.clone()).to_string(),
+    );
+    let mut short = all;
+    short.remove("nose-tip");
+    let missing = temp_file("short.json", &serde_json::Value::Object(short).to_string());
+    let not_image = temp_file("texture.jpg", "this is text");
+    let out = std::env::temp_dir().join(format!("pdeface-test-{}-out.json", std::process::id()));
+    let run = |mesh: &std::path::Path, lm: &std::path::Path| {
+        stderr(&pdeface(&[
+            "import",
+            "--mesh",
+            mesh.to_str().unwrap(),
+            "--landmarks",
+            lm.to_str().unwrap(),
+            "--texture",
+            not_image.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]))
+    };
+    let err = run(&bare, &landmarks);
+    assert!(
+        err.contains("no texture coordinates") && err.contains("bare.obj"),
+        "{err}"
+    );
+    let err = run(&mesh, &missing);
+    assert!(
+        err.contains("\"nose-tip\"") && err.contains("short.json"),
+        "{err}"
+    );
+    let err = run(&mesh, &landmarks);
+    assert!(
+        err.contains("texture.jpg") && err.contains("not an image"),
+        "{err}"
+    );
 }

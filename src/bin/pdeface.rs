@@ -7,7 +7,8 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use pde_face::face::{self, FaceMesher, FaceModel};
+use pde_face::face::{self, FaceMesher, FaceModel, ModelMeta};
+use pde_face::import;
 use pde_face::pde::{
     write_obj, MeshDocument, MeshOptions, SolverOptions, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU,
     DEFAULT_NV,
@@ -34,6 +35,10 @@ enum Command {
         output: OutputArg,
     },
     /// Solve the nine PDE patches and write the mesh as JSON (unwelded, patch by patch) or OBJ (welded).
+    /// Make a face model and its baked texture from a textured scan and its landmarks.
+    Import(ImportArgs),
+    /// List the built-in models: name, attribution, licence.
+    Models,
     Mesh {
         #[command(flatten)]
         model: ModelArg,
@@ -54,6 +59,54 @@ enum Command {
         #[command(flatten)]
         output: OutputArg,
     },
+}
+
+#[derive(Args)]
+struct ImportArgs {
+    /// The scan: a triangle mesh with texture coordinates (Wavefront OBJ).
+    #[arg(long, value_name = "FILE")]
+    mesh: PathBuf,
+    /// Its landmarks: menpo .ljson (68 iBUG points) or JSON of named points.
+    #[arg(long, value_name = "FILE")]
+    landmarks: PathBuf,
+    /// The scan's texture image. Default: the one its material names.
+    #[arg(long, value_name = "FILE")]
+    texture: Option<PathBuf>,
+    /// The scan's units.
+    #[arg(long, value_enum, default_value_t = UnitsArg::Cm)]
+    units: UnitsArg,
+    /// The angle (degrees) from straight ahead of the face's edges.
+    #[arg(long, default_value_t = import::DEFAULT_EDGE_DEGREES)]
+    edge: f64,
+    /// Side of the baked texture, in texels.
+    #[arg(long, default_value_t = import::DEFAULT_TEXTURE_SIZE)]
+    texture_size: u32,
+    /// The model's name.
+    #[arg(long, default_value = "")]
+    name: String,
+    /// Who made the scan.
+    #[arg(long, default_value = "")]
+    attribution: String,
+    /// The scan's licence.
+    #[arg(long, default_value = "")]
+    license: String,
+    /// The model file to write (JSON). The baked texture goes beside it, with
+    /// the same name and the extension `.jpg`, unless --texture-output says otherwise.
+    #[arg(short, long, value_name = "FILE")]
+    output: PathBuf,
+    /// Where to write the baked texture (.jpg or .png).
+    #[arg(long, value_name = "FILE")]
+    texture_output: Option<PathBuf>,
+    /// Also write the landmarks, moved into the model's frame, as named JSON.
+    #[arg(long, value_name = "FILE")]
+    landmarks_output: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum UnitsArg {
+    Mm,
+    Cm,
+    M,
 }
 
 #[derive(Args)]
@@ -103,8 +156,112 @@ impl OutputArg {
     }
 }
 
+fn import_scan(args: &ImportArgs) -> Result<()> {
+    let scan = import::Scan::from_obj(&args.mesh)?;
+    let text = std::fs::read_to_string(&args.landmarks)
+        .with_context(|| format!("cannot read the landmarks {}", args.landmarks.display()))?;
+    let landmarks = import::LandmarkSet::from_json(&text, &args.landmarks.display().to_string())?;
+    let texture_in = args
+        .texture
+        .clone()
+        .or_else(|| scan.texture().map(PathBuf::from))
+        .with_context(|| {
+            format!(
+                "{} names no texture image: give one with --texture",
+                args.mesh.display()
+            )
+        })?;
+    let texture = image::open(&texture_in)
+        .with_context(|| {
+            format!(
+                "the texture {} is not an image this tool reads (JPEG or PNG)",
+                texture_in.display()
+            )
+        })?
+        .to_rgb8();
+    let texture_out = args
+        .texture_output
+        .clone()
+        .unwrap_or_else(|| args.output.with_extension("jpg"));
+    let units = match args.units {
+        UnitsArg::Mm => import::Units::Millimetres,
+        UnitsArg::Cm => import::Units::Centimetres,
+        UnitsArg::M => import::Units::Metres,
+    };
+    let texture_name = texture_out
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned());
+    let meta = ModelMeta {
+        name: args.name.clone(),
+        attribution: args.attribution.clone(),
+        license: args.license.clone(),
+        texture: texture_name,
+    };
+    let options = import::ImportOptions {
+        units,
+        edge_degrees: args.edge,
+        meta,
+    };
+    let face = import::import_face(&scan, &landmarks, &options)?;
+    let index = import::ScanIndex::new(&face.scan);
+    let baked = import::bake(&face.model, &index, &texture, args.texture_size)?;
+    std::fs::write(&args.output, face.model.to_json())
+        .with_context(|| format!("cannot write the model {}", args.output.display()))?;
+    save_image(&baked, &texture_out)?;
+    eprintln!(
+        "wrote {} and {}",
+        args.output.display(),
+        texture_out.display()
+    );
+    if let Some(path) = &args.landmarks_output {
+        std::fs::write(path, face.landmarks.to_named_json())
+            .with_context(|| format!("cannot write the landmarks {}", path.display()))?;
+        eprintln!("wrote {}", path.display());
+    }
+    eprintln!("{}", face.fit);
+    Ok(())
+}
+
+/// The quality of baked JPEG textures: the default face's stays under 300 KB.
+const JPEG_QUALITY: u8 = 88;
+
+/// Writes an image as JPEG ([`JPEG_QUALITY`]) or PNG, by the file's extension.
+fn save_image(img: &image::RgbImage, path: &std::path::Path) -> Result<()> {
+    let file = BufWriter::new(
+        File::create(path).with_context(|| format!("cannot create {}", path.display()))?,
+    );
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_lowercase)
+        .as_deref()
+    {
+        Some("jpg" | "jpeg") => {
+            image::codecs::jpeg::JpegEncoder::new_with_quality(file, JPEG_QUALITY)
+                .encode_image(img)?
+        }
+        Some("png") => img.write_with_encoder(image::codecs::png::PngEncoder::new(file))?,
+        _ => anyhow::bail!(
+            "the texture output {} must end in .jpg or .png",
+            path.display()
+        ),
+    }
+    Ok(())
+}
+
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
+        Command::Import(args) => import_scan(&args)?,
+        Command::Models => {
+            for (k, name) in face::BUILTIN_MODELS.iter().enumerate() {
+                let meta = face::builtin(name)
+                    .expect("listed models exist")
+                    .meta()
+                    .clone();
+                let default = if k == 0 { " (default)" } else { "" };
+                println!("{name}{default}\t{}\t{}", meta.attribution, meta.license);
+            }
+        }
         Command::Curves { model, output } => {
             let face = model.load()?;
             let curves: Vec<Vec<[f64; 3]>> = face
@@ -154,6 +311,13 @@ fn run(cli: Cli) -> Result<()> {
 fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
+        // A reader that stops early (`pdeface curves | head`) is no error.
+        Err(e)
+            if e.downcast_ref::<io::Error>()
+                .is_some_and(|e| e.kind() == io::ErrorKind::BrokenPipe) =>
+        {
+            ExitCode::SUCCESS
+        }
         Err(e) => {
             let causes: Vec<String> = e.chain().map(|c| c.to_string()).collect();
             eprintln!("pdeface: error: {}", causes.join(": "));

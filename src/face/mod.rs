@@ -54,12 +54,29 @@ pub fn surface(face: &FaceModel, options: &SolverOptions) -> Result<Surface, Sol
 }
 
 /// The names of the built-in models, the default first.
-pub const BUILTIN_MODELS: &[&str] = &["analytic-test-face"];
+pub const BUILTIN_MODELS: &[&str] = &["james", "analytic-test-face"];
+
+/// The default face: the scan "james" of menpo3d 0.8.6, imported by
+/// `tools/rebuild-james.sh` (see `src/face/models/james/NOTICE`).
+const JAMES: &str = include_str!("models/james/james.json");
 
 /// The built-in model called `name`, if there is one.
 pub fn builtin(name: &str) -> Option<FaceModel> {
     match name {
+        "james" => {
+            Some(FaceModel::from_json(JAMES).expect("the committed james model is valid (tested)"))
+        }
         "analytic-test-face" => Some(analytic_test_face()),
+        _ => None,
+    }
+}
+
+/// The baked texture (JPEG) of the built-in model `name`, if it has one
+/// (feature `textures`, on by default; wasm builds fetch textures instead).
+#[cfg(feature = "textures")]
+pub fn builtin_texture(name: &str) -> Option<&'static [u8]> {
+    match name {
+        "james" => Some(include_bytes!("models/james/james.jpg")),
         _ => None,
     }
 }

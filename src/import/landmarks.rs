@@ -89,6 +89,40 @@ pub struct FaceLandmarks {
 }
 
 impl FaceLandmarks {
+    /// The landmarks as a plain JSON object of named points (the format
+    /// [`LandmarkSet::from_json`] reads), one point per line.
+    pub fn to_named_json(&self) -> String {
+        let mut points: Vec<(String, DVec3)> = vec![
+            ("chin".into(), self.chin),
+            ("lip-line".into(), self.lip_line),
+            ("subnasale".into(), self.subnasale),
+            ("nose-tip".into(), self.nose_tip),
+        ];
+        let pairs = [
+            ("ear", self.ears),
+            ("mouth-corner", self.mouth_corners),
+            ("eye-outer", self.eye_outer),
+            ("eye-inner", self.eye_inner),
+            ("upper-lid", self.upper_lid),
+            ("lower-lid", self.lower_lid),
+            ("brow-outer", self.brow_outer),
+            ("brow-inner", self.brow_inner),
+            ("brow-top", self.brow_top),
+        ];
+        for (stem, [right, left]) in pairs {
+            points.push((format!("{stem}-right"), right));
+            points.push((format!("{stem}-left"), left));
+        }
+        if let Some(top) = self.forehead_top {
+            points.push(("forehead-top".into(), top));
+        }
+        let lines: Vec<String> = points
+            .iter()
+            .map(|(n, p)| format!("  \"{n}\": [{}, {}, {}]", p.x, p.y, p.z))
+            .collect();
+        format!("{{\n{}\n}}\n", lines.join(",\n"))
+    }
+
     /// The landmarks mapped by `f`, pairs kept in order.
     fn map(&self, f: impl Fn(DVec3) -> DVec3) -> Self {
         let pair = |p: [DVec3; 2]| p.map(&f);
@@ -278,6 +312,7 @@ impl LandmarkSet {
                 let pair =
                     |stem: &str| [get(&format!("{stem}-right")), get(&format!("{stem}-left"))];
                 let brow_top = ["right", "left"].map(|side| {
+                    // Without a given top, the higher of the brow's ends.
                     n.get(&format!("brow-top-{side}"))
                         .copied()
                         .unwrap_or_else(|| {
@@ -682,6 +717,21 @@ pub(crate) mod tests {
             .face_landmarks(&set.frame(Units::Centimetres).unwrap())
             .unwrap_err();
         assert!(err.to_string().contains("swapped"), "{err}");
+    }
+
+    #[test]
+    fn aligned_landmarks_round_trip_through_named_json() {
+        let set = LandmarkSet::from_json(&ljson(&synthetic_ibug(), None), "synthetic").unwrap();
+        let f = set
+            .face_landmarks(&set.frame(Units::Centimetres).unwrap())
+            .unwrap();
+        let back = LandmarkSet::from_json(&f.to_named_json(), "round trip").unwrap();
+        let identity = Frame {
+            rotation: DMat3::IDENTITY,
+            origin: DVec3::ZERO,
+            scale: 1.0,
+        };
+        assert_eq!(back.face_landmarks(&identity).unwrap(), f);
     }
 
     #[test]

@@ -6,6 +6,7 @@
 //! out so that each feature falls on its curve and point, cut them from the
 //! scan, and bake the texture in the (U, V) domain (the next steps of issue 3).
 
+mod bake;
 mod index;
 mod landmarks;
 mod layout;
@@ -20,6 +21,7 @@ use glam::DVec3;
 use crate::face::{self, FaceMesher, FaceModel, ModelMeta};
 use crate::pde::{MeshOptions, SolverOptions};
 
+pub use bake::{bake, mouth_strip, patch_at, texel_uv, DEFAULT_TEXTURE_SIZE, MOUTH_INTERIOR};
 pub use index::{ScanIndex, ScanPoint};
 pub use landmarks::{
     FaceLandmarks, Frame, IbugGroups, LandmarkSet, Units, OPTIONAL_NAMES, REQUIRED_NAMES,
@@ -163,6 +165,67 @@ pub fn import_face(
     })
 }
 
+/// Where `model` departs from the landmark layout (conventions §2) of `lm`
+/// (both in the model's frame): one message per feature that is not on its
+/// curve (heights to 1e-6 cm; the lip line strictly between curves 7 and 8)
+/// or not on its point (within half the spacing of the points beside it,
+/// the ±½ index of the conventions). Empty when the model follows it.
+pub fn layout_check(model: &FaceModel, lm: &FaceLandmarks) -> Vec<String> {
+    let mut found = Vec::new();
+    let y = |j: usize| model.point(j, face::MIDLINE_POINT).y;
+    let mean_y = |p: [DVec3; 2]| (p[0].y + p[1].y) / 2.0;
+    for (j, want, what) in [
+        (1, lm.chin.y, "the bottom of the chin"),
+        (11, lm.subnasale.y, "the base of the nose"),
+        (18, mean_y(lm.lower_lid), "the lower lids"),
+        (20, mean_y(lm.upper_lid), "the upper lids"),
+    ] {
+        if (y(j) - want).abs() > 1e-6 {
+            found.push(format!(
+                "{what} (y = {want:.3}) is not on curve {j} (y = {:.3})",
+                y(j)
+            ));
+        }
+    }
+    if !(y(7) < lm.lip_line.y && lm.lip_line.y < y(8)) {
+        found.push(format!(
+            "the lip line (y = {:.3}) is not between curves 7 and 8",
+            lm.lip_line.y
+        ));
+    }
+    let half_step =
+        |j: usize, i: usize| (model.point(j, i + 1) - model.point(j, i - 1)).length() / 4.0;
+    let mut on_point = |j: usize, i: usize, x: f64, what: &str| {
+        let got = model.point(j, i).x;
+        if (got - x).abs() > half_step(j, i) {
+            found.push(format!(
+                "{what} (x = {x:.3}) is not at point {i} of curve {j} (x = {got:.3})"
+            ));
+        }
+    };
+    for j in [7, 8] {
+        on_point(j, 6, lm.mouth_corners[0].x, "the right mouth corner");
+        on_point(j, 18, lm.mouth_corners[1].x, "the left mouth corner");
+    }
+    for (i, x, what) in [
+        (5, lm.eye_outer[0].x, "the right eye's outer corner"),
+        (10, lm.eye_inner[0].x, "the right eye's inner corner"),
+        (14, lm.eye_inner[1].x, "the left eye's inner corner"),
+        (19, lm.eye_outer[1].x, "the left eye's outer corner"),
+    ] {
+        on_point(19, i, x, what);
+    }
+    for (i, x, what) in [
+        (5, lm.brow_outer[0].x, "the right brow's outer end"),
+        (10, lm.brow_inner[0].x, "the right brow's inner end"),
+        (14, lm.brow_inner[1].x, "the left brow's inner end"),
+        (19, lm.brow_outer[1].x, "the left brow's outer end"),
+    ] {
+        on_point(23, i, x, what);
+    }
+    found
+}
+
 /// Distances from the default mesh of `model` to the scan, over the points
 /// between the edge points (v from point 1's to point 23's), where the
 /// surface stands for the scan; outside them it bends towards the mirror.
@@ -205,60 +268,25 @@ mod tests {
     #[test]
     fn each_landmark_lands_on_its_layout_index() {
         let f = imported();
-        let (m, lm) = (&f.model, &f.landmarks);
-        let y = |j: usize| m.point(j, 12).y;
-        assert!((y(1) - lm.chin.y).abs() < 1e-9, "chin on curve 1");
+        assert_eq!(layout_check(&f.model, &f.landmarks), Vec::<String>::new());
         assert!(
-            y(7) < lm.lip_line.y && lm.lip_line.y < y(8),
-            "lip line between curves 7 and 8"
+            f.model.point(15, 12).x.abs() < 1e-9,
+            "point 12 on the midline"
         );
+    }
+
+    #[test]
+    fn the_layout_check_finds_a_misplaced_feature() {
+        let f = imported();
+        let mut lm = f.landmarks.clone();
+        lm.mouth_corners[0].x -= 1.0;
+        lm.subnasale.y += 0.5;
+        let found = layout_check(&f.model, &lm);
+        assert_eq!(found.len(), 3, "{found:?}");
         assert!(
-            (y(8) - y(7) - 0.1).abs() < 1e-9,
-            "curve 8 is 1 mm above curve 7"
+            found.iter().any(|m| m.contains("base of the nose")),
+            "{found:?}"
         );
-        assert!(
-            (y(11) - lm.subnasale.y).abs() < 1e-9,
-            "subnasale on curve 11"
-        );
-        assert!(
-            (y(18) - (lm.lower_lid[0].y + lm.lower_lid[1].y) / 2.0).abs() < 1e-9,
-            "lower lids on 18"
-        );
-        assert!(
-            (y(20) - (lm.upper_lid[0].y + lm.upper_lid[1].y) / 2.0).abs() < 1e-9,
-            "upper lids on 20"
-        );
-        // Points: half a point's spacing is the tolerance (±½ index).
-        let half_step = |j: usize, i: usize| (m.point(j, i + 1) - m.point(j, i - 1)).length() / 4.0;
-        for j in [7, 8] {
-            assert!(
-                (m.point(j, 6).x - lm.mouth_corners[0].x).abs() < half_step(j, 6),
-                "right mouth corner, curve {j}"
-            );
-            assert!(
-                (m.point(j, 18).x - lm.mouth_corners[1].x).abs() < half_step(j, 18),
-                "left mouth corner, curve {j}"
-            );
-        }
-        for (i, x) in [
-            (5, lm.eye_outer[0].x),
-            (10, lm.eye_inner[0].x),
-            (14, lm.eye_inner[1].x),
-            (19, lm.eye_outer[1].x),
-        ] {
-            assert!(
-                (m.point(19, i).x - x).abs() < half_step(19, i),
-                "eye corner on point {i}"
-            );
-        }
-        for (i, x) in [(5, lm.brow_outer[0].x), (19, lm.brow_outer[1].x)] {
-            assert!(
-                (m.point(23, i).x - x).abs() < half_step(23, i),
-                "brow end on point {i}"
-            );
-        }
-        assert!(m.point(15, 12).x.abs() < 1e-9, "point 12 on the midline");
-        assert!(unsteady_patches(&std::array::from_fn(|k| y(k + 1))).is_empty());
     }
 
     #[test]

@@ -42,16 +42,20 @@ impl<'a> MeshDocument<'a> {
 }
 
 /// Writes the welded mesh as Wavefront OBJ with normals and texture
-/// coordinates, each line of `header` as a comment first.
+/// coordinates, each line of `header` as a comment first. The texture
+/// coordinates are `vt V U`: OBJ's t runs up the image, and a texture baked
+/// upright (forehead at the top, face's right on the left) has U running up.
+/// The file names the material `face` of `face.mtl`.
 pub fn write_obj(mesh: &Mesh, header: &str, out: &mut impl Write) -> io::Result<()> {
     for line in header.lines() {
         writeln!(out, "# {line}")?;
     }
+    writeln!(out, "mtllib face.mtl\nusemtl face")?;
     for p in mesh.positions() {
         writeln!(out, "v {} {} {}", p[0], p[1], p[2])?;
     }
     for t in mesh.uvs() {
-        writeln!(out, "vt {} {}", t[0], t[1])?;
+        writeln!(out, "vt {} {}", t[1], t[0])?;
     }
     for n in mesh.normals() {
         writeln!(out, "vn {} {} {}", n[0], n[1], n[2])?;

@@ -45,13 +45,13 @@ pub fn sample_parameter(m: usize, samples: usize) -> f64 {
 /// Checks a chain of curves: `3 P + 1` of them, all with the same even number
 /// (at least 4) of finite samples. Returns the sample count.
 pub fn validate_curves(curves: &[BoundaryCurve]) -> Result<usize, SolveError> {
-    if curves.len() < 4 || (curves.len() - 1) % 3 != 0 {
+    if curves.len() < 4 || !(curves.len() - 1).is_multiple_of(3) {
         return Err(SolveError::CurveCount {
             count: curves.len(),
         });
     }
     let expected = curves[0].samples.len();
-    if expected < 4 || expected % 2 != 0 {
+    if expected < 4 || !expected.is_multiple_of(2) {
         return Err(SolveError::TooFewSamples {
             curve: 1,
             found: expected,

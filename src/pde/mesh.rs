@@ -182,10 +182,10 @@ impl Mesher {
         options: &SolverOptions,
         mesh_options: &MeshOptions,
     ) -> Result<Self, SolveError> {
-        if curves < 4 || (curves - 1) % 3 != 0 {
+        if curves < 4 || !(curves - 1).is_multiple_of(3) {
             return Err(SolveError::CurveCount { count: curves });
         }
-        if samples < 4 || samples % 2 != 0 {
+        if samples < 4 || !samples.is_multiple_of(2) {
             return Err(SolveError::TooFewSamples {
                 curve: 1,
                 found: samples,

@@ -1,0 +1,150 @@
+//! The texture bake: the scan's texture resampled in the surface's (U, V)
+//! domain, so that one image serves every expression (the paper's
+//! section 3; conventions §3).
+
+use std::f64::consts::PI;
+
+use image::{Rgb, RgbImage};
+
+use crate::face::{self, FaceModel, SAMPLES};
+use crate::import::{ImportError, ScanIndex};
+use crate::pde::SolverOptions;
+
+/// Default side of a baked texture, in texels.
+pub const DEFAULT_TEXTURE_SIZE: u32 = 1024;
+/// The colour of the mouth's interior, painted between curves 7 and 8.
+pub const MOUTH_INTERIOR: [u8; 3] = [70, 22, 26];
+
+/// Where texel (x, y) of a `size × size` texture lies in the (U, V) domain:
+/// `U = 1 − (y + ½) / size`, `V = (x + ½) / size`. So the image shows the
+/// face upright as one sees it: the forehead at the top, the face's right
+/// on the left. A renderer samples it at `(V, 1 − U)`.
+pub fn texel_uv(x: u32, y: u32, size: u32) -> (f64, f64) {
+    (
+        1.0 - (y as f64 + 0.5) / size as f64,
+        (x as f64 + 0.5) / size as f64,
+    )
+}
+
+/// The patch (from 0) and its `(u, v)` at `(U, V)`: `U = (p + u) / 9`, `V = v / π`.
+pub fn patch_at(big_u: f64, big_v: f64) -> (usize, f64, f64) {
+    let scaled = big_u.clamp(0.0, 1.0) * 9.0;
+    let p = (scaled.floor() as usize).min(8);
+    (p, scaled - p as f64, big_v.clamp(0.0, 1.0) * PI)
+}
+
+/// The strip between curves 7 and 8 and the mouth's corners (points 6 and
+/// 18) in the (U, V) domain: `(U₇, U₈, V₆, V₁₈)`.
+pub fn mouth_strip() -> (f64, f64, f64, f64) {
+    let v_of_point = |i: usize| (i as f64 - 0.5) / (SAMPLES / 2) as f64;
+    (
+        2.0 / 9.0,
+        (2.0 + 1.0 / 3.0) / 9.0,
+        v_of_point(6),
+        v_of_point(18),
+    )
+}
+
+/// Bakes `texture` (the scan's, addressed by the scan's texture coordinates,
+/// OBJ style: t = 0 at the image's bottom) for `model`, whose frame `index`'s
+/// scan shares. Each texel takes the colour of the scan point nearest to the
+/// neutral surface's point at its (U, V), sampled at the nearest source
+/// texel so that nothing blends across the seams of the scan's texture atlas.
+/// (Rays along the surface's normal were tried first: the normals turn at
+/// the patches' joins, and the texture showed the joins as lines.) The strip between curves 7 and 8 is painted as the mouth's
+/// interior, fading out towards the corners.
+pub fn bake(
+    model: &FaceModel,
+    index: &ScanIndex,
+    texture: &RgbImage,
+    size: u32,
+) -> Result<RgbImage, ImportError> {
+    if !(16..=8192).contains(&size) {
+        return Err(ImportError::Options {
+            message: format!("the texture size {size} is not between 16 and 8192"),
+        });
+    }
+    let surface =
+        face::surface(model, &SolverOptions::default()).map_err(|e| ImportError::Options {
+            message: format!("the model does not solve: {e}"),
+        })?;
+    let (w, h) = texture.dimensions();
+    let (u7, u8, v6, v18) = mouth_strip();
+    let fade = 0.25 * (v18 - v6);
+    Ok(RgbImage::from_fn(size, size, |x, y| {
+        let (big_u, big_v) = texel_uv(x, y, size);
+        let (p, u, v) = patch_at(big_u, big_v);
+        let hit = index.nearest(surface.eval(p, u, v).position);
+        let px = ((hit.uv.x * w as f64).floor() as i64).clamp(0, w as i64 - 1) as u32;
+        let py = (((1.0 - hit.uv.y) * h as f64).floor() as i64).clamp(0, h as i64 - 1) as u32;
+        let skin = texture.get_pixel(px, py).0;
+        if big_u > u7 && big_u < u8 && big_v > v6 && big_v < v18 {
+            let t = ((big_v - v6).min(v18 - big_v) / fade).min(1.0);
+            Rgb(std::array::from_fn(|c| {
+                (skin[c] as f64 * (1.0 - t) + MOUTH_INTERIOR[c] as f64 * t).round() as u8
+            }))
+        } else {
+            Rgb(skin)
+        }
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::import::landmarks::tests::ljson;
+    use crate::import::test_data::{synthetic_ibug_on_head, synthetic_scan};
+    use crate::import::{import_face, ImportOptions, LandmarkSet};
+
+    #[test]
+    fn texel_coordinates_put_the_face_upright() {
+        assert_eq!(texel_uv(0, 0, 4), (1.0 - 0.125, 0.125));
+        assert_eq!(patch_at(0.0, 0.0), (0, 0.0, 0.0));
+        let (p, u, v) = patch_at(1.0, 1.0);
+        assert_eq!((p, v), (8, PI));
+        assert!((u - 1.0).abs() < 1e-12);
+        let (p, u, _) = patch_at(0.5, 0.5);
+        assert!(p == 4 && (u - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn each_texel_takes_the_colour_of_the_scan_under_it() {
+        // The scan's texture encodes its own texture coordinates: red = s, green = t.
+        let face = import_face(
+            &synthetic_scan(),
+            &LandmarkSet::from_json(&ljson(&synthetic_ibug_on_head(), None), "synthetic").unwrap(),
+            &ImportOptions::default(),
+        )
+        .unwrap();
+        let code = RgbImage::from_fn(256, 256, |x, y| Rgb([x as u8, (255 - y) as u8, 128]));
+        let index = ScanIndex::new(&face.scan);
+        let baked = bake(&face.model, &index, &code, 64).unwrap();
+        let surface = face::surface(&face.model, &SolverOptions::default()).unwrap();
+        let (u7, u8, v6, v18) = mouth_strip();
+        for (x, y) in [(10, 10), (32, 32), (50, 20), (20, 55)] {
+            let (big_u, big_v) = texel_uv(x, y, 64);
+            if big_u > u7 && big_u < u8 && big_v > v6 && big_v < v18 {
+                continue;
+            }
+            let (p, u, v) = patch_at(big_u, big_v);
+            let want = index.nearest(surface.eval(p, u, v).position).uv;
+            let got = baked.get_pixel(x, y).0;
+            assert!(
+                (got[0] as f64 - want.x * 256.0).abs() <= 2.0,
+                "texel ({x},{y}): red {} for s = {}",
+                got[0],
+                want.x
+            );
+            assert!(
+                (got[1] as f64 - want.y * 256.0).abs() <= 2.0,
+                "texel ({x},{y}): green {} for t = {}",
+                got[1],
+                want.y
+            );
+        }
+        // The middle of the mouth strip is the mouth's interior.
+        let x = 32;
+        let y = ((1.0 - (u7 + u8) / 2.0) * 64.0) as u32;
+        assert_eq!(baked.get_pixel(x, y).0, MOUTH_INTERIOR);
+    }
+}
