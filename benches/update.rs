@@ -9,15 +9,9 @@ use pde_face::pde::{MeshOptions, SolverOptions};
 fn update(c: &mut Criterion) {
     let face = analytic_test_face();
     for (nu, nv) in [(31, 41), (121, 161)] {
-        let mut mesher = FaceMesher::new(
-            &SolverOptions::default(),
-            &MeshOptions::default().with_grid(nu, nv),
-        )
-        .unwrap();
+        let mut mesher = FaceMesher::new(&SolverOptions::default(), &MeshOptions::default().with_grid(nu, nv)).unwrap();
         let mut mesh = mesher.mesh(&face).unwrap();
-        c.bench_function(&format!("update {nu}x{nv}"), |b| {
-            b.iter(|| mesher.update(&face, &mut mesh).unwrap())
-        });
+        c.bench_function(&format!("update {nu}x{nv}"), |b| b.iter(|| mesher.update(&face, &mut mesh).unwrap()));
     }
 }
 

@@ -6,18 +6,11 @@ use std::process::{Command, Output};
 use pde_face::face::analytic_test_face;
 
 fn pdeface(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pdeface"))
-        .args(args)
-        .output()
-        .expect("pdeface runs")
+    Command::new(env!("CARGO_BIN_EXE_pdeface")).args(args).output().expect("pdeface runs")
 }
 
 fn json(out: &Output) -> serde_json::Value {
-    assert!(
-        out.status.success(),
-        "stderr: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(out.status.success(), "stderr: {}", String::from_utf8_lossy(&out.stderr));
     serde_json::from_slice(&out.stdout).expect("stdout is JSON")
 }
 
@@ -46,14 +39,7 @@ fn curves_prints_28_curves_of_23_points_and_the_mirror() {
 #[test]
 fn mesh_json_lists_every_patch_point() {
     let doc = json(&pdeface(&["mesh", "--nu", "5", "--nv", "7"]));
-    assert_eq!(
-        (
-            doc["patches"].as_u64(),
-            doc["nu"].as_u64(),
-            doc["nv"].as_u64()
-        ),
-        (Some(9), Some(5), Some(7))
-    );
+    assert_eq!((doc["patches"].as_u64(), doc["nu"].as_u64(), doc["nv"].as_u64()), (Some(9), Some(5), Some(7)));
     let n = 9 * 5 * 7;
     for key in ["positions", "normals", "uvs"] {
         assert_eq!(doc[key].as_array().unwrap().len(), n, "{key}");
@@ -71,38 +57,23 @@ fn mesh_obj_is_welded_with_normals_and_texture_coordinates() {
     let text = String::from_utf8(out.stdout).unwrap();
     let count = |p: &str| text.lines().filter(|l| l.starts_with(p)).count();
     let vertices = (9 * 30 + 1) * 41;
-    assert_eq!(
-        (count("v "), count("vt "), count("vn ")),
-        (vertices, vertices, vertices)
-    );
+    assert_eq!((count("v "), count("vt "), count("vn ")), (vertices, vertices, vertices));
     assert_eq!(count("f "), 9 * 30 * 40 * 2);
 }
 
 #[test]
 fn a_model_file_is_read_and_a_bad_one_is_named() {
     let good = temp_file("good.json", &analytic_test_face().to_json());
-    assert_eq!(
-        json(&pdeface(&["curves", "--model", good.to_str().unwrap()]))["curves"]
-            .as_array()
-            .unwrap()
-            .len(),
-        28
-    );
+    assert_eq!(json(&pdeface(&["curves", "--model", good.to_str().unwrap()]))["curves"].as_array().unwrap().len(), 28);
 
     let mut doc: serde_json::Value = serde_json::from_str(&analytic_test_face().to_json()).unwrap();
     doc["curves"][9][3] = serde_json::json!([1.0, 2.0]);
     let bad = temp_file("bad.json", &doc.to_string());
     let err = stderr(&pdeface(&["mesh", "--model", bad.to_str().unwrap()]));
-    assert!(
-        err.contains("bad.json") && err.contains("curve 10, point 4"),
-        "{err}"
-    );
+    assert!(err.contains("bad.json") && err.contains("curve 10, point 4"), "{err}");
 
     let err = stderr(&pdeface(&["curves", "--model", "no-such-model"]));
-    assert!(
-        err.contains("no-such-model") && err.contains("analytic-test-face"),
-        "{err}"
-    );
+    assert!(err.contains("no-such-model") && err.contains("analytic-test-face"), "{err}");
 }
 
 #[test]
@@ -123,11 +94,9 @@ fn models_lists_the_built_ins_default_first() {
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     let lines: Vec<&str> = text.lines().collect();
-    assert!(
-        lines[0].starts_with("james (default)\t") && lines[0].contains("BSD-3-Clause"),
-        "{text}"
-    );
-    assert!(lines[1].starts_with("analytic-test-face\t"), "{text}");
+    assert!(lines[0].starts_with("james (default)\t") && lines[0].contains("BSD-3-Clause"), "{text}");
+    assert!(lines[1].starts_with("mediapipe-canonical\t") && lines[1].contains("Apache-2.0"), "{text}");
+    assert!(lines[2].starts_with("analytic-test-face\t"), "{text}");
     assert_eq!(
         json(&pdeface(&["curves"]))["curves"][0][0],
         json(&pdeface(&["curves", "--model", "james"]))["curves"][0][0]
@@ -136,20 +105,13 @@ fn models_lists_the_built_ins_default_first() {
 
 #[test]
 fn import_names_each_bad_input() {
-    let quad =
-        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf 1/1 2/2 3/3 4/4\n";
+    let quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf 1/1 2/2 3/3 4/4\n";
     let mesh = temp_file("quad.obj", quad);
     let bare = temp_file("bare.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
     let names = pde_face::import::REQUIRED_NAMES;
-    let all: serde_json::Map<String, serde_json::Value> = names
-        .iter()
-        .enumerate()
-        .map(|(k, n)| (n.to_string(), serde_json::json!([k as f64, 0.0, 1.0])))
-        .collect();
-    let landmarks = temp_file(
-        "named.json",
-        &serde_json::Value::Object(all.clone()).to_string(),
-    );
+    let all: serde_json::Map<String, serde_json::Value> =
+        names.iter().enumerate().map(|(k, n)| (n.to_string(), serde_json::json!([k as f64, 0.0, 1.0]))).collect();
+    let landmarks = temp_file("named.json", &serde_json::Value::Object(all.clone()).to_string());
     let mut short = all;
     short.remove("nose-tip");
     let missing = temp_file("short.json", &serde_json::Value::Object(short).to_string());
@@ -169,18 +131,9 @@ fn import_names_each_bad_input() {
         ]))
     };
     let err = run(&bare, &landmarks);
-    assert!(
-        err.contains("no texture coordinates") && err.contains("bare.obj"),
-        "{err}"
-    );
+    assert!(err.contains("no texture coordinates") && err.contains("bare.obj"), "{err}");
     let err = run(&mesh, &missing);
-    assert!(
-        err.contains("\"nose-tip\"") && err.contains("short.json"),
-        "{err}"
-    );
+    assert!(err.contains("\"nose-tip\"") && err.contains("short.json"), "{err}");
     let err = run(&mesh, &landmarks);
-    assert!(
-        err.contains("texture.jpg") && err.contains("not an image"),
-        "{err}"
-    );
+    assert!(err.contains("texture.jpg") && err.contains("not an image"), "{err}");
 }

@@ -20,25 +20,17 @@ fn patch_and_u(j: usize) -> (usize, f64) {
 fn the_surface_meets_every_sample_of_every_curve() {
     let face = analytic_test_face();
     let tolerance = 1e-9 * face.size();
-    for options in [
-        SolverOptions::default(),
-        SolverOptions::default().with_modes(6).with_a(2.0),
-    ] {
+    for options in [SolverOptions::default(), SolverOptions::default().with_modes(6).with_a(2.0)] {
         let surface = face::surface(&face, &options).unwrap();
         let mut worst = 0.0f64;
         for (j, curve) in face.boundary_curves().iter().enumerate() {
             let (patch, u) = patch_and_u(j);
             for (m, &sample) in curve.samples().iter().enumerate() {
-                let got = surface
-                    .eval(patch, u, sample_parameter(m, SAMPLES))
-                    .position;
+                let got = surface.eval(patch, u, sample_parameter(m, SAMPLES)).position;
                 worst = worst.max((got - sample).length());
             }
         }
-        assert!(
-            worst <= tolerance,
-            "{options:?}: worst miss {worst:e} > {tolerance:e}"
-        );
+        assert!(worst <= tolerance, "{options:?}: worst miss {worst:e} > {tolerance:e}");
     }
 }
 
@@ -49,14 +41,8 @@ fn neighbouring_patches_agree_on_their_shared_curve() {
     for p in 0..8 {
         for k in 0..=100 {
             let v = std::f64::consts::PI * k as f64 / 100.0;
-            let gap =
-                (surface.eval(p, 1.0, v).position - surface.eval(p + 1, 0.0, v).position).length();
-            assert!(
-                gap < 1e-12 * face.size(),
-                "patches {} and {} part by {gap:e} at v = {v}",
-                p + 1,
-                p + 2
-            );
+            let gap = (surface.eval(p, 1.0, v).position - surface.eval(p + 1, 0.0, v).position).length();
+            assert!(gap < 1e-12 * face.size(), "patches {} and {} part by {gap:e} at v = {v}", p + 1, p + 2);
         }
     }
 }
@@ -69,29 +55,16 @@ fn partial_derivatives_match_finite_differences_on_the_face() {
     for p in 0..9 {
         for (u, v) in [(0.1, 0.4), (0.5, 1.3), (0.85, 2.6)] {
             let point = surface.eval(p, u, v);
-            let fu = (surface.eval(p, u + h, v).position - surface.eval(p, u - h, v).position)
-                / (2.0 * h);
-            let fv = (surface.eval(p, u, v + h).position - surface.eval(p, u, v - h).position)
-                / (2.0 * h);
-            assert!(
-                (fu - point.du).length() < 1e-6 * (1.0 + point.du.length()),
-                "X_u, patch {}",
-                p + 1
-            );
-            assert!(
-                (fv - point.dv).length() < 1e-6 * (1.0 + point.dv.length()),
-                "X_v, patch {}",
-                p + 1
-            );
+            let fu = (surface.eval(p, u + h, v).position - surface.eval(p, u - h, v).position) / (2.0 * h);
+            let fv = (surface.eval(p, u, v + h).position - surface.eval(p, u, v - h).position) / (2.0 * h);
+            assert!((fu - point.du).length() < 1e-6 * (1.0 + point.du.length()), "X_u, patch {}", p + 1);
+            assert!((fv - point.dv).length() < 1e-6 * (1.0 + point.dv.length()), "X_v, patch {}", p + 1);
         }
     }
 }
 
 fn face_mesh(options: &MeshOptions) -> Mesh {
-    FaceMesher::new(&SolverOptions::default(), options)
-        .unwrap()
-        .mesh(&analytic_test_face())
-        .unwrap()
+    FaceMesher::new(&SolverOptions::default(), options).unwrap().mesh(&analytic_test_face()).unwrap()
 }
 
 #[test]
@@ -106,10 +79,7 @@ fn a_mirror_symmetric_face_gives_a_mirror_symmetric_mesh() {
                 let (pa, pb) = (mesh.positions()[a], mesh.positions()[b]);
                 let (na, nb) = (mesh.normals()[a], mesh.normals()[b]);
                 for (x, y) in [(pa, pb), (na, nb)] {
-                    worst = worst
-                        .max((x[0] + y[0]).abs())
-                        .max((x[1] - y[1]).abs())
-                        .max((x[2] - y[2]).abs());
+                    worst = worst.max((x[0] + y[0]).abs()).max((x[1] - y[1]).abs()).max((x[2] - y[2]).abs());
                 }
             }
         }
@@ -126,10 +96,7 @@ fn normals_have_unit_length_and_point_out_of_the_face() {
         assert!((len - 1.0).abs() < 1e-5, "vertex {k}: |n| = {len}");
         // Out of the face: away from the head's vertical axis, x = 0, z = z_mirror.
         let outward = n[0] * p[0] + n[2] * (p[2] - face.z_mirror() as f32);
-        assert!(
-            outward > 0.0,
-            "vertex {k} at {p:?}: normal {n:?} points into the head"
-        );
+        assert!(outward > 0.0, "vertex {k} at {p:?}: normal {n:?} points into the head");
     }
 }
 
@@ -143,14 +110,8 @@ fn the_mesh_grid_is_the_surface_on_its_grid() {
         for (i, j) in [(0, 0), (7, 13), (15, 20), (30, 40)] {
             let want = surface.eval(p, options.u_at(i), options.v_at(j)).position;
             let got = mesh.positions()[mesh.vertex(p, i, j)];
-            let err = (0..3)
-                .map(|a| (got[a] as f64 - want[a]).abs())
-                .fold(0.0, f64::max);
-            assert!(
-                err < 1e-6 * face.size(),
-                "patch {} ({i}, {j}): {got:?} vs {want}",
-                p + 1
-            );
+            let err = (0..3).map(|a| (got[a] as f64 - want[a]).abs()).fold(0.0, f64::max);
+            assert!(err < 1e-6 * face.size(), "patch {} ({i}, {j}): {got:?} vs {want}", p + 1);
         }
     }
 }

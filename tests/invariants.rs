@@ -11,10 +11,7 @@ fn sources(dir: &Path) -> Vec<(String, String)> {
         if path.is_dir() {
             out.extend(sources(&path));
         } else if path.extension().is_some_and(|e| e == "rs") {
-            out.push((
-                path.display().to_string(),
-                std::fs::read_to_string(&path).unwrap(),
-            ));
+            out.push((path.display().to_string(), std::fs::read_to_string(&path).unwrap()));
         }
     }
     out

@@ -2,9 +2,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use glam::DVec3;
-use pde_face::pde::{
-    sample_parameter, BoundaryCurve, MeshOptions, Mesher, SolveError, SolverOptions, Surface,
-};
+use pde_face::pde::{sample_parameter, BoundaryCurve, MeshOptions, Mesher, SolveError, SolverOptions, Surface};
 use proptest::prelude::*;
 
 /// A closed curve from a few random Fourier terms per axis, at height `y`,

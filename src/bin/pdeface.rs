@@ -10,16 +10,11 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use pde_face::face::{self, FaceMesher, FaceModel, ModelMeta};
 use pde_face::import;
 use pde_face::pde::{
-    write_obj, MeshDocument, MeshOptions, SolverOptions, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU,
-    DEFAULT_NV,
+    write_obj, MeshDocument, MeshOptions, SolverOptions, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV,
 };
 
 #[derive(Parser)]
-#[command(
-    name = "pdeface",
-    version,
-    about = "Faces built from Bloor–Wilson PDE surfaces"
-)]
+#[command(name = "pdeface", version, about = "Faces built from Bloor–Wilson PDE surfaces")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -78,6 +73,14 @@ struct ImportArgs {
     /// The angle (degrees) from straight ahead of the face's edges.
     #[arg(long, default_value_t = import::DEFAULT_EDGE_DEGREES)]
     edge: f64,
+    /// Let a curve end where the scan does, short of the edge angle (for
+    /// scans that are masks of the face, with no neck or sides).
+    #[arg(long)]
+    follow_mesh_edge: bool,
+    /// Paint the texture from the landmark layout (skin, lips, brows, eyes)
+    /// instead of baking the scan's: for scans that come with no photograph.
+    #[arg(long, conflicts_with = "texture")]
+    paint: bool,
     /// Side of the baked texture, in texels.
     #[arg(long, default_value_t = import::DEFAULT_TEXTURE_SIZE)]
     texture_size: u32,
@@ -136,10 +139,7 @@ impl ModelArg {
             return Ok(model);
         }
         let text = std::fs::read_to_string(name).with_context(|| {
-            format!(
-                "cannot read the model file {name:?} (built-in models: {})",
-                face::BUILTIN_MODELS.join(", ")
-            )
+            format!("cannot read the model file {name:?} (built-in models: {})", face::BUILTIN_MODELS.join(", "))
         })?;
         FaceModel::from_json(&text).with_context(|| format!("the model file {name:?} is invalid"))
     }
@@ -148,9 +148,9 @@ impl ModelArg {
 impl OutputArg {
     fn open(&self) -> Result<Box<dyn Write>> {
         Ok(match &self.output {
-            Some(path) => Box::new(BufWriter::new(File::create(path).with_context(|| {
-                format!("cannot create the output file {}", path.display())
-            })?)),
+            Some(path) => Box::new(BufWriter::new(
+                File::create(path).with_context(|| format!("cannot create the output file {}", path.display()))?,
+            )),
             None => Box::new(BufWriter::new(io::stdout().lock())),
         })
     }
@@ -161,58 +161,42 @@ fn import_scan(args: &ImportArgs) -> Result<()> {
     let text = std::fs::read_to_string(&args.landmarks)
         .with_context(|| format!("cannot read the landmarks {}", args.landmarks.display()))?;
     let landmarks = import::LandmarkSet::from_json(&text, &args.landmarks.display().to_string())?;
-    let texture_in = args
-        .texture
-        .clone()
-        .or_else(|| scan.texture().map(PathBuf::from))
-        .with_context(|| {
-            format!(
-                "{} names no texture image: give one with --texture",
-                args.mesh.display()
-            )
+    let texture = if args.paint {
+        None
+    } else {
+        let texture_in = args.texture.clone().or_else(|| scan.texture().map(PathBuf::from)).with_context(|| {
+            format!("{} names no texture image: give one with --texture, or --paint", args.mesh.display())
         })?;
-    let texture = image::open(&texture_in)
-        .with_context(|| {
-            format!(
-                "the texture {} is not an image this tool reads (JPEG or PNG)",
-                texture_in.display()
-            )
-        })?
-        .to_rgb8();
-    let texture_out = args
-        .texture_output
-        .clone()
-        .unwrap_or_else(|| args.output.with_extension("jpg"));
+        let image = image::open(&texture_in).with_context(|| {
+            format!("the texture {} is not an image this tool reads (JPEG or PNG)", texture_in.display())
+        })?;
+        Some(image.to_rgb8())
+    };
+    let texture_out = args.texture_output.clone().unwrap_or_else(|| args.output.with_extension("jpg"));
     let units = match args.units {
         UnitsArg::Mm => import::Units::Millimetres,
         UnitsArg::Cm => import::Units::Centimetres,
         UnitsArg::M => import::Units::Metres,
     };
-    let texture_name = texture_out
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned());
+    let texture_name = texture_out.file_name().map(|n| n.to_string_lossy().into_owned());
     let meta = ModelMeta {
         name: args.name.clone(),
         attribution: args.attribution.clone(),
         license: args.license.clone(),
         texture: texture_name,
     };
-    let options = import::ImportOptions {
-        units,
-        edge_degrees: args.edge,
-        meta,
-    };
+    let options =
+        import::ImportOptions { units, edge_degrees: args.edge, follow_mesh_edge: args.follow_mesh_edge, meta };
     let face = import::import_face(&scan, &landmarks, &options)?;
     let index = import::ScanIndex::new(&face.scan);
-    let baked = import::bake(&face.model, &index, &texture, args.texture_size)?;
+    let baked = match &texture {
+        Some(texture) => import::bake(&face.model, &index, texture, args.texture_size)?,
+        None => import::paint(&face.model, &face.landmarks, &import::DEFAULT_PALETTE, args.texture_size)?,
+    };
     std::fs::write(&args.output, face.model.to_json())
         .with_context(|| format!("cannot write the model {}", args.output.display()))?;
     save_image(&baked, &texture_out)?;
-    eprintln!(
-        "wrote {} and {}",
-        args.output.display(),
-        texture_out.display()
-    );
+    eprintln!("wrote {} and {}", args.output.display(), texture_out.display());
     if let Some(path) = &args.landmarks_output {
         std::fs::write(path, face.landmarks.to_named_json())
             .with_context(|| format!("cannot write the landmarks {}", path.display()))?;
@@ -227,24 +211,13 @@ const JPEG_QUALITY: u8 = 88;
 
 /// Writes an image as JPEG ([`JPEG_QUALITY`]) or PNG, by the file's extension.
 fn save_image(img: &image::RgbImage, path: &std::path::Path) -> Result<()> {
-    let file = BufWriter::new(
-        File::create(path).with_context(|| format!("cannot create {}", path.display()))?,
-    );
-    match path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_lowercase)
-        .as_deref()
-    {
+    let file = BufWriter::new(File::create(path).with_context(|| format!("cannot create {}", path.display()))?);
+    match path.extension().and_then(|e| e.to_str()).map(str::to_lowercase).as_deref() {
         Some("jpg" | "jpeg") => {
-            image::codecs::jpeg::JpegEncoder::new_with_quality(file, JPEG_QUALITY)
-                .encode_image(img)?
+            image::codecs::jpeg::JpegEncoder::new_with_quality(file, JPEG_QUALITY).encode_image(img)?
         }
         Some("png") => img.write_with_encoder(image::codecs::png::PngEncoder::new(file))?,
-        _ => anyhow::bail!(
-            "the texture output {} must end in .jpg or .png",
-            path.display()
-        ),
+        _ => anyhow::bail!("the texture output {} must end in .jpg or .png", path.display()),
     }
     Ok(())
 }
@@ -254,36 +227,22 @@ fn run(cli: Cli) -> Result<()> {
         Command::Import(args) => import_scan(&args)?,
         Command::Models => {
             for (k, name) in face::BUILTIN_MODELS.iter().enumerate() {
-                let meta = face::builtin(name)
-                    .expect("listed models exist")
-                    .meta()
-                    .clone();
+                let meta = face::builtin(name).expect("listed models exist").meta().clone();
                 let default = if k == 0 { " (default)" } else { "" };
                 println!("{name}{default}\t{}\t{}", meta.attribution, meta.license);
             }
         }
         Command::Curves { model, output } => {
             let face = model.load()?;
-            let curves: Vec<Vec<[f64; 3]>> = face
-                .curves()
-                .iter()
-                .map(|c| c.iter().map(|p| p.to_array()).collect())
-                .collect();
+            let curves: Vec<Vec<[f64; 3]>> =
+                face.curves().iter().map(|c| c.iter().map(|p| p.to_array()).collect()).collect();
             let doc = serde_json::json!({ "curves": curves, "z_mirror": face.z_mirror() });
             let mut out = output.open()?;
             serde_json::to_writer(&mut out, &doc)?;
             writeln!(out)?;
             out.flush()?;
         }
-        Command::Mesh {
-            model,
-            nu,
-            nv,
-            modes,
-            a,
-            format,
-            output,
-        } => {
+        Command::Mesh { model, nu, nv, modes, a, format, output } => {
             let face = model.load()?;
             let options = SolverOptions::default().with_modes(modes).with_a(a);
             let mesh_options = MeshOptions::default().with_grid(nu, nv);
@@ -312,10 +271,7 @@ fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         // A reader that stops early (`pdeface curves | head`) is no error.
-        Err(e)
-            if e.downcast_ref::<io::Error>()
-                .is_some_and(|e| e.kind() == io::ErrorKind::BrokenPipe) =>
-        {
+        Err(e) if e.downcast_ref::<io::Error>().is_some_and(|e| e.kind() == io::ErrorKind::BrokenPipe) => {
             ExitCode::SUCCESS
         }
         Err(e) => {

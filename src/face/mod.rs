@@ -7,8 +7,7 @@ mod model;
 mod test_face;
 
 pub use model::{
-    FaceCurve, FaceModel, ModelError, ModelMeta, CURVES, FORMAT, FORMAT_VERSION, MIDLINE_POINT,
-    POINTS, SAMPLES,
+    FaceCurve, FaceModel, ModelError, ModelMeta, CURVES, FORMAT, FORMAT_VERSION, MIDLINE_POINT, POINTS, SAMPLES,
 };
 pub use test_face::analytic_test_face;
 
@@ -24,10 +23,7 @@ pub struct FaceMesher {
 
 impl FaceMesher {
     pub fn new(options: &SolverOptions, mesh_options: &MeshOptions) -> Result<Self, SolveError> {
-        Ok(Self {
-            mesher: Mesher::new(CURVES, SAMPLES, options, mesh_options)?,
-            curves: Vec::new(),
-        })
+        Ok(Self { mesher: Mesher::new(CURVES, SAMPLES, options, mesh_options)?, curves: Vec::new() })
     }
 
     /// A new mesh of `face`.
@@ -54,17 +50,22 @@ pub fn surface(face: &FaceModel, options: &SolverOptions) -> Result<Surface, Sol
 }
 
 /// The names of the built-in models, the default first.
-pub const BUILTIN_MODELS: &[&str] = &["james", "analytic-test-face"];
+pub const BUILTIN_MODELS: &[&str] = &["james", "mediapipe-canonical", "analytic-test-face"];
 
 /// The default face: the scan "james" of menpo3d 0.8.6, imported by
 /// `tools/rebuild-james.sh` (see `src/face/models/james/NOTICE`).
 const JAMES: &str = include_str!("models/james/james.json");
+/// A stylised face: MediaPipe's canonical face mesh, imported by
+/// `tools/rebuild-mediapipe.sh` with a painted texture (see
+/// `src/face/models/mediapipe-canonical/NOTICE`).
+const MEDIAPIPE: &str = include_str!("models/mediapipe-canonical/mediapipe-canonical.json");
 
 /// The built-in model called `name`, if there is one.
 pub fn builtin(name: &str) -> Option<FaceModel> {
     match name {
-        "james" => {
-            Some(FaceModel::from_json(JAMES).expect("the committed james model is valid (tested)"))
+        "james" => Some(FaceModel::from_json(JAMES).expect("the committed james model is valid (tested)")),
+        "mediapipe-canonical" => {
+            Some(FaceModel::from_json(MEDIAPIPE).expect("the committed mediapipe model is valid (tested)"))
         }
         "analytic-test-face" => Some(analytic_test_face()),
         _ => None,
@@ -77,6 +78,7 @@ pub fn builtin(name: &str) -> Option<FaceModel> {
 pub fn builtin_texture(name: &str) -> Option<&'static [u8]> {
     match name {
         "james" => Some(include_bytes!("models/james/james.jpg")),
+        "mediapipe-canonical" => Some(include_bytes!("models/mediapipe-canonical/mediapipe-canonical.jpg")),
         _ => None,
     }
 }

@@ -39,11 +39,7 @@ pub struct ModelMeta {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ModelError {
     #[error("the model is not valid JSON of the expected shape, at line {line}, column {column}: {message}")]
-    Json {
-        line: usize,
-        column: usize,
-        message: String,
-    },
+    Json { line: usize, column: usize, message: String },
     #[error("the model's \"format\" is {found:?}; a face model says \"{FORMAT}\"")]
     Format { found: String },
     #[error("the model is format version {found}; this library reads version {FORMAT_VERSION}")]
@@ -53,34 +49,15 @@ pub enum ModelError {
     #[error("curve {curve} has {found} points; each curve has {POINTS}")]
     PointCount { curve: usize, found: usize },
     #[error("curve {curve}, point {point} has {found} coordinates; a point is [x, y, z]")]
-    CoordinateCount {
-        curve: usize,
-        point: usize,
-        found: usize,
-    },
+    CoordinateCount { curve: usize, point: usize, found: usize },
     #[error("curve {curve}, point {point}: coordinate {axis} is not finite ({value})")]
-    NonFinite {
-        curve: usize,
-        point: usize,
-        axis: char,
-        value: f64,
-    },
+    NonFinite { curve: usize, point: usize, axis: char, value: f64 },
     #[error("z_mirror is not finite ({z_mirror})")]
     NonFiniteMirror { z_mirror: f64 },
     #[error("curve {curve}, point {point} lies at z = {z}, not in front of the mirror plane z_mirror = {z_mirror}; the plane must lie behind every face point")]
-    MirrorNotBehind {
-        curve: usize,
-        point: usize,
-        z: f64,
-        z_mirror: f64,
-    },
+    MirrorNotBehind { curve: usize, point: usize, z: f64, z_mirror: f64 },
     #[error("curve {curve} is not above curve {below} on the midline (point {MIDLINE_POINT}: y = {y} after y = {below_y}); curves run from the chin (1) up to the forehead ({CURVES})")]
-    NotAscending {
-        curve: usize,
-        below: usize,
-        y: f64,
-        below_y: f64,
-    },
+    NotAscending { curve: usize, below: usize, y: f64, below_y: f64 },
 }
 
 /// A face: 28 generating curves, a mirror plane, and metadata. Always valid:
@@ -113,11 +90,7 @@ struct Document {
 impl FaceModel {
     /// A model from its parts, validated.
     pub fn new(meta: ModelMeta, z_mirror: f64, curves: Vec<FaceCurve>) -> Result<Self, ModelError> {
-        let model = Self {
-            meta,
-            z_mirror,
-            curves,
-        };
+        let model = Self { meta, z_mirror, curves };
         model.validate()?;
         Ok(model)
     }
@@ -136,39 +109,24 @@ impl FaceModel {
             return Err(ModelError::Version { found: doc.version });
         }
         if doc.curves.len() != CURVES {
-            return Err(ModelError::CurveCount {
-                found: doc.curves.len(),
-            });
+            return Err(ModelError::CurveCount { found: doc.curves.len() });
         }
         let mut curves = Vec::with_capacity(CURVES);
         for (j, raw) in doc.curves.iter().enumerate() {
             if raw.len() != POINTS {
-                return Err(ModelError::PointCount {
-                    curve: j + 1,
-                    found: raw.len(),
-                });
+                return Err(ModelError::PointCount { curve: j + 1, found: raw.len() });
             }
             let mut curve = [DVec3::ZERO; POINTS];
             for (i, p) in raw.iter().enumerate() {
                 match p.as_slice() {
                     &[x, y, z] => curve[i] = DVec3::new(x, y, z),
-                    _ => {
-                        return Err(ModelError::CoordinateCount {
-                            curve: j + 1,
-                            point: i + 1,
-                            found: p.len(),
-                        })
-                    }
+                    _ => return Err(ModelError::CoordinateCount { curve: j + 1, point: i + 1, found: p.len() }),
                 }
             }
             curves.push(curve);
         }
-        let meta = ModelMeta {
-            name: doc.name,
-            attribution: doc.attribution,
-            license: doc.license,
-            texture: doc.texture,
-        };
+        let meta =
+            ModelMeta { name: doc.name, attribution: doc.attribution, license: doc.license, texture: doc.texture };
         Self::new(meta, doc.z_mirror, curves)
     }
 
@@ -180,10 +138,7 @@ impl FaceModel {
             .curves
             .iter()
             .map(|c| {
-                let points: Vec<String> = c
-                    .iter()
-                    .map(|p| format!("[{}, {}, {}]", p.x, p.y, p.z))
-                    .collect();
+                let points: Vec<String> = c.iter().map(|p| format!("[{}, {}, {}]", p.x, p.y, p.z)).collect();
                 format!("    [{}]", points.join(", "))
             })
             .collect();
@@ -199,50 +154,28 @@ impl FaceModel {
 
     fn validate(&self) -> Result<(), ModelError> {
         if self.curves.len() != CURVES {
-            return Err(ModelError::CurveCount {
-                found: self.curves.len(),
-            });
+            return Err(ModelError::CurveCount { found: self.curves.len() });
         }
         if !self.z_mirror.is_finite() {
-            return Err(ModelError::NonFiniteMirror {
-                z_mirror: self.z_mirror,
-            });
+            return Err(ModelError::NonFiniteMirror { z_mirror: self.z_mirror });
         }
         for (j, curve) in self.curves.iter().enumerate() {
             for (i, p) in curve.iter().enumerate() {
                 let (curve, point) = (j + 1, i + 1);
                 for (axis, value) in ['x', 'y', 'z'].into_iter().zip(p.to_array()) {
                     if !value.is_finite() {
-                        return Err(ModelError::NonFinite {
-                            curve,
-                            point,
-                            axis,
-                            value,
-                        });
+                        return Err(ModelError::NonFinite { curve, point, axis, value });
                     }
                 }
                 if p.z <= self.z_mirror {
-                    return Err(ModelError::MirrorNotBehind {
-                        curve,
-                        point,
-                        z: p.z,
-                        z_mirror: self.z_mirror,
-                    });
+                    return Err(ModelError::MirrorNotBehind { curve, point, z: p.z, z_mirror: self.z_mirror });
                 }
             }
         }
         for j in 1..CURVES {
-            let (y, below_y) = (
-                self.curves[j][MIDLINE_POINT - 1].y,
-                self.curves[j - 1][MIDLINE_POINT - 1].y,
-            );
+            let (y, below_y) = (self.curves[j][MIDLINE_POINT - 1].y, self.curves[j - 1][MIDLINE_POINT - 1].y);
             if y <= below_y {
-                return Err(ModelError::NotAscending {
-                    curve: j + 1,
-                    below: j,
-                    y,
-                    below_y,
-                });
+                return Err(ModelError::NotAscending { curve: j + 1, below: j, y, below_y });
             }
         }
         Ok(())
@@ -284,20 +217,14 @@ impl FaceModel {
     pub fn boundary_curves_into(&self, out: &mut Vec<BoundaryCurve>) {
         out.resize_with(CURVES, || BoundaryCurve::new(Vec::with_capacity(SAMPLES)));
         for (curve, c) in out.iter_mut().zip(&self.curves) {
-            curve.assign(
-                c.iter()
-                    .copied()
-                    .chain(c.iter().rev().map(|&p| self.mirror(p))),
-            );
+            curve.assign(c.iter().copied().chain(c.iter().rev().map(|&p| self.mirror(p))));
         }
     }
 
     /// The size of the face: the diagonal of the face points' bounding box.
     pub fn size(&self) -> f64 {
         let points = self.curves.iter().flatten();
-        let lo = points
-            .clone()
-            .fold(DVec3::splat(f64::INFINITY), |a, &p| a.min(p));
+        let lo = points.clone().fold(DVec3::splat(f64::INFINITY), |a, &p| a.min(p));
         let hi = points.fold(DVec3::splat(f64::NEG_INFINITY), |a, &p| a.max(p));
         (hi - lo).length()
     }
@@ -312,8 +239,7 @@ mod tests {
     use crate::face::analytic_test_face;
 
     fn edit(f: impl FnOnce(&mut serde_json::Value)) -> Result<FaceModel, ModelError> {
-        let mut doc: serde_json::Value =
-            serde_json::from_str(&analytic_test_face().to_json()).unwrap();
+        let mut doc: serde_json::Value = serde_json::from_str(&analytic_test_face().to_json()).unwrap();
         f(&mut doc);
         FaceModel::from_json(&doc.to_string())
     }
@@ -342,74 +268,26 @@ mod tests {
     #[test]
     fn each_bad_model_names_what_is_wrong() {
         use serde_json::json;
-        type Case = (
-            Box<dyn FnOnce(&mut serde_json::Value)>,
-            fn(&ModelError) -> bool,
-        );
+        type Case = (Box<dyn FnOnce(&mut serde_json::Value)>, fn(&ModelError) -> bool);
         let cases: Vec<Case> = vec![
-            (Box::new(|d| d["format"] = json!("obj")), |e| {
-                matches!(e, ModelError::Format { .. })
+            (Box::new(|d| d["format"] = json!("obj")), |e| matches!(e, ModelError::Format { .. })),
+            (Box::new(|d| d["version"] = json!(2)), |e| matches!(e, ModelError::Version { found: 2 })),
+            (Box::new(|d| d["curves"].as_array_mut().unwrap().truncate(27)), |e| {
+                matches!(e, ModelError::CurveCount { found: 27 })
             }),
-            (Box::new(|d| d["version"] = json!(2)), |e| {
-                matches!(e, ModelError::Version { found: 2 })
+            (Box::new(|d| d["curves"][4].as_array_mut().unwrap().pop().map(drop).unwrap()), |e| {
+                matches!(e, ModelError::PointCount { curve: 5, found: 22 })
             }),
-            (
-                Box::new(|d| d["curves"].as_array_mut().unwrap().truncate(27)),
-                |e| matches!(e, ModelError::CurveCount { found: 27 }),
-            ),
-            (
-                Box::new(|d| {
-                    d["curves"][4]
-                        .as_array_mut()
-                        .unwrap()
-                        .pop()
-                        .map(drop)
-                        .unwrap()
-                }),
-                |e| {
-                    matches!(
-                        e,
-                        ModelError::PointCount {
-                            curve: 5,
-                            found: 22
-                        }
-                    )
-                },
-            ),
             (Box::new(|d| d["curves"][2][7] = json!([1.0, 2.0])), |e| {
-                matches!(
-                    e,
-                    ModelError::CoordinateCount {
-                        curve: 3,
-                        point: 8,
-                        found: 2
-                    }
-                )
+                matches!(e, ModelError::CoordinateCount { curve: 3, point: 8, found: 2 })
             }),
-            (Box::new(|d| d["z_mirror"] = json!(5.0)), |e| {
-                matches!(e, ModelError::MirrorNotBehind { .. })
-            }),
+            (Box::new(|d| d["z_mirror"] = json!(5.0)), |e| matches!(e, ModelError::MirrorNotBehind { .. })),
             (Box::new(|d| d["curves"][13][11][1] = json!(-20.0)), |e| {
-                matches!(
-                    e,
-                    ModelError::NotAscending {
-                        curve: 14,
-                        below: 13,
-                        ..
-                    }
-                )
+                matches!(e, ModelError::NotAscending { curve: 14, below: 13, .. })
             }),
-            (Box::new(|d| d["colour"] = json!("red")), |e| {
-                matches!(e, ModelError::Json { .. })
-            }),
+            (Box::new(|d| d["colour"] = json!("red")), |e| matches!(e, ModelError::Json { .. })),
             (
-                Box::new(|d| {
-                    d.as_object_mut()
-                        .unwrap()
-                        .remove("z_mirror")
-                        .map(drop)
-                        .unwrap()
-                }),
+                Box::new(|d| d.as_object_mut().unwrap().remove("z_mirror").map(drop).unwrap()),
                 |e| matches!(e, ModelError::Json { message, .. } if message.contains("z_mirror")),
             ),
         ];
@@ -418,10 +296,7 @@ mod tests {
             assert!(expected(&err), "case {k}: unexpected error {err}");
         }
         let not_json = FaceModel::from_json("{\"format\": ").unwrap_err();
-        assert!(
-            matches!(not_json, ModelError::Json { line: 1, .. }),
-            "{not_json}"
-        );
+        assert!(matches!(not_json, ModelError::Json { line: 1, .. }), "{not_json}");
     }
 
     #[test]
@@ -430,21 +305,9 @@ mod tests {
         let mut curves = face.curves().to_vec();
         curves[20][3].z = f64::NAN;
         let err = FaceModel::new(face.meta().clone(), face.z_mirror(), curves).unwrap_err();
-        assert!(
-            matches!(
-                err,
-                ModelError::NonFinite {
-                    curve: 21,
-                    point: 4,
-                    axis: 'z',
-                    ..
-                }
-            ),
-            "{err}"
-        );
+        assert!(matches!(err, ModelError::NonFinite { curve: 21, point: 4, axis: 'z', .. }), "{err}");
         assert!(err.to_string().contains("curve 21, point 4"), "{err}");
-        let err =
-            FaceModel::new(face.meta().clone(), f64::INFINITY, face.curves().to_vec()).unwrap_err();
+        let err = FaceModel::new(face.meta().clone(), f64::INFINITY, face.curves().to_vec()).unwrap_err();
         assert!(matches!(err, ModelError::NonFiniteMirror { .. }));
     }
 }

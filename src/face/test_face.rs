@@ -49,17 +49,10 @@ fn radii(y: f64) -> (f64, f64) {
 /// Angles of points 1..=12 (right half) for anchors at the half-width rx.
 fn angles(anchors: &[(usize, f64)], rx: f64) -> [f64; 12] {
     let mut knots = vec![(1usize, -EDGE_ANGLE)];
-    knots.extend(
-        anchors
-            .iter()
-            .map(|&(i, x)| (i, -(x / rx).clamp(-1.0, 1.0).asin())),
-    );
+    knots.extend(anchors.iter().map(|&(i, x)| (i, -(x / rx).clamp(-1.0, 1.0).asin())));
     std::array::from_fn(|k| {
         let i = k + 1;
-        let s = knots
-            .windows(2)
-            .find(|w| w[0].0 <= i && i <= w[1].0)
-            .expect("anchors cover 1..=12");
+        let s = knots.windows(2).find(|w| w[0].0 <= i && i <= w[1].0).expect("anchors cover 1..=12");
         let t = (i - s[0].0) as f64 / (s[1].0 - s[0].0) as f64;
         s[0].1 + (s[1].1 - s[0].1) * t
     })
@@ -101,11 +94,7 @@ pub fn analytic_test_face() -> FaceModel {
             })
         })
         .collect();
-    let rearmost = curves
-        .iter()
-        .flatten()
-        .map(|p| p.z)
-        .fold(f64::INFINITY, f64::min);
+    let rearmost = curves.iter().flatten().map(|p| p.z).fold(f64::INFINITY, f64::min);
     let meta = ModelMeta {
         name: "analytic-test-face".into(),
         attribution: "Generated in code by pde-face".into(),
@@ -126,18 +115,9 @@ mod tests {
     fn the_test_face_follows_the_layout() {
         let f = analytic_test_face();
         assert_eq!(f.point(1, 12).y, -11.0);
-        assert!(
-            (f.point(8, 12).y - f.point(7, 12).y - 0.1).abs() < 1e-12,
-            "the lip line is 1 mm"
-        );
-        assert!(
-            (f.point(7, 6).x + 2.5).abs() < 1e-12 && (f.point(8, 18).x - 2.5).abs() < 1e-12,
-            "mouth corners"
-        );
-        assert!(
-            (f.point(19, 5).x + 4.6).abs() < 1e-12 && (f.point(19, 19).x - 4.6).abs() < 1e-12,
-            "eye corners"
-        );
+        assert!((f.point(8, 12).y - f.point(7, 12).y - 0.1).abs() < 1e-12, "the lip line is 1 mm");
+        assert!((f.point(7, 6).x + 2.5).abs() < 1e-12 && (f.point(8, 18).x - 2.5).abs() < 1e-12, "mouth corners");
+        assert!((f.point(19, 5).x + 4.6).abs() < 1e-12 && (f.point(19, 19).x - 4.6).abs() < 1e-12, "eye corners");
         assert_eq!(f.point(15, 12).x, 0.0);
         // Mirror-symmetric: point i and point 24 − i swap x.
         for j in 1..=28 {

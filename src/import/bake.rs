@@ -20,10 +20,7 @@ pub const MOUTH_INTERIOR: [u8; 3] = [70, 22, 26];
 /// face upright as one sees it: the forehead at the top, the face's right
 /// on the left. A renderer samples it at `(V, 1 − U)`.
 pub fn texel_uv(x: u32, y: u32, size: u32) -> (f64, f64) {
-    (
-        1.0 - (y as f64 + 0.5) / size as f64,
-        (x as f64 + 0.5) / size as f64,
-    )
+    (1.0 - (y as f64 + 0.5) / size as f64, (x as f64 + 0.5) / size as f64)
 }
 
 /// The patch (from 0) and its `(u, v)` at `(U, V)`: `U = (p + u) / 9`, `V = v / π`.
@@ -37,12 +34,7 @@ pub fn patch_at(big_u: f64, big_v: f64) -> (usize, f64, f64) {
 /// 18) in the (U, V) domain: `(U₇, U₈, V₆, V₁₈)`.
 pub fn mouth_strip() -> (f64, f64, f64, f64) {
     let v_of_point = |i: usize| (i as f64 - 0.5) / (SAMPLES / 2) as f64;
-    (
-        2.0 / 9.0,
-        (2.0 + 1.0 / 3.0) / 9.0,
-        v_of_point(6),
-        v_of_point(18),
-    )
+    (2.0 / 9.0, (2.0 + 1.0 / 3.0) / 9.0, v_of_point(6), v_of_point(18))
 }
 
 /// Bakes `texture` (the scan's, addressed by the scan's texture coordinates,
@@ -53,40 +45,34 @@ pub fn mouth_strip() -> (f64, f64, f64, f64) {
 /// (Rays along the surface's normal were tried first: the normals turn at
 /// the patches' joins, and the texture showed the joins as lines.) The strip between curves 7 and 8 is painted as the mouth's
 /// interior, fading out towards the corners.
-pub fn bake(
-    model: &FaceModel,
-    index: &ScanIndex,
-    texture: &RgbImage,
-    size: u32,
-) -> Result<RgbImage, ImportError> {
+pub fn bake(model: &FaceModel, index: &ScanIndex, texture: &RgbImage, size: u32) -> Result<RgbImage, ImportError> {
     if !(16..=8192).contains(&size) {
-        return Err(ImportError::Options {
-            message: format!("the texture size {size} is not between 16 and 8192"),
-        });
+        return Err(ImportError::Options { message: format!("the texture size {size} is not between 16 and 8192") });
     }
-    let surface =
-        face::surface(model, &SolverOptions::default()).map_err(|e| ImportError::Options {
-            message: format!("the model does not solve: {e}"),
-        })?;
+    let surface = face::surface(model, &SolverOptions::default())
+        .map_err(|e| ImportError::Options { message: format!("the model does not solve: {e}") })?;
     let (w, h) = texture.dimensions();
-    let (u7, u8, v6, v18) = mouth_strip();
-    let fade = 0.25 * (v18 - v6);
     Ok(RgbImage::from_fn(size, size, |x, y| {
         let (big_u, big_v) = texel_uv(x, y, size);
         let (p, u, v) = patch_at(big_u, big_v);
         let hit = index.nearest(surface.eval(p, u, v).position);
         let px = ((hit.uv.x * w as f64).floor() as i64).clamp(0, w as i64 - 1) as u32;
         let py = (((1.0 - hit.uv.y) * h as f64).floor() as i64).clamp(0, h as i64 - 1) as u32;
-        let skin = texture.get_pixel(px, py).0;
-        if big_u > u7 && big_u < u8 && big_v > v6 && big_v < v18 {
-            let t = ((big_v - v6).min(v18 - big_v) / fade).min(1.0);
-            Rgb(std::array::from_fn(|c| {
-                (skin[c] as f64 * (1.0 - t) + MOUTH_INTERIOR[c] as f64 * t).round() as u8
-            }))
-        } else {
-            Rgb(skin)
-        }
+        with_mouth_interior(texture.get_pixel(px, py).0, big_u, big_v)
     }))
+}
+
+/// `skin`, or towards [`MOUTH_INTERIOR`] where `(U, V)` lies in the strip
+/// between curves 7 and 8 and the mouth's corners: fully in its middle half,
+/// fading out towards the corners.
+pub fn with_mouth_interior(skin: [u8; 3], big_u: f64, big_v: f64) -> Rgb<u8> {
+    let (u7, u8, v6, v18) = mouth_strip();
+    if big_u > u7 && big_u < u8 && big_v > v6 && big_v < v18 {
+        let t = ((big_v - v6).min(v18 - big_v) / (0.25 * (v18 - v6))).min(1.0);
+        Rgb(std::array::from_fn(|c| (skin[c] as f64 * (1.0 - t) + MOUTH_INTERIOR[c] as f64 * t).round() as u8))
+    } else {
+        Rgb(skin)
+    }
 }
 
 #[cfg(test)]

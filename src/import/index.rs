@@ -31,8 +31,7 @@ impl<'a> ScanIndex<'a> {
     /// The first scan point on the ray `origin + t dir`, `0 ≤ t ≤ max`.
     pub fn first_hit(&self, origin: DVec3, dir: DVec3, max: f64) -> Option<ScanPoint> {
         let ray = Ray::new(origin, dir);
-        let (triangle, hit) =
-            CompositeShapeRef(&self.mesh).cast_local_ray_and_get_normal(&ray, max, false)?;
+        let (triangle, hit) = CompositeShapeRef(&self.mesh).cast_local_ray_and_get_normal(&ray, max, false)?;
         Some(self.point_on(triangle, origin + dir * hit.time_of_impact))
     }
 
@@ -48,26 +47,15 @@ impl<'a> ScanIndex<'a> {
     /// coordinate interpolated barycentrically there.
     fn point_on(&self, t: u32, p: DVec3) -> ScanPoint {
         let [a, b, c] = self.scan.triangles()[t as usize].map(|i| i as usize);
-        let (pa, pb, pc) = (
-            self.scan.positions()[a],
-            self.scan.positions()[b],
-            self.scan.positions()[c],
-        );
+        let (pa, pb, pc) = (self.scan.positions()[a], self.scan.positions()[b], self.scan.positions()[c]);
         let (e1, e2, d) = (pb - pa, pc - pa, p - pa);
         let (d11, d12, d22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
         let (d1, d2) = (d.dot(e1), d.dot(e2));
         let det = d11 * d22 - d12 * d12;
-        let (wb, wc) = if det.abs() > 0.0 {
-            ((d22 * d1 - d12 * d2) / det, (d11 * d2 - d12 * d1) / det)
-        } else {
-            (0.0, 0.0)
-        };
+        let (wb, wc) =
+            if det.abs() > 0.0 { ((d22 * d1 - d12 * d2) / det, (d11 * d2 - d12 * d1) / det) } else { (0.0, 0.0) };
         let uvs = self.scan.uvs();
         let uv = uvs[a] * (1.0 - wb - wc) + uvs[b] * wb + uvs[c] * wc;
-        ScanPoint {
-            position: p,
-            triangle: t,
-            uv,
-        }
+        ScanPoint { position: p, triangle: t, uv }
     }
 }

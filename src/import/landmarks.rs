@@ -116,10 +116,8 @@ impl FaceLandmarks {
         if let Some(top) = self.forehead_top {
             points.push(("forehead-top".into(), top));
         }
-        let lines: Vec<String> = points
-            .iter()
-            .map(|(n, p)| format!("  \"{n}\": [{}, {}, {}]", p.x, p.y, p.z))
-            .collect();
+        let lines: Vec<String> =
+            points.iter().map(|(n, p)| format!("  \"{n}\": [{}, {}, {}]", p.x, p.y, p.z)).collect();
         format!("{{\n{}\n}}\n", lines.join(",\n"))
     }
 
@@ -178,15 +176,8 @@ impl Frame {
     }
 }
 
-const IBUG_SIZES: [(&str, usize); 7] = [
-    ("jaw", 17),
-    ("eye", 6),
-    ("eye", 6),
-    ("brow", 5),
-    ("brow", 5),
-    ("nose", 9),
-    ("mouth", 20),
-];
+const IBUG_SIZES: [(&str, usize); 7] =
+    [("jaw", 17), ("eye", 6), ("eye", 6), ("brow", 5), ("brow", 5), ("nose", 9), ("mouth", 20)];
 
 impl LandmarkSet {
     /// Reads a landmark file's text (`what` names it in errors).
@@ -195,45 +186,31 @@ impl LandmarkSet {
             path: what.into(),
             message: format!("not JSON, at line {}, column {}: {e}", e.line(), e.column()),
         })?;
-        let bad = |message: String| ImportError::Landmarks {
-            path: what.into(),
-            message,
-        };
+        let bad = |message: String| ImportError::Landmarks { path: what.into(), message };
         if let Some(groups) = doc.get("groups").and_then(Value::as_object) {
             let group = groups
                 .values()
                 .find(|g| point_list(&g["landmarks"]["points"]).is_some_and(|p| p.len() == 68))
                 .ok_or_else(|| bad("no landmark group of 68 points (the iBUG scheme)".into()))?;
             let points = point_list(&group["landmarks"]["points"]).expect("checked above");
-            return ibug_groups(&points, group.get("labels"))
-                .map(LandmarkSet::Ibug)
-                .map_err(bad);
+            return ibug_groups(&points, group.get("labels")).map(LandmarkSet::Ibug).map_err(bad);
         }
-        let object = doc.as_object().ok_or_else(|| {
-            bad("neither menpo .ljson (with \"groups\") nor an object of named points".into())
-        })?;
+        let object = doc
+            .as_object()
+            .ok_or_else(|| bad("neither menpo .ljson (with \"groups\") nor an object of named points".into()))?;
         let mut named = BTreeMap::new();
         for (name, value) in object {
-            let p = point(value).ok_or_else(|| {
-                bad(format!(
-                    "the point {name:?} is not [x, y, z] of finite numbers"
-                ))
-            })?;
+            let p =
+                point(value).ok_or_else(|| bad(format!("the point {name:?} is not [x, y, z] of finite numbers")))?;
             named.insert(name.clone(), p);
         }
         if let Some(name) = REQUIRED_NAMES.iter().find(|n| !named.contains_key(**n)) {
-            return Err(ImportError::MissingLandmark {
-                path: what.into(),
-                name: name.to_string(),
-            });
+            return Err(ImportError::MissingLandmark { path: what.into(), name: name.to_string() });
         }
-        if let Some(name) = named.keys().find(|n| {
-            !REQUIRED_NAMES.contains(&n.as_str()) && !OPTIONAL_NAMES.contains(&n.as_str())
-        }) {
-            return Err(bad(format!(
-                "unknown landmark name {name:?}; the names are {}",
-                REQUIRED_NAMES.join(", ")
-            )));
+        if let Some(name) =
+            named.keys().find(|n| !REQUIRED_NAMES.contains(&n.as_str()) && !OPTIONAL_NAMES.contains(&n.as_str()))
+        {
+            return Err(bad(format!("unknown landmark name {name:?}; the names are {}", REQUIRED_NAMES.join(", "))));
         }
         Ok(LandmarkSet::Named(named))
     }
@@ -248,9 +225,7 @@ impl LandmarkSet {
                 extremes(&g.jaw, mean(&g.eyes[1]) - mean(&g.eyes[0])),
             ),
             LandmarkSet::Named(n) => {
-                let eye = |side: &str| {
-                    (n[&format!("eye-outer-{side}")] + n[&format!("eye-inner-{side}")]) / 2.0
-                };
+                let eye = |side: &str| (n[&format!("eye-outer-{side}")] + n[&format!("eye-inner-{side}")]) / 2.0;
                 (
                     [eye("right"), eye("left")],
                     (n["mouth-corner-right"] + n["mouth-corner-left"]) / 2.0,
@@ -269,12 +244,8 @@ impl LandmarkSet {
     pub fn frame(&self, units: Units) -> Result<Frame, ImportError> {
         let ([e0, e1], mouth, ears) = self.frame_features();
         let (eyes_mid, ears_mid) = ((e0 + e1) / 2.0, (ears[0] + ears[1]) / 2.0);
-        let degenerate = |message: &str| ImportError::DegenerateLandmarks {
-            message: message.into(),
-        };
-        let mut x = (e1 - e0)
-            .try_normalize()
-            .ok_or_else(|| degenerate("the two eyes coincide"))?;
+        let degenerate = |message: &str| ImportError::DegenerateLandmarks { message: message.into() };
+        let mut x = (e1 - e0).try_normalize().ok_or_else(|| degenerate("the two eyes coincide"))?;
         let ahead = eyes_mid - ears_mid;
         let z = (ahead - x * ahead.dot(x))
             .try_normalize()
@@ -286,11 +257,7 @@ impl LandmarkSet {
         let rotation = DMat3::from_cols(x, y, z).transpose();
         let (mid, level) = (rotation * eyes_mid, rotation * ears_mid);
         let origin = rotation.transpose() * DVec3::new(mid.x, level.y, level.z);
-        let frame = Frame {
-            rotation,
-            origin,
-            scale: units.to_cm(),
-        };
+        let frame = Frame { rotation, origin, scale: units.to_cm() };
         let eye_distance = frame.scale * (e1 - e0).length();
         if !(4.0..=10.0).contains(&eye_distance) {
             return Err(ImportError::Units {
@@ -309,23 +276,20 @@ impl LandmarkSet {
         match self {
             LandmarkSet::Named(n) => {
                 let get = |name: &str| n[name];
-                let pair =
-                    |stem: &str| [get(&format!("{stem}-right")), get(&format!("{stem}-left"))];
+                let pair = |stem: &str| [get(&format!("{stem}-right")), get(&format!("{stem}-left"))];
                 let brow_top = ["right", "left"].map(|side| {
                     // Without a given top, the higher of the brow's ends.
-                    n.get(&format!("brow-top-{side}"))
-                        .copied()
-                        .unwrap_or_else(|| {
-                            let (a, b) = (
-                                frame.apply(get(&format!("brow-outer-{side}"))),
-                                frame.apply(get(&format!("brow-inner-{side}"))),
-                            );
-                            if a.y > b.y {
-                                get(&format!("brow-outer-{side}"))
-                            } else {
-                                get(&format!("brow-inner-{side}"))
-                            }
-                        })
+                    n.get(&format!("brow-top-{side}")).copied().unwrap_or_else(|| {
+                        let (a, b) = (
+                            frame.apply(get(&format!("brow-outer-{side}"))),
+                            frame.apply(get(&format!("brow-inner-{side}"))),
+                        );
+                        if a.y > b.y {
+                            get(&format!("brow-outer-{side}"))
+                        } else {
+                            get(&format!("brow-inner-{side}"))
+                        }
+                    })
                 });
                 let raw = FaceLandmarks {
                     chin: get("chin"),
@@ -373,19 +337,13 @@ impl LandmarkSet {
                 let eye = |e: &[DVec3]| {
                     let across = by(e, |p| p.x.abs());
                     let lids = by(&across[1..5], |p| p.y);
-                    (
-                        across[5],
-                        across[0],
-                        (lids[2] + lids[3]) / 2.0,
-                        (lids[0] + lids[1]) / 2.0,
-                    )
+                    (across[5], across[0], (lids[2] + lids[3]) / 2.0, (lids[0] + lids[1]) / 2.0)
                 };
                 let brow = |b: &[DVec3]| {
                     let across = by(b, |p| p.x.abs());
                     (across[4], across[0], by(b, |p| p.y)[4])
                 };
-                let [(er_o, er_i, er_u, er_l), (el_o, el_i, el_u, el_l)] =
-                    [eye(&eyes[0]), eye(&eyes[1])];
+                let [(er_o, er_i, er_u, er_l), (el_o, el_i, el_u, el_l)] = [eye(&eyes[0]), eye(&eyes[1])];
                 let [(br_o, br_i, br_t), (bl_o, bl_i, bl_t)] = [brow(&brows[0]), brow(&brows[1])];
                 let jaw_by_x = by(&jaw, |p| p.x);
                 let mouth_by_x = by(&mouth, |p| p.x);
@@ -435,13 +393,7 @@ fn ibug_groups(points: &[DVec3], labels: Option<&Value>) -> Result<IbugGroups, S
                 let name = label["label"].as_str().unwrap_or("").to_lowercase();
                 let mask: Vec<usize> = label["mask"]
                     .as_array()
-                    .map(|m| {
-                        m.iter()
-                            .filter_map(Value::as_u64)
-                            .map(|i| i as usize)
-                            .filter(|&i| i < 68)
-                            .collect()
-                    })
+                    .map(|m| m.iter().filter_map(Value::as_u64).map(|i| i as usize).filter(|&i| i < 68).collect())
                     .unwrap_or_default();
                 let kind = if name.contains("brow") {
                     "brow"
@@ -469,10 +421,7 @@ fn ibug_groups(points: &[DVec3], labels: Option<&Value>) -> Result<IbugGroups, S
                 (42..48, "eye"),
                 (48..68, "mouth"),
             ];
-            found = order
-                .into_iter()
-                .map(|(r, kind)| (kind, points[r].to_vec()))
-                .collect();
+            found = order.into_iter().map(|(r, kind)| (kind, points[r].to_vec())).collect();
         }
     }
     let mut sizes: Vec<(&str, usize)> = found.iter().map(|(k, v)| (*k, v.len())).collect();
@@ -485,10 +434,7 @@ fn ibug_groups(points: &[DVec3], labels: Option<&Value>) -> Result<IbugGroups, S
         ));
     }
     let mut of = |kind: &str| {
-        let k = found
-            .iter()
-            .position(|(f, _)| *f == kind)
-            .expect("sizes matched");
+        let k = found.iter().position(|(f, _)| *f == kind).expect("sizes matched");
         found.remove(k).1
     };
     Ok(IbugGroups {
@@ -507,14 +453,8 @@ fn mean(points: &[DVec3]) -> DVec3 {
 /// The two points of `points` furthest apart along `axis`, lowest first.
 fn extremes(points: &[DVec3], axis: DVec3) -> [DVec3; 2] {
     let key = |p: &&DVec3| p.dot(axis);
-    let lo = *points
-        .iter()
-        .min_by(|a, b| key(a).total_cmp(&key(b)))
-        .expect("points");
-    let hi = *points
-        .iter()
-        .max_by(|a, b| key(a).total_cmp(&key(b)))
-        .expect("points");
+    let lo = *points.iter().min_by(|a, b| key(a).total_cmp(&key(b))).expect("points");
+    let hi = *points.iter().max_by(|a, b| key(a).total_cmp(&key(b))).expect("points");
     [lo, hi]
 }
 
@@ -543,27 +483,15 @@ pub(crate) mod tests {
     fn the_frame_of_an_upright_face_is_the_identity() {
         let set = LandmarkSet::from_json(&ljson(&synthetic_ibug(), None), "synthetic").unwrap();
         let frame = set.frame(Units::Centimetres).unwrap();
-        assert!(
-            frame.rotation.abs_diff_eq(DMat3::IDENTITY, 1e-12),
-            "{:?}",
-            frame.rotation
-        );
-        assert!(
-            close(frame.origin, DVec3::new(0.0, 1.6, 1.0)),
-            "{}",
-            frame.origin
-        );
+        assert!(frame.rotation.abs_diff_eq(DMat3::IDENTITY, 1e-12), "{:?}", frame.rotation);
+        assert!(close(frame.origin, DVec3::new(0.0, 1.6, 1.0)), "{}", frame.origin);
     }
 
     #[test]
     fn the_features_land_where_the_ibug_scheme_puts_them() {
         let p = synthetic_ibug();
         let set = LandmarkSet::from_json(&ljson(&p, None), "synthetic").unwrap();
-        let frame = Frame {
-            rotation: DMat3::IDENTITY,
-            origin: DVec3::ZERO,
-            scale: 1.0,
-        };
+        let frame = Frame { rotation: DMat3::IDENTITY, origin: DVec3::ZERO, scale: 1.0 };
         let f = set.face_landmarks(&frame).unwrap();
         assert!(close(f.chin, p[8]) && close(f.ears[0], p[0]) && close(f.ears[1], p[16]));
         assert!(close(f.mouth_corners[0], p[48]) && close(f.mouth_corners[1], p[54]));
@@ -571,10 +499,7 @@ pub(crate) mod tests {
         assert!(close(f.subnasale, p[33]) && close(f.nose_tip, p[30]));
         assert!(close(f.eye_outer[0], p[36]) && close(f.eye_inner[0], p[39]));
         assert!(close(f.eye_inner[1], p[42]) && close(f.eye_outer[1], p[45]));
-        assert!(
-            close(f.upper_lid[0], (p[37] + p[38]) / 2.0)
-                && close(f.lower_lid[1], (p[46] + p[47]) / 2.0)
-        );
+        assert!(close(f.upper_lid[0], (p[37] + p[38]) / 2.0) && close(f.lower_lid[1], (p[46] + p[47]) / 2.0));
         assert!(close(f.brow_outer[0], p[17]) && close(f.brow_inner[0], p[21]));
         assert!(close(f.brow_inner[1], p[22]) && close(f.brow_outer[1], p[26]));
     }
@@ -584,32 +509,18 @@ pub(crate) mod tests {
         let p = synthetic_ibug();
         let upright = {
             let set = LandmarkSet::from_json(&ljson(&p, None), "synthetic").unwrap();
-            set.face_landmarks(&set.frame(Units::Centimetres).unwrap())
-                .unwrap()
+            set.face_landmarks(&set.frame(Units::Centimetres).unwrap()).unwrap()
         };
         let turn = DQuat::from_euler(glam::EulerRot::YXZ, 0.7, -0.3, 0.2);
-        let moved: Vec<DVec3> = p
-            .iter()
-            .map(|&q| turn * (q * 10.0) + DVec3::new(30.0, -120.0, 45.0))
-            .collect();
+        let moved: Vec<DVec3> = p.iter().map(|&q| turn * (q * 10.0) + DVec3::new(30.0, -120.0, 45.0)).collect();
         let set = LandmarkSet::from_json(&ljson(&moved, None), "moved").unwrap();
-        let back = set
-            .face_landmarks(&set.frame(Units::Millimetres).unwrap())
-            .unwrap();
-        for (a, b) in [
-            (back.chin, upright.chin),
-            (back.nose_tip, upright.nose_tip),
-            (back.eye_outer[1], upright.eye_outer[1]),
-        ] {
+        let back = set.face_landmarks(&set.frame(Units::Millimetres).unwrap()).unwrap();
+        for (a, b) in
+            [(back.chin, upright.chin), (back.nose_tip, upright.nose_tip), (back.eye_outer[1], upright.eye_outer[1])]
+        {
             assert!((a - b).length() < 1e-9, "{a} vs {b}");
         }
-        assert!(
-            matches!(
-                set.frame(Units::Centimetres),
-                Err(ImportError::Units { .. })
-            ),
-            "mm read as cm"
-        );
+        assert!(matches!(set.frame(Units::Centimetres), Err(ImportError::Units { .. })), "mm read as cm");
     }
 
     #[test]
@@ -631,18 +542,13 @@ pub(crate) mod tests {
         for (range, label) in groups {
             let start = points.len();
             points.extend_from_slice(&p[range]);
-            labels
-                .push(json!({ "label": label, "mask": (start..points.len()).collect::<Vec<_>>() }));
+            labels.push(json!({ "label": label, "mask": (start..points.len()).collect::<Vec<_>>() }));
         }
-        let shuffled =
-            LandmarkSet::from_json(&ljson(&points, Some(json!(labels))), "labelled").unwrap();
+        let shuffled = LandmarkSet::from_json(&ljson(&points, Some(json!(labels))), "labelled").unwrap();
         let plain = LandmarkSet::from_json(&ljson(&p, None), "plain").unwrap();
         let frame = plain.frame(Units::Centimetres).unwrap();
         assert_eq!(shuffled.frame(Units::Centimetres).unwrap(), frame);
-        assert_eq!(
-            shuffled.face_landmarks(&frame).unwrap(),
-            plain.face_landmarks(&frame).unwrap()
-        );
+        assert_eq!(shuffled.face_landmarks(&frame).unwrap(), plain.face_landmarks(&frame).unwrap());
     }
 
     #[test]
@@ -674,63 +580,34 @@ pub(crate) mod tests {
         for (name, q) in pts {
             named.insert(name.into(), json!(q.to_array()));
         }
-        let set =
-            LandmarkSet::from_json(&Value::Object(named.clone()).to_string(), "named").unwrap();
-        let f = set
-            .face_landmarks(&set.frame(Units::Centimetres).unwrap())
-            .unwrap();
-        assert!(
-            (f.chin - DVec3::new(0.0, -12.6, 7.0)).length() < 1e-9,
-            "origin between the ears: {}",
-            f.chin
-        );
+        let set = LandmarkSet::from_json(&Value::Object(named.clone()).to_string(), "named").unwrap();
+        let f = set.face_landmarks(&set.frame(Units::Centimetres).unwrap()).unwrap();
+        assert!((f.chin - DVec3::new(0.0, -12.6, 7.0)).length() < 1e-9, "origin between the ears: {}", f.chin);
 
         let mut missing = named.clone();
         missing.remove("subnasale");
-        let err =
-            LandmarkSet::from_json(&Value::Object(missing).to_string(), "named.json").unwrap_err();
-        assert!(
-            matches!(&err, ImportError::MissingLandmark { name, .. } if name == "subnasale"),
-            "{err}"
-        );
+        let err = LandmarkSet::from_json(&Value::Object(missing).to_string(), "named.json").unwrap_err();
+        assert!(matches!(&err, ImportError::MissingLandmark { name, .. } if name == "subnasale"), "{err}");
 
         let mut swapped = named;
-        for stem in [
-            "ear",
-            "mouth-corner",
-            "eye-outer",
-            "eye-inner",
-            "upper-lid",
-            "lower-lid",
-            "brow-outer",
-            "brow-inner",
-        ] {
-            let (r, l) = (
-                swapped[&format!("{stem}-right")].clone(),
-                swapped[&format!("{stem}-left")].clone(),
-            );
+        for stem in
+            ["ear", "mouth-corner", "eye-outer", "eye-inner", "upper-lid", "lower-lid", "brow-outer", "brow-inner"]
+        {
+            let (r, l) = (swapped[&format!("{stem}-right")].clone(), swapped[&format!("{stem}-left")].clone());
             swapped.insert(format!("{stem}-right"), l);
             swapped.insert(format!("{stem}-left"), r);
         }
         let set = LandmarkSet::from_json(&Value::Object(swapped).to_string(), "swapped").unwrap();
-        let err = set
-            .face_landmarks(&set.frame(Units::Centimetres).unwrap())
-            .unwrap_err();
+        let err = set.face_landmarks(&set.frame(Units::Centimetres).unwrap()).unwrap_err();
         assert!(err.to_string().contains("swapped"), "{err}");
     }
 
     #[test]
     fn aligned_landmarks_round_trip_through_named_json() {
         let set = LandmarkSet::from_json(&ljson(&synthetic_ibug(), None), "synthetic").unwrap();
-        let f = set
-            .face_landmarks(&set.frame(Units::Centimetres).unwrap())
-            .unwrap();
+        let f = set.face_landmarks(&set.frame(Units::Centimetres).unwrap()).unwrap();
         let back = LandmarkSet::from_json(&f.to_named_json(), "round trip").unwrap();
-        let identity = Frame {
-            rotation: DMat3::IDENTITY,
-            origin: DVec3::ZERO,
-            scale: 1.0,
-        };
+        let identity = Frame { rotation: DMat3::IDENTITY, origin: DVec3::ZERO, scale: 1.0 };
         assert_eq!(back.face_landmarks(&identity).unwrap(), f);
     }
 
@@ -739,10 +616,7 @@ pub(crate) mod tests {
         let cases = [
             ("not json", "not JSON"),
             ("[1, 2]", "neither menpo"),
-            (
-                r#"{"groups": {"a": {"landmarks": {"points": [[0, 0, 0]]}}}}"#,
-                "68 points",
-            ),
+            (r#"{"groups": {"a": {"landmarks": {"points": [[0, 0, 0]]}}}}"#, "68 points"),
             (r#"{"chin": [0, 1]}"#, "\"chin\""),
         ];
         for (text, want) in cases {

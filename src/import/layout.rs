@@ -44,27 +44,9 @@ pub fn curve_heights(lm: &FaceLandmarks) -> Result<[f64; CURVES], ImportError> {
             (8, lm.lip_line.y + HALF_LIP_GAP, "the lip line"),
             (11, lm.subnasale.y, "the base of the nose"),
             (18, mean_y(&lm.lower_lid), "the lower lids"),
-            (
-                19,
-                mean_y(&[
-                    lm.eye_outer[0],
-                    lm.eye_outer[1],
-                    lm.eye_inner[0],
-                    lm.eye_inner[1],
-                ]),
-                "the eye corners",
-            ),
+            (19, mean_y(&[lm.eye_outer[0], lm.eye_outer[1], lm.eye_inner[0], lm.eye_inner[1]]), "the eye corners"),
             (20, mean_y(&lm.upper_lid), "the upper lids"),
-            (
-                23,
-                mean_y(&[
-                    lm.brow_outer[0],
-                    lm.brow_outer[1],
-                    lm.brow_inner[0],
-                    lm.brow_inner[1],
-                ]),
-                "the brows' ends",
-            ),
+            (23, mean_y(&[lm.brow_outer[0], lm.brow_outer[1], lm.brow_inner[0], lm.brow_inner[1]]), "the brows' ends"),
             (26, brow_tops, "the brows' tops"),
             (28, forehead, "the top of the forehead"),
         ];
@@ -80,8 +62,7 @@ pub fn curve_heights(lm: &FaceLandmarks) -> Result<[f64; CURVES], ImportError> {
         }
         let xs: Vec<f64> = anchors.iter().map(|a| a.0 as f64).collect();
         let ys: Vec<f64> = anchors.iter().map(|a| a.1).collect();
-        let mut h: [f64; CURVES] =
-            std::array::from_fn(|k| monotone_cubic(&xs, &ys, (k + 1) as f64));
+        let mut h: [f64; CURVES] = std::array::from_fn(|k| monotone_cubic(&xs, &ys, (k + 1) as f64));
         // Above the lip line the gaps grow geometrically from the lip gap, so
         // that patch 3, which starts with the 1 mm gap, does not fold.
         let (y8, y11) = (h[7], h[10]);
@@ -151,10 +132,7 @@ pub fn climbs_steadily(y: [f64; 4]) -> bool {
 /// steadily along the midline (see [`climbs_steadily`]): where its surface
 /// may fold.
 pub fn unsteady_patches(heights: &[f64; CURVES]) -> Vec<usize> {
-    (0..9)
-        .filter(|&p| !climbs_steadily(std::array::from_fn(|k| heights[3 * p + k])))
-        .map(|p| p + 1)
-        .collect()
+    (0..9).filter(|&p| !climbs_steadily(std::array::from_fn(|k| heights[3 * p + k]))).map(|p| p + 1).collect()
 }
 
 /// The monotone piecewise cubic Hermite interpolant of Fritsch and Carlson
@@ -193,34 +171,51 @@ pub fn monotone_cubic(xs: &[f64], ys: &[f64], x: f64) -> f64 {
 /// Rays per degree when a curve is cut from the scan.
 const RAYS_PER_DEGREE: usize = 4;
 
+/// A curve's front as cut from the scan: each half from the midline point
+/// outwards, the face's right half and its left half.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Front {
+    pub halves: [Vec<DVec3>; 2],
+}
+
 /// The front of the scan at height y: the outermost scan points on rays in
-/// the plane y from the vertical axis x = 0, z = 0, at angles −edge..edge
-/// from straight ahead (negative angles towards the face's right). Returns
-/// the points, right edge to left edge; the middle one is on the midline.
+/// the plane y from the vertical axis x = 0, z = 0, at angles from straight
+/// ahead out to `edge_degrees` on each side (towards the face's right, −x,
+/// and its left). Where a ray misses the scan, the curve cannot be cut: an
+/// error, unless `follow_mesh_edge`, when the half ends at the last ray that
+/// hit (for scans that are masks of the face, with no neck or sides).
 pub fn cut(
     index: &ScanIndex,
     y: f64,
     edge_degrees: f64,
+    follow_mesh_edge: bool,
     curve: usize,
-) -> Result<Vec<DVec3>, ImportError> {
+) -> Result<Front, ImportError> {
     let steps = (edge_degrees * RAYS_PER_DEGREE as f64).round() as usize;
     let far = 1000.0;
-    (0..=2 * steps)
-        .map(|k| {
-            let angle = (k as f64 - steps as f64) / RAYS_PER_DEGREE as f64;
-            let (s, c) = angle.to_radians().sin_cos();
-            let outward = DVec3::new(s, 0.0, c);
-            // A ray that grazes a shared edge can slip between its two
-            // triangles; a nudge far below the scan's detail finds the surface.
-            [0.0, 1e-7, -1e-7, 1e-5, -1e-5]
-                .iter()
-                .find_map(|dy| {
-                    index.first_hit(DVec3::new(0.0, y + dy, 0.0) + outward * far, -outward, far)
-                })
-                .map(|hit| DVec3::new(hit.position.x, y, hit.position.z))
-                .ok_or(ImportError::Coverage { curve, y, angle })
-        })
-        .collect()
+    let ray = |angle: f64| {
+        let (s, c) = angle.to_radians().sin_cos();
+        let outward = DVec3::new(s, 0.0, c);
+        // A ray that grazes a shared edge can slip between its two
+        // triangles; a nudge far below the scan's detail finds the surface.
+        [0.0, 1e-7, -1e-7, 1e-5, -1e-5]
+            .iter()
+            .find_map(|dy| index.first_hit(DVec3::new(0.0, y + dy, 0.0) + outward * far, -outward, far))
+            .map(|hit| DVec3::new(hit.position.x, y, hit.position.z))
+    };
+    let half = |sign: f64| -> Result<Vec<DVec3>, ImportError> {
+        let mut points = Vec::with_capacity(steps + 1);
+        for k in 0..=steps {
+            let angle = sign * k as f64 / RAYS_PER_DEGREE as f64;
+            match ray(angle) {
+                Some(p) => points.push(p),
+                None if follow_mesh_edge && k > 0 => break,
+                None => return Err(ImportError::Coverage { curve, y, angle }),
+            }
+        }
+        Ok(points)
+    };
+    Ok(Front { halves: [half(-1.0)?, half(1.0)?] })
 }
 
 /// Where the points of one half of a curve lie along it: `tau[i − 1]` is
@@ -231,23 +226,16 @@ pub type HalfLayout = [f64; 12];
 /// The layout of a half through its anchors `(point i, |x|)`: each anchor's
 /// point where the half first reaches that distance from the midline, and
 /// evenly spaced in arc length between anchors, the midline and the edge.
-pub fn half_layout(
-    half: &[DVec3],
-    anchors: &[(usize, f64)],
-    curve: usize,
-) -> Result<HalfLayout, ImportError> {
+pub fn half_layout(half: &[DVec3], anchors: &[(usize, f64)], curve: usize) -> Result<HalfLayout, ImportError> {
     let lengths = arc_lengths(half);
     let total = *lengths.last().expect("a half has points");
     let mut knots: Vec<(usize, f64)> = vec![(12, 0.0)];
     for &(i, x) in anchors {
-        let k = half
-            .iter()
-            .position(|p| p.x.abs() >= x)
-            .ok_or(ImportError::Coverage {
-                curve,
-                y: half[0].y,
-                angle: f64::NAN,
-            })?;
+        let k = half.iter().position(|p| p.x.abs() >= x).ok_or(ImportError::Coverage {
+            curve,
+            y: half[0].y,
+            angle: f64::NAN,
+        })?;
         let fraction = if k == 0 {
             0.0
         } else {
@@ -261,34 +249,30 @@ pub fn half_layout(
     knots.sort_by_key(|k| std::cmp::Reverse(k.0));
     Ok(std::array::from_fn(|k| {
         let i = k + 1;
-        let w = knots
-            .windows(2)
-            .find(|w| w[0].0 >= i && i >= w[1].0)
-            .expect("knots span 1..=12");
+        let w = knots.windows(2).find(|w| w[0].0 >= i && i >= w[1].0).expect("knots span 1..=12");
         let t = (w[0].0 - i) as f64 / (w[0].0 - w[1].0) as f64;
         w[0].1 + (w[1].1 - w[0].1) * t
     }))
 }
 
-/// The 23 points of a curve cut as `front` (right edge to left edge), laid
-/// out by the two halves' layouts.
-pub fn place_points(front: &[DVec3], layout: [HalfLayout; 2]) -> FaceCurve {
-    let mid = front.len() / 2;
-    let right: Vec<DVec3> = front[..=mid].iter().rev().copied().collect();
-    let left = &front[mid..];
+/// The 23 points of a curve cut as `front`, laid out by its two halves'
+/// layouts.
+pub fn place_points(front: &Front, layout: [HalfLayout; 2]) -> FaceCurve {
+    let [right, left] = &front.halves;
     let at = |half: &[DVec3], fraction: f64| {
+        if half.len() < 2 {
+            return half[0];
+        }
         let lengths = arc_lengths(half);
         let target = fraction * lengths.last().expect("points");
-        let k = lengths
-            .partition_point(|&s| s < target)
-            .clamp(1, half.len() - 1);
+        let k = lengths.partition_point(|&s| s < target).clamp(1, half.len() - 1);
         let t = (target - lengths[k - 1]) / (lengths[k] - lengths[k - 1]).max(f64::MIN_POSITIVE);
         half[k - 1].lerp(half[k], t.clamp(0.0, 1.0))
     };
     std::array::from_fn(|k| {
         let i = k + 1;
         if i <= 12 {
-            at(&right, layout[0][i - 1])
+            at(right, layout[0][i - 1])
         } else {
             at(left, layout[1][POINTS - i])
         }
@@ -317,41 +301,20 @@ pub fn bands(lm: &FaceLandmarks) -> Vec<Band> {
     let pair = |f: &dyn Fn(usize) -> Vec<(usize, f64)>| [f(0), f(1)];
     vec![
         (3, 11, pair(&|s| vec![(6, lm.mouth_corners[s].x.abs())])),
-        (
-            18,
-            20,
-            pair(&|s| vec![(5, lm.eye_outer[s].x.abs()), (10, lm.eye_inner[s].x.abs())]),
-        ),
-        (
-            23,
-            26,
-            pair(&|s| {
-                vec![
-                    (5, lm.brow_outer[s].x.abs()),
-                    (10, lm.brow_inner[s].x.abs()),
-                ]
-            }),
-        ),
+        (18, 20, pair(&|s| vec![(5, lm.eye_outer[s].x.abs()), (10, lm.eye_inner[s].x.abs())])),
+        (23, 26, pair(&|s| vec![(5, lm.brow_outer[s].x.abs()), (10, lm.brow_inner[s].x.abs())])),
     ]
 }
 
 /// The layouts of all 28 curves: each band curve's own, and for the curves
 /// between bands a blend of the nearest band curves' layouts, linear in the
 /// curve number (beyond the outer bands, the nearest band curve's).
-pub fn layouts(
-    fronts: &[Vec<DVec3>],
-    lm: &FaceLandmarks,
-) -> Result<Vec<[HalfLayout; 2]>, ImportError> {
+pub fn layouts(fronts: &[Front], lm: &FaceLandmarks) -> Result<Vec<[HalfLayout; 2]>, ImportError> {
     let mut own: Vec<Option<[HalfLayout; 2]>> = vec![None; CURVES];
     for (first, last, anchors) in bands(lm) {
         for j in first..=last {
-            let front = &fronts[j - 1];
-            let mid = front.len() / 2;
-            let right: Vec<DVec3> = front[..=mid].iter().rev().copied().collect();
-            own[j - 1] = Some([
-                half_layout(&right, &anchors[0], j)?,
-                half_layout(&front[mid..], &anchors[1], j)?,
-            ]);
+            let [right, left] = &fronts[j - 1].halves;
+            own[j - 1] = Some([half_layout(right, &anchors[0], j)?, half_layout(left, &anchors[1], j)?]);
         }
     }
     Ok((0..CURVES)
@@ -365,9 +328,7 @@ pub fn layouts(
                 (Some(b), Some(a)) => {
                     let t = (k - b) as f64 / (a - b) as f64;
                     let (lb, la) = (own[b].expect("found"), own[a].expect("found"));
-                    std::array::from_fn(|s| {
-                        std::array::from_fn(|i| lb[s][i] + (la[s][i] - lb[s][i]) * t)
-                    })
+                    std::array::from_fn(|s| std::array::from_fn(|i| lb[s][i] + (la[s][i] - lb[s][i]) * t))
                 }
                 (Some(n), None) | (None, Some(n)) => own[n].expect("found"),
                 (None, None) => unreachable!("the bands are not empty"),
@@ -408,37 +369,22 @@ mod tests {
     #[test]
     fn steady_climbs_and_folds_are_told_apart() {
         assert!(climbs_steadily([0.0, 1.0, 2.0, 3.0]));
-        assert!(
-            climbs_steadily([0.0, 0.1, 0.25, 0.45]),
-            "gently growing gaps"
-        );
+        assert!(climbs_steadily([0.0, 0.1, 0.25, 0.45]), "gently growing gaps");
         // Hand-worked: (0, 0.38, 2.71, 6.25) has slope d1 − d2/2 − d3/3 =
         // 0.38 − 0.975 + 0.247 < 0 at u = 0: the surface turns back.
         assert!(!climbs_steadily([0.0, 0.38, 2.71, 6.25]));
-        assert!(
-            !climbs_steadily([0.0, 1.0, 1.0, 2.0]),
-            "a flat step creases"
-        );
+        assert!(!climbs_steadily([0.0, 1.0, 1.0, 2.0]), "a flat step creases");
     }
 
     #[test]
     fn a_half_layout_puts_its_anchor_where_the_half_reaches_its_distance() {
         // A straight half from the midline out to x = 6, in 61 steps.
-        let half: Vec<DVec3> = (0..=60)
-            .map(|k| DVec3::new(-0.1 * k as f64, 0.0, 5.0))
-            .collect();
+        let half: Vec<DVec3> = (0..=60).map(|k| DVec3::new(-0.1 * k as f64, 0.0, 5.0)).collect();
         let tau = half_layout(&half, &[(6, 2.5)], 5).unwrap();
-        assert!(
-            (tau[5] - 2.5 / 6.0).abs() < 1e-12,
-            "point 6 at x = 2.5: {}",
-            tau[5]
-        );
+        assert!((tau[5] - 2.5 / 6.0).abs() < 1e-12, "point 6 at x = 2.5: {}", tau[5]);
         assert_eq!((tau[11], tau[0]), (0.0, 1.0));
         // Evenly spaced between the anchors: points 7..12 from 2.5/6 down to 0.
         assert!((tau[8] - 2.5 / 6.0 * 3.0 / 6.0).abs() < 1e-12);
-        assert!(matches!(
-            half_layout(&half, &[(6, 7.0)], 5),
-            Err(ImportError::Coverage { curve: 5, .. })
-        ));
+        assert!(matches!(half_layout(&half, &[(6, 7.0)], 5), Err(ImportError::Coverage { curve: 5, .. })));
     }
 }

@@ -10,6 +10,7 @@ mod bake;
 mod index;
 mod landmarks;
 mod layout;
+mod paint;
 mod scan;
 #[cfg(test)]
 pub(crate) mod test_data;
@@ -23,10 +24,9 @@ use crate::pde::{MeshOptions, SolverOptions};
 
 pub use bake::{bake, mouth_strip, patch_at, texel_uv, DEFAULT_TEXTURE_SIZE, MOUTH_INTERIOR};
 pub use index::{ScanIndex, ScanPoint};
-pub use landmarks::{
-    FaceLandmarks, Frame, IbugGroups, LandmarkSet, Units, OPTIONAL_NAMES, REQUIRED_NAMES,
-};
+pub use landmarks::{FaceLandmarks, Frame, IbugGroups, LandmarkSet, Units, OPTIONAL_NAMES, REQUIRED_NAMES};
 pub use layout::{climbs_steadily, curve_heights, monotone_cubic, unsteady_patches, HALF_LIP_GAP};
+pub use paint::{paint, Palette, DEFAULT_PALETTE, SOFT};
 pub use scan::Scan;
 
 /// Why an import failed. Each names the input at fault.
@@ -65,6 +65,10 @@ pub struct ImportOptions {
     /// The angle (degrees) from straight ahead, around the head's vertical
     /// axis, of the face's edges. Default [`DEFAULT_EDGE_DEGREES`].
     pub edge_degrees: f64,
+    /// Whether a curve may end where the scan does, short of the edge angle
+    /// (for scans that are masks of the face). Default false: such a scan is
+    /// refused, since the face would then lose its sides.
+    pub follow_mesh_edge: bool,
     /// The model's metadata.
     pub meta: ModelMeta,
 }
@@ -74,6 +78,7 @@ impl Default for ImportOptions {
         Self {
             units: Units::Centimetres,
             edge_degrees: DEFAULT_EDGE_DEGREES,
+            follow_mesh_edge: false,
             meta: ModelMeta::default(),
         }
     }
@@ -113,56 +118,32 @@ pub struct ImportedFace {
 }
 
 /// Makes a face model of `scan` with its `landmarks` (see the module docs).
-pub fn import_face(
-    scan: &Scan,
-    landmarks: &LandmarkSet,
-    options: &ImportOptions,
-) -> Result<ImportedFace, ImportError> {
+pub fn import_face(scan: &Scan, landmarks: &LandmarkSet, options: &ImportOptions) -> Result<ImportedFace, ImportError> {
     if !(options.edge_degrees > 10.0 && options.edge_degrees < 120.0) {
         return Err(ImportError::Options {
-            message: format!(
-                "the edge angle {}° is not between 10° and 120°",
-                options.edge_degrees
-            ),
+            message: format!("the edge angle {}° is not between 10° and 120°", options.edge_degrees),
         });
     }
     let frame = landmarks.frame(options.units)?;
     let lm = landmarks.face_landmarks(&frame)?;
     let scan = scan.map_positions(|p| frame.apply(p));
-    let (model, fit) =
-        {
-            let index = ScanIndex::new(&scan);
-            let heights = layout::curve_heights(&lm)?;
-            let fronts = heights
-                .iter()
-                .enumerate()
-                .map(|(k, &y)| layout::cut(&index, y, options.edge_degrees, k + 1))
-                .collect::<Result<Vec<_>, _>>()?;
-            let layouts = layout::layouts(&fronts, &lm)?;
-            let curves: Vec<_> = fronts
-                .iter()
-                .zip(layouts)
-                .map(|(front, l)| layout::place_points(front, l))
-                .collect();
-            let rearmost = curves
-                .iter()
-                .flatten()
-                .map(|p| p.z)
-                .fold(f64::INFINITY, f64::min);
-            let model = FaceModel::new(options.meta.clone(), rearmost - MIRROR_GAP, curves)
-                .map_err(|e| ImportError::Options {
-                    message: format!("the cut curves do not make a valid model: {e}"),
-                })?;
-            let fit = fit_report(&model, &index);
-            (model, fit)
-        };
-    Ok(ImportedFace {
-        model,
-        landmarks: lm,
-        frame,
-        scan,
-        fit,
-    })
+    let (model, fit) = {
+        let index = ScanIndex::new(&scan);
+        let heights = layout::curve_heights(&lm)?;
+        let fronts = heights
+            .iter()
+            .enumerate()
+            .map(|(k, &y)| layout::cut(&index, y, options.edge_degrees, options.follow_mesh_edge, k + 1))
+            .collect::<Result<Vec<_>, _>>()?;
+        let layouts = layout::layouts(&fronts, &lm)?;
+        let curves: Vec<_> = fronts.iter().zip(layouts).map(|(front, l)| layout::place_points(front, l)).collect();
+        let rearmost = curves.iter().flatten().map(|p| p.z).fold(f64::INFINITY, f64::min);
+        let model = FaceModel::new(options.meta.clone(), rearmost - MIRROR_GAP, curves)
+            .map_err(|e| ImportError::Options { message: format!("the cut curves do not make a valid model: {e}") })?;
+        let fit = fit_report(&model, &index);
+        (model, fit)
+    };
+    Ok(ImportedFace { model, landmarks: lm, frame, scan, fit })
 }
 
 /// Where `model` departs from the landmark layout (conventions §2) of `lm`
@@ -181,26 +162,17 @@ pub fn layout_check(model: &FaceModel, lm: &FaceLandmarks) -> Vec<String> {
         (20, mean_y(lm.upper_lid), "the upper lids"),
     ] {
         if (y(j) - want).abs() > 1e-6 {
-            found.push(format!(
-                "{what} (y = {want:.3}) is not on curve {j} (y = {:.3})",
-                y(j)
-            ));
+            found.push(format!("{what} (y = {want:.3}) is not on curve {j} (y = {:.3})", y(j)));
         }
     }
     if !(y(7) < lm.lip_line.y && lm.lip_line.y < y(8)) {
-        found.push(format!(
-            "the lip line (y = {:.3}) is not between curves 7 and 8",
-            lm.lip_line.y
-        ));
+        found.push(format!("the lip line (y = {:.3}) is not between curves 7 and 8", lm.lip_line.y));
     }
-    let half_step =
-        |j: usize, i: usize| (model.point(j, i + 1) - model.point(j, i - 1)).length() / 4.0;
+    let half_step = |j: usize, i: usize| (model.point(j, i + 1) - model.point(j, i - 1)).length() / 4.0;
     let mut on_point = |j: usize, i: usize, x: f64, what: &str| {
         let got = model.point(j, i).x;
         if (got - x).abs() > half_step(j, i) {
-            found.push(format!(
-                "{what} (x = {x:.3}) is not at point {i} of curve {j} (x = {got:.3})"
-            ));
+            found.push(format!("{what} (x = {x:.3}) is not at point {i} of curve {j} (x = {got:.3})"));
         }
     };
     for j in [7, 8] {
@@ -245,12 +217,7 @@ fn fit_report(model: &FaceModel, index: &ScanIndex) -> FitReport {
         .collect();
     d.sort_by(f64::total_cmp);
     let n = d.len();
-    FitReport {
-        mean: d.iter().sum::<f64>() / n as f64,
-        p95: d[(n * 95 / 100).min(n - 1)],
-        max: d[n - 1],
-        points: n,
-    }
+    FitReport { mean: d.iter().sum::<f64>() / n as f64, p95: d[(n * 95 / 100).min(n - 1)], max: d[n - 1], points: n }
 }
 
 #[cfg(test)]
@@ -260,8 +227,7 @@ mod tests {
     use crate::import::test_data::{synthetic_ibug_on_head, synthetic_scan};
 
     fn imported() -> ImportedFace {
-        let landmarks =
-            LandmarkSet::from_json(&ljson(&synthetic_ibug_on_head(), None), "synthetic").unwrap();
+        let landmarks = LandmarkSet::from_json(&ljson(&synthetic_ibug_on_head(), None), "synthetic").unwrap();
         import_face(&synthetic_scan(), &landmarks, &ImportOptions::default()).unwrap()
     }
 
@@ -269,10 +235,7 @@ mod tests {
     fn each_landmark_lands_on_its_layout_index() {
         let f = imported();
         assert_eq!(layout_check(&f.model, &f.landmarks), Vec::<String>::new());
-        assert!(
-            f.model.point(15, 12).x.abs() < 1e-9,
-            "point 12 on the midline"
-        );
+        assert!(f.model.point(15, 12).x.abs() < 1e-9, "point 12 on the midline");
     }
 
     #[test]
@@ -283,10 +246,7 @@ mod tests {
         lm.subnasale.y += 0.5;
         let found = layout_check(&f.model, &lm);
         assert_eq!(found.len(), 3, "{found:?}");
-        assert!(
-            found.iter().any(|m| m.contains("base of the nose")),
-            "{found:?}"
-        );
+        assert!(found.iter().any(|m| m.contains("base of the nose")), "{found:?}");
     }
 
     #[test]
@@ -305,16 +265,10 @@ mod tests {
             .copied()
             .filter(|t| t.iter().all(|&i| full.positions()[i as usize].y < 0.0))
             .collect();
-        let short = Scan::new(
-            full.positions().to_vec(),
-            full.uvs().to_vec(),
-            kept,
-            None,
-            std::path::Path::new("short"),
-        )
-        .unwrap();
-        let landmarks =
-            LandmarkSet::from_json(&ljson(&synthetic_ibug_on_head(), None), "synthetic").unwrap();
+        let short =
+            Scan::new(full.positions().to_vec(), full.uvs().to_vec(), kept, None, std::path::Path::new("short"))
+                .unwrap();
+        let landmarks = LandmarkSet::from_json(&ljson(&synthetic_ibug_on_head(), None), "synthetic").unwrap();
         let err = import_face(&short, &landmarks, &ImportOptions::default()).unwrap_err();
         assert!(matches!(err, ImportError::Coverage { .. }), "{err}");
     }

@@ -38,78 +38,38 @@ impl Scan {
         if uvs.len() != positions.len() {
             return Err(ImportError::Mesh {
                 path,
-                message: format!(
-                    "{} texture coordinates for {} vertices",
-                    uvs.len(),
-                    positions.len()
-                ),
+                message: format!("{} texture coordinates for {} vertices", uvs.len(), positions.len()),
             });
         }
         if let Some(v) = positions.iter().position(|p| !p.is_finite()) {
+            return Err(ImportError::Mesh { path, message: format!("vertex {} is not finite", v + 1) });
+        }
+        if let Some(t) = triangles.iter().position(|t| t.iter().any(|&i| i as usize >= positions.len())) {
             return Err(ImportError::Mesh {
                 path,
-                message: format!("vertex {} is not finite", v + 1),
+                message: format!("triangle {} names a vertex past the {} there are", t + 1, positions.len()),
             });
         }
-        if let Some(t) = triangles
-            .iter()
-            .position(|t| t.iter().any(|&i| i as usize >= positions.len()))
-        {
-            return Err(ImportError::Mesh {
-                path,
-                message: format!(
-                    "triangle {} names a vertex past the {} there are",
-                    t + 1,
-                    positions.len()
-                ),
-            });
-        }
-        Ok(Self {
-            positions,
-            uvs,
-            triangles,
-            texture,
-        })
+        Ok(Self { positions, uvs, triangles, texture })
     }
 
     /// Reads a Wavefront OBJ with texture coordinates (polygons are
     /// triangulated; all objects in the file are merged).
     pub fn from_obj(path: &Path) -> Result<Self, ImportError> {
-        let options = tobj::LoadOptions {
-            triangulate: true,
-            single_index: true,
-            ..Default::default()
-        };
-        let (models, materials) =
-            tobj::load_obj(path, &options).map_err(|e| ImportError::Mesh {
-                path: path.to_path_buf(),
-                message: e.to_string(),
-            })?;
+        let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
+        let (models, materials) = tobj::load_obj(path, &options)
+            .map_err(|e| ImportError::Mesh { path: path.to_path_buf(), message: e.to_string() })?;
         let (mut positions, mut uvs, mut triangles) = (Vec::new(), Vec::new(), Vec::new());
         for model in &models {
             let mesh = &model.mesh;
             let base = positions.len() as u32;
             let vertices = mesh.positions.len() / 3;
             if mesh.texcoords.len() / 2 != vertices {
-                return Err(ImportError::NoTextureCoordinates {
-                    path: path.to_path_buf(),
-                });
+                return Err(ImportError::NoTextureCoordinates { path: path.to_path_buf() });
             }
-            positions.extend(
-                mesh.positions
-                    .chunks_exact(3)
-                    .map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)),
-            );
-            uvs.extend(
-                mesh.texcoords
-                    .chunks_exact(2)
-                    .map(|t| DVec2::new(t[0] as f64, t[1] as f64)),
-            );
-            triangles.extend(
-                mesh.indices
-                    .chunks_exact(3)
-                    .map(|t| [base + t[0], base + t[1], base + t[2]]),
-            );
+            positions.extend(mesh.positions.chunks_exact(3).map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)));
+            uvs.extend(mesh.texcoords.chunks_exact(2).map(|t| DVec2::new(t[0] as f64, t[1] as f64)));
+            triangles.extend(mesh.indices.chunks_exact(3).map(|t| [base + t[0], base + t[1], base + t[2]]));
         }
         let texture = materials
             .ok()
@@ -137,10 +97,7 @@ impl Scan {
 
     /// The scan with every vertex mapped by `f` (texture coordinates kept).
     pub fn map_positions(&self, f: impl Fn(DVec3) -> DVec3) -> Self {
-        Self {
-            positions: self.positions.iter().map(|&p| f(p)).collect(),
-            ..self.clone()
-        }
+        Self { positions: self.positions.iter().map(|&p| f(p)).collect(), ..self.clone() }
     }
 }
 
@@ -167,29 +124,19 @@ mod tests {
         assert_eq!(scan.positions().len(), 4);
         assert_eq!(scan.triangles().len(), 2);
         assert_eq!(scan.uvs()[2], DVec2::new(1.0, 1.0));
-        assert_eq!(
-            scan.texture(),
-            Some(path.parent().unwrap().join("skin.jpg").as_path())
-        );
+        assert_eq!(scan.texture(), Some(path.parent().unwrap().join("skin.jpg").as_path()));
     }
 
     #[test]
     fn a_mesh_without_texture_coordinates_is_refused() {
         let path = write("bare.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-        assert!(matches!(
-            Scan::from_obj(&path),
-            Err(ImportError::NoTextureCoordinates { .. })
-        ));
+        assert!(matches!(Scan::from_obj(&path), Err(ImportError::NoTextureCoordinates { .. })));
     }
 
     #[test]
     fn a_missing_file_and_an_empty_mesh_say_so() {
         let err = Scan::from_obj(Path::new("/no/such/scan.obj")).unwrap_err();
-        assert!(
-            matches!(err, ImportError::Mesh { .. })
-                && err.to_string().contains("/no/such/scan.obj"),
-            "{err}"
-        );
+        assert!(matches!(err, ImportError::Mesh { .. }) && err.to_string().contains("/no/such/scan.obj"), "{err}");
         let path = write("empty.obj", "# nothing\n");
         assert!(matches!(
             Scan::from_obj(&path),

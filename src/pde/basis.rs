@@ -42,13 +42,8 @@ impl Group {
     pub fn new(kind: GroupKind, knots: [f64; 4]) -> Result<Self, SolveError> {
         let rows: [DVec4; 4] = knots.map(|u| raw(kind, u).0);
         let scale: [f64; 4] = rows.map(|r| 1.0 / r.abs().max_element());
-        let scaled = DMat4::from_cols(
-            rows[0] * scale[0],
-            rows[1] * scale[1],
-            rows[2] * scale[2],
-            rows[3] * scale[3],
-        )
-        .transpose();
+        let scaled = DMat4::from_cols(rows[0] * scale[0], rows[1] * scale[1], rows[2] * scale[2], rows[3] * scale[3])
+            .transpose();
         let inv = scaled.inverse();
         // (D M)^{-1} D: scale column l of the inverse by D_l.
         let inverse = DMat4::from_cols(
@@ -64,11 +59,7 @@ impl Group {
             };
             return Err(SolveError::BasisOverflow { rate });
         }
-        Ok(Self {
-            kind,
-            knots,
-            inverse,
-        })
+        Ok(Self { kind, knots, inverse })
     }
 
     pub fn kind(&self) -> GroupKind {
@@ -121,17 +112,11 @@ impl Group {
 /// `(e^{λ(u−1)}, e^{−λu}, u e^{λ(u−1)}, u e^{−λu})`, each at most 1 on [0, 1].
 pub fn raw(kind: GroupKind, u: f64) -> (DVec4, DVec4) {
     match kind {
-        GroupKind::Cubic => (
-            DVec4::new(1.0, u, u * u, u * u * u),
-            DVec4::new(0.0, 1.0, 2.0 * u, 3.0 * u * u),
-        ),
+        GroupKind::Cubic => (DVec4::new(1.0, u, u * u, u * u * u), DVec4::new(0.0, 1.0, 2.0 * u, 3.0 * u * u)),
         GroupKind::Exponential { rate: l } => {
             let ep = (l * (u - 1.0)).exp();
             let em = (-l * u).exp();
-            (
-                DVec4::new(ep, em, u * ep, u * em),
-                DVec4::new(l * ep, -l * em, ep * (1.0 + l * u), em * (1.0 - l * u)),
-            )
+            (DVec4::new(ep, em, u * ep, u * em), DVec4::new(l * ep, -l * em, ep * (1.0 + l * u), em * (1.0 - l * u)))
         }
     }
 }
@@ -178,11 +163,7 @@ mod tests {
 
     #[test]
     fn cardinal_functions_are_one_at_their_knot_and_zero_at_the_others() {
-        for kind in [
-            GroupKind::Cubic,
-            GroupKind::Exponential { rate: 1.0 },
-            GroupKind::Exponential { rate: 40.0 },
-        ] {
+        for kind in [GroupKind::Cubic, GroupKind::Exponential { rate: 1.0 }, GroupKind::Exponential { rate: 40.0 }] {
             let g = Group::new(kind, KNOTS).unwrap();
             for (k, &u) in KNOTS.iter().enumerate() {
                 // Through the raw basis, without the exact-knot shortcut.
@@ -207,11 +188,7 @@ mod tests {
                 let (_, d) = g.eval(u);
                 for l in 0..4 {
                     let fd = (p[l] - m[l]) / (2.0 * h);
-                    assert!(
-                        (fd - d[l]).abs() < 1e-6,
-                        "{kind:?} ψ'_{l}({u}): {fd} vs {}",
-                        d[l]
-                    );
+                    assert!((fd - d[l]).abs() < 1e-6, "{kind:?} ψ'_{l}({u}): {fd} vs {}", d[l]);
                 }
             }
         }
@@ -248,10 +225,7 @@ mod tests {
         let g = Group::new(GroupKind::Exponential { rate: 900.0 }, KNOTS).unwrap();
         for &u in &KNOTS {
             let (v, d) = g.eval(u);
-            assert!(
-                v.iter().chain(&d).all(|x| x.is_finite()),
-                "u = {u}: {v:?} {d:?}"
-            );
+            assert!(v.iter().chain(&d).all(|x| x.is_finite()), "u = {u}: {v:?} {d:?}");
         }
         let (v, _) = g.eval(0.5);
         assert!(v.iter().all(|x| x.is_finite()));

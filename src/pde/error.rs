@@ -5,14 +5,8 @@
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SolveError {
     /// `modes` is at or past the Nyquist limit of the samples.
-    #[error(
-        "modes N = {modes} is out of range: curves of {samples} samples resolve at most N = {max}"
-    )]
-    ModesOutOfRange {
-        modes: usize,
-        max: usize,
-        samples: usize,
-    },
+    #[error("modes N = {modes} is out of range: curves of {samples} samples resolve at most N = {max}")]
+    ModesOutOfRange { modes: usize, max: usize, samples: usize },
     /// `a` is not a finite positive number.
     #[error("the PDE parameter a = {a} is invalid: it must be a finite number greater than 0")]
     InvalidA { a: f64 },
@@ -23,9 +17,7 @@ pub enum SolveError {
     #[error("the mesh grid {nu} × {nv} is invalid: each side must be between 2 and {max}")]
     InvalidGrid { nu: usize, nv: usize, max: usize },
     /// The v-range is not finite and increasing, or is longer than 2π.
-    #[error(
-        "the v-range {v_range:?} is invalid: it must be finite, increasing and at most 2π long"
-    )]
+    #[error("the v-range {v_range:?} is invalid: it must be finite, increasing and at most 2π long")]
     InvalidVRange { v_range: [f64; 2] },
     /// The number of curves is not `3 P + 1` for some P ≥ 1.
     #[error("{count} curves cannot form patches: a chain of P patches needs 3 P + 1 curves (4, 7, 10, …, 28, …)")]
@@ -35,30 +27,15 @@ pub enum SolveError {
     TooFewSamples { curve: usize, found: usize },
     /// The curves do not all have the same number of samples.
     #[error("curve {curve} has {found} samples, but curve 1 has {expected}: all curves need the same count")]
-    SampleCount {
-        curve: usize,
-        found: usize,
-        expected: usize,
-    },
+    SampleCount { curve: usize, found: usize, expected: usize },
     /// A sample is NaN or infinite.
     #[error("curve {curve}, sample {sample} is not finite: {value:?}")]
-    NonFiniteSample {
-        curve: usize,
-        sample: usize,
-        value: [f64; 3],
-    },
+    NonFiniteSample { curve: usize, sample: usize, value: [f64; 3] },
     /// The exponential basis could not be represented: `a n` is so large that
     /// the interpolating functions overflow between the curves.
-    #[error(
-        "the exponential basis with decay rate {rate} cannot be represented in f64; lower a or N"
-    )]
+    #[error("the exponential basis with decay rate {rate} cannot be represented in f64; lower a or N")]
     BasisOverflow { rate: f64 },
     /// The solver was planned for other curves than those it was given.
     #[error("this mesher was planned for {expected_curves} curves of {expected_samples} samples, but got {curves} curves of {samples} samples")]
-    PlanMismatch {
-        expected_curves: usize,
-        expected_samples: usize,
-        curves: usize,
-        samples: usize,
-    },
+    PlanMismatch { expected_curves: usize, expected_samples: usize, curves: usize, samples: usize },
 }

@@ -78,13 +78,7 @@ mod tests {
 
     fn small_mesh() -> Mesh {
         let curves = smooth_chain(7, 46, CurveShape::Wavy);
-        let mut m = Mesher::new(
-            7,
-            46,
-            &SolverOptions::default(),
-            &MeshOptions::default().with_grid(4, 5),
-        )
-        .unwrap();
+        let mut m = Mesher::new(7, 46, &SolverOptions::default(), &MeshOptions::default().with_grid(4, 5)).unwrap();
         m.mesh(&curves).unwrap()
     }
 
@@ -96,15 +90,9 @@ mod tests {
         let text = String::from_utf8(out).unwrap();
         let count = |prefix: &str| text.lines().filter(|l| l.starts_with(prefix)).count();
         let vertices = (2 * 3 + 1) * 5;
-        assert_eq!(
-            (count("# "), count("v "), count("vt "), count("vn ")),
-            (2, vertices, vertices, vertices)
-        );
+        assert_eq!((count("# "), count("v "), count("vt "), count("vn ")), (2, vertices, vertices, vertices));
         assert_eq!(count("f "), 6 * 4 * 2);
-        assert!(
-            text.contains("\nf 1/1/1 2/2/2 7/7/7\n"),
-            "the first triangle, 1-based"
-        );
+        assert!(text.contains("\nf 1/1/1 2/2/2 7/7/7\n"), "the first triangle, 1-based");
     }
 
     #[test]
@@ -115,9 +103,6 @@ mod tests {
         // Patch 1's first row is patch 0's last: the same point, listed twice.
         assert_eq!(doc.positions[20 + 3], doc.positions[15 + 3]);
         assert_eq!(doc.indices.len(), 2 * 3 * 4 * 6);
-        assert_eq!(
-            *doc.indices.iter().max().unwrap() as usize,
-            doc.positions.len() - 1
-        );
+        assert_eq!(*doc.indices.iter().max().unwrap() as usize, doc.positions.len() - 1);
     }
 }

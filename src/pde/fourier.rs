@@ -46,32 +46,19 @@ pub fn sample_parameter(m: usize, samples: usize) -> f64 {
 /// (at least 4) of finite samples. Returns the sample count.
 pub fn validate_curves(curves: &[BoundaryCurve]) -> Result<usize, SolveError> {
     if curves.len() < 4 || !(curves.len() - 1).is_multiple_of(3) {
-        return Err(SolveError::CurveCount {
-            count: curves.len(),
-        });
+        return Err(SolveError::CurveCount { count: curves.len() });
     }
     let expected = curves[0].samples.len();
     if expected < 4 || !expected.is_multiple_of(2) {
-        return Err(SolveError::TooFewSamples {
-            curve: 1,
-            found: expected,
-        });
+        return Err(SolveError::TooFewSamples { curve: 1, found: expected });
     }
     for (c, curve) in curves.iter().enumerate() {
         if curve.samples.len() != expected {
-            return Err(SolveError::SampleCount {
-                curve: c + 1,
-                found: curve.samples.len(),
-                expected,
-            });
+            return Err(SolveError::SampleCount { curve: c + 1, found: curve.samples.len(), expected });
         }
         if let Some(m) = curve.samples.iter().position(|p| !p.is_finite()) {
             let value = curve.samples[m].to_array();
-            return Err(SolveError::NonFiniteSample {
-                curve: c + 1,
-                sample: m + 1,
-                value,
-            });
+            return Err(SolveError::NonFiniteSample { curve: c + 1, sample: m + 1, value });
         }
     }
     Ok(expected)
@@ -148,14 +135,7 @@ impl SeriesPlan {
                 synthesis[m * terms + modes + n] = sin;
             }
         }
-        Self {
-            samples,
-            modes,
-            transform,
-            synthesis,
-            columns: Vec::new(),
-            coefficients: Vec::new(),
-        }
+        Self { samples, modes, transform, synthesis, columns: Vec::new(), coefficients: Vec::new() }
     }
 
     pub fn samples(&self) -> usize {
@@ -171,50 +151,25 @@ impl SeriesPlan {
     /// Fits `series[c]` to `curves[c]` for every curve (each of `S` samples),
     /// reusing the storage of both.
     pub fn fit_all(&mut self, curves: &[BoundaryCurve], series: &mut Vec<CurveSeries>) {
-        let (s, n, terms, width) = (
-            self.samples,
-            self.modes,
-            2 * self.modes + 1,
-            3 * curves.len(),
-        );
+        let (s, n, terms, width) = (self.samples, self.modes, 2 * self.modes + 1, 3 * curves.len());
         self.columns.resize(s * width, 0.0);
         self.coefficients.resize(terms * width, 0.0);
         for (c, curve) in curves.iter().enumerate() {
             debug_assert_eq!(curve.samples.len(), s);
             for (m, p) in curve.samples.iter().enumerate() {
-                self.columns[m * width + 3 * c..m * width + 3 * c + 3]
-                    .copy_from_slice(&p.to_array());
+                self.columns[m * width + 3 * c..m * width + 3 * c + 3].copy_from_slice(&p.to_array());
             }
         }
-        f64::gemm(
-            terms,
-            s,
-            width,
-            &self.transform,
-            &self.columns,
-            &mut self.coefficients,
-        );
-        f64::gemm_into(
-            s,
-            terms,
-            width,
-            -1.0,
-            &self.synthesis,
-            &self.coefficients,
-            1.0,
-            &mut self.columns,
-        );
+        f64::gemm(terms, s, width, &self.transform, &self.columns, &mut self.coefficients);
+        f64::gemm_into(s, terms, width, -1.0, &self.synthesis, &self.coefficients, 1.0, &mut self.columns);
         series.resize_with(curves.len(), CurveSeries::default);
-        let at =
-            |table: &[f64], row: usize, c: usize| DVec3::from_slice(&table[row * width + 3 * c..]);
+        let at = |table: &[f64], row: usize, c: usize| DVec3::from_slice(&table[row * width + 3 * c..]);
         for (c, out) in series.iter_mut().enumerate() {
             out.mean = at(&self.coefficients, 0, c);
             out.cos.clear();
-            out.cos
-                .extend((1..=n).map(|k| at(&self.coefficients, k, c)));
+            out.cos.extend((1..=n).map(|k| at(&self.coefficients, k, c)));
             out.sin.clear();
-            out.sin
-                .extend((1..=n).map(|k| at(&self.coefficients, n + k, c)));
+            out.sin.extend((1..=n).map(|k| at(&self.coefficients, n + k, c)));
             out.residual.clear();
             out.residual.extend((0..s).map(|m| at(&self.columns, m, c)));
         }
@@ -236,11 +191,7 @@ mod tests {
     use super::*;
 
     fn curve(f: impl Fn(f64) -> DVec3, samples: usize) -> BoundaryCurve {
-        BoundaryCurve::new(
-            (0..samples)
-                .map(|m| f(sample_parameter(m, samples)))
-                .collect(),
-        )
+        BoundaryCurve::new((0..samples).map(|m| f(sample_parameter(m, samples))).collect())
     }
 
     #[test]
@@ -254,23 +205,12 @@ mod tests {
 
     #[test]
     fn a_trigonometric_polynomial_is_recovered_exactly_with_no_residual() {
-        let f = |v: f64| {
-            DVec3::new(
-                1.0 + 2.0 * v.cos() - 0.5 * (3.0 * v).sin(),
-                4.0,
-                0.25 * (2.0 * v).cos() + v.sin(),
-            )
-        };
+        let f = |v: f64| DVec3::new(1.0 + 2.0 * v.cos() - 0.5 * (3.0 * v).sin(), 4.0, 0.25 * (2.0 * v).cos() + v.sin());
         let series = SeriesPlan::new(46, 3).fit(&curve(f, 46));
         let close = |a: DVec3, b: DVec3| (a - b).length() < 1e-13;
         assert!(close(series.mean, DVec3::new(1.0, 4.0, 0.0)));
-        assert!(
-            close(series.cos[0], DVec3::new(2.0, 0.0, 0.0))
-                && close(series.sin[0], DVec3::new(0.0, 0.0, 1.0))
-        );
-        assert!(
-            close(series.cos[1], DVec3::new(0.0, 0.0, 0.25)) && close(series.sin[1], DVec3::ZERO)
-        );
+        assert!(close(series.cos[0], DVec3::new(2.0, 0.0, 0.0)) && close(series.sin[0], DVec3::new(0.0, 0.0, 1.0)));
+        assert!(close(series.cos[1], DVec3::new(0.0, 0.0, 0.25)) && close(series.sin[1], DVec3::ZERO));
         assert!(close(series.sin[2], DVec3::new(-0.5, 0.0, 0.0)));
         assert!(series.residual.iter().all(|d| d.length() < 1e-13));
         for v in [0.0, 0.7, 2.0, 5.5] {
@@ -285,19 +225,13 @@ mod tests {
         let series = SeriesPlan::new(46, 3).fit(&c);
         for (m, &p) in c.samples().iter().enumerate() {
             let (value, _) = series.eval(sample_parameter(m, 46));
-            assert!(
-                (value + series.residual[m] - p).length() < 1e-13,
-                "sample {m}"
-            );
+            assert!((value + series.residual[m] - p).length() < 1e-13, "sample {m}");
         }
     }
 
     #[test]
     fn the_series_derivative_matches_finite_differences() {
-        let c = curve(
-            |v| DVec3::new(v.cos() + (2.0 * v).sin(), (3.0 * v).cos(), 0.0),
-            46,
-        );
+        let c = curve(|v| DVec3::new(v.cos() + (2.0 * v).sin(), (3.0 * v).cos(), 0.0), 46);
         let series = SeriesPlan::new(46, 3).fit(&c);
         let h = 1e-6;
         for v in [0.3, 1.9] {
@@ -309,39 +243,16 @@ mod tests {
     #[test]
     fn bad_chains_are_refused_with_their_own_error() {
         let ok = curve(|v| DVec3::new(v.cos(), 0.0, v.sin()), 46);
-        assert!(matches!(
-            validate_curves(&vec![ok.clone(); 3]),
-            Err(SolveError::CurveCount { count: 3 })
-        ));
-        assert!(matches!(
-            validate_curves(&vec![ok.clone(); 5]),
-            Err(SolveError::CurveCount { count: 5 })
-        ));
+        assert!(matches!(validate_curves(&vec![ok.clone(); 3]), Err(SolveError::CurveCount { count: 3 })));
+        assert!(matches!(validate_curves(&vec![ok.clone(); 5]), Err(SolveError::CurveCount { count: 5 })));
         assert_eq!(validate_curves(&vec![ok.clone(); 28]), Ok(46));
         let mut bad = vec![ok.clone(); 7];
         bad[4] = curve(DVec3::splat, 44);
-        assert!(matches!(
-            validate_curves(&bad),
-            Err(SolveError::SampleCount {
-                curve: 5,
-                found: 44,
-                expected: 46
-            })
-        ));
+        assert!(matches!(validate_curves(&bad), Err(SolveError::SampleCount { curve: 5, found: 44, expected: 46 })));
         let mut bad = vec![ok.clone(); 7];
         bad[2].samples[9].y = f64::NAN;
-        assert!(matches!(
-            validate_curves(&bad),
-            Err(SolveError::NonFiniteSample {
-                curve: 3,
-                sample: 10,
-                ..
-            })
-        ));
+        assert!(matches!(validate_curves(&bad), Err(SolveError::NonFiniteSample { curve: 3, sample: 10, .. })));
         let odd = curve(DVec3::splat, 5);
-        assert!(matches!(
-            validate_curves(&vec![odd; 4]),
-            Err(SolveError::TooFewSamples { curve: 1, found: 5 })
-        ));
+        assert!(matches!(validate_curves(&vec![odd; 4]), Err(SolveError::TooFewSamples { curve: 1, found: 5 })));
     }
 }

@@ -4,16 +4,7 @@
 /// C `m × n`.
 pub trait Gemm: Sized + Copy {
     #[allow(clippy::too_many_arguments)]
-    fn gemm_into(
-        m: usize,
-        k: usize,
-        n: usize,
-        alpha: Self,
-        a: &[Self],
-        b: &[Self],
-        beta: Self,
-        c: &mut [Self],
-    ) {
+    fn gemm_into(m: usize, k: usize, n: usize, alpha: Self, a: &[Self], b: &[Self], beta: Self, c: &mut [Self]) {
         Self::gemm_strided(m, k, n, alpha, a, b, n, beta, c)
     }
 
@@ -51,10 +42,7 @@ macro_rules! impl_gemm {
                 c: &mut [$t],
             ) {
                 let b_len = if k == 0 { 0 } else { (k - 1) * rsb + n };
-                assert!(
-                    a.len() == m * k && b.len() >= b_len && rsb >= n && c.len() == m * n,
-                    "gemm shapes"
-                );
+                assert!(a.len() == m * k && b.len() >= b_len && rsb >= n && c.len() == m * n, "gemm shapes");
                 // SAFETY: the three slices were just checked to hold row-major
                 // matrices of the dimensions and strides passed.
                 unsafe {

@@ -9,16 +9,7 @@ use multiversion::multiversion;
 /// f32) and `hv_j = n (b cos_j − a sin_j)`.
 #[multiversion(targets("x86_64+avx2+fma"))]
 #[allow(clippy::too_many_arguments)]
-pub fn trig_row(
-    a: f64,
-    b: f64,
-    n: f64,
-    cos: &[f64],
-    sin: &[f64],
-    h: &mut [f64],
-    h32: &mut [f32],
-    hv32: &mut [f32],
-) {
+pub fn trig_row(a: f64, b: f64, n: f64, cos: &[f64], sin: &[f64], h: &mut [f64], h32: &mut [f32], hv32: &mut [f32]) {
     let len = h.len();
     let (cos, sin, h32, hv32) = (&cos[..len], &sin[..len], &mut h32[..len], &mut hv32[..len]);
     for j in 0..len {
@@ -31,13 +22,7 @@ pub fn trig_row(
 
 /// `out = Σ_k w_k rows[k]` and `dout = Σ_k s_k rows[k]` for four rows.
 #[multiversion(targets("x86_64+avx2+fma"))]
-pub fn combine_four(
-    rows: [&[f64]; 4],
-    weights: [f64; 4],
-    slopes: [f64; 4],
-    out: &mut [f64],
-    dout: &mut [f64],
-) {
+pub fn combine_four(rows: [&[f64]; 4], weights: [f64; 4], slopes: [f64; 4], out: &mut [f64], dout: &mut [f64]) {
     let len = out.len();
     let dout = &mut dout[..len];
     let [r0, r1, r2, r3] = rows.map(|r| &r[..len]);
@@ -57,13 +42,7 @@ pub fn unit_normals(xu: &[f32], du0: [f32; 3], xv: &[f32], out: &mut [f32]) {
     let nv = ux.len();
     let (nx, rest) = out.split_at_mut(nv);
     let (ny, nz) = rest.split_at_mut(nv);
-    let (vx, vy, vz, ny, nz) = (
-        &vx[..nv],
-        &vy[..nv],
-        &vz[..nv],
-        &mut ny[..nv],
-        &mut nz[..nv],
-    );
+    let (vx, vy, vz, ny, nz) = (&vx[..nv], &vy[..nv], &vz[..nv], &mut ny[..nv], &mut nz[..nv]);
     for j in 0..nv {
         let (ux, uy, uz) = (ux[j] + du0[0], uy[j] + du0[1], uz[j] + du0[2]);
         let cx = vy[j] * uz - vz[j] * uy;
@@ -78,20 +57,10 @@ pub fn unit_normals(xu: &[f32], du0: [f32; 3], xv: &[f32], out: &mut [f32]) {
 /// One row of the mesh: positions `x + offset` rounded to f32 and normals,
 /// from coordinate-major rows into interleaved vertices.
 #[multiversion(targets("x86_64+avx2+fma"))]
-pub fn write_row(
-    x: &[f64],
-    offset: [f64; 3],
-    n: &[f32],
-    positions: &mut [[f32; 3]],
-    normals: &mut [[f32; 3]],
-) {
+pub fn write_row(x: &[f64], offset: [f64; 3], n: &[f32], positions: &mut [[f32; 3]], normals: &mut [[f32; 3]]) {
     let (xs, ys, zs) = split3(x);
     for (out, ((x, y), z)) in positions.iter_mut().zip(xs.iter().zip(ys).zip(zs)) {
-        *out = [
-            (x + offset[0]) as f32,
-            (y + offset[1]) as f32,
-            (z + offset[2]) as f32,
-        ];
+        *out = [(x + offset[0]) as f32, (y + offset[1]) as f32, (z + offset[2]) as f32];
     }
     let (nx, ny, nz) = split3(n);
     for (out, ((x, y), z)) in normals.iter_mut().zip(nx.iter().zip(ny).zip(nz)) {

@@ -85,9 +85,8 @@ impl Mesh {
     /// An iterator over the unwelded points, patch by patch, each patch
     /// u-major then v: `P · nu · nv` welded-vertex indices.
     pub fn unwelded(&self) -> impl Iterator<Item = usize> + '_ {
-        (0..self.patches).flat_map(move |p| {
-            (0..self.nu).flat_map(move |i| (0..self.nv).map(move |j| self.vertex(p, i, j)))
-        })
+        (0..self.patches)
+            .flat_map(move |p| (0..self.nu).flat_map(move |i| (0..self.nv).map(move |j| self.vertex(p, i, j))))
     }
 }
 
@@ -186,20 +185,13 @@ impl Mesher {
             return Err(SolveError::CurveCount { count: curves });
         }
         if samples < 4 || !samples.is_multiple_of(2) {
-            return Err(SolveError::TooFewSamples {
-                curve: 1,
-                found: samples,
-            });
+            return Err(SolveError::TooFewSamples { curve: 1, found: samples });
         }
         options.validate(samples)?;
         mesh_options.validate()?;
         let ubasis = UBasis::new(options.modes, options.a, options.u_knots)?;
         let (nu, nv, groups) = (mesh_options.nu, mesh_options.nv, ubasis.group_count() - 1);
-        let (patches, rows, k) = (
-            (curves - 1) / 3,
-            nu.next_multiple_of(8),
-            CURVES_PER_PATCH * groups,
-        );
+        let (patches, rows, k) = ((curves - 1) / 3, nu.next_multiple_of(8), CURVES_PER_PATCH * groups);
         let mut lagrange = Vec::with_capacity(nu);
         let (mut basis, mut dbasis) = (vec![0.0; rows * k], vec![0.0; rows * k]);
         for i in 0..nu {
@@ -213,19 +205,13 @@ impl Mesher {
                 }
             }
         }
-        if basis
-            .iter()
-            .chain(&dbasis)
-            .any(|b| !b.is_finite() || b.abs() > f32::MAX as f64)
-        {
+        if basis.iter().chain(&dbasis).any(|b| !b.is_finite() || b.abs() > f32::MAX as f64) {
             return Err(SolveError::BasisOverflow { rate: options.w() });
         }
         let vs: Vec<f64> = (0..nv).map(|j| mesh_options.v_at(j)).collect();
         let stencils = vs.iter().map(|&v| Stencil::at(v, samples)).collect();
         let trig = |f: fn(f64) -> f64| -> Vec<f64> {
-            (1..=options.modes)
-                .flat_map(|n| vs.iter().map(move |&v| f(n as f64 * v)))
-                .collect()
+            (1..=options.modes).flat_map(|n| vs.iter().map(move |&v| f(n as f64 * v))).collect()
         };
         let (cos, sin) = (trig(f64::cos), trig(f64::sin));
         let (row, wide) = (3 * nv, 3 * nv * patches);
@@ -278,23 +264,12 @@ impl Mesher {
         for r in 0..rows {
             let u_global = r as f64 / (nu - 1) as f64;
             for j in 0..nv {
-                uvs.push([
-                    (u_global / patches as f64) as f32,
-                    (self.mesh_options.v_at(j) / PI) as f32,
-                ]);
+                uvs.push([(u_global / patches as f64) as f32, (self.mesh_options.v_at(j) / PI) as f32]);
             }
         }
         let mut indices = Vec::with_capacity((rows - 1) * (nv - 1) * 6);
         push_grid_triangles(&mut indices, 0, rows, nv);
-        Mesh {
-            patches,
-            nu,
-            nv,
-            positions: vec![[0.0; 3]; rows * nv],
-            normals: vec![[0.0; 3]; rows * nv],
-            uvs,
-            indices,
-        }
+        Mesh { patches, nu, nv, positions: vec![[0.0; 3]; rows * nv], normals: vec![[0.0; 3]; rows * nv], uvs, indices }
     }
 
     /// Solves the surface through `curves` and meshes it.
@@ -322,8 +297,7 @@ impl Mesher {
         }
         let (nu, nv) = (self.mesh_options.nu, self.mesh_options.nv);
         assert!(
-            (mesh.patches, mesh.nu, mesh.nv, mesh.positions.len())
-                == (self.patches, nu, nv, mesh.rows() * nv),
+            (mesh.patches, mesh.nu, mesh.nv, mesh.positions.len()) == (self.patches, nu, nv, mesh.rows() * nv),
             "the mesh was not made by this mesher"
         );
         self.plan.fit_all(curves, &mut self.series);
@@ -367,40 +341,25 @@ impl Mesher {
         let (row, wide) = (3 * nv, 3 * nv * self.patches);
         let series = &self.series[c];
         // (patch, l) of every patch that meets curve c.
-        let mut places = (c.div_ceil(3).saturating_sub(1)..=(c / 3).min(self.patches - 1))
-            .map(|p| (p, c - 3 * p));
+        let mut places = (c.div_ceil(3).saturating_sub(1)..=(c / 3).min(self.patches - 1)).map(|p| (p, c - 3 * p));
         let (p, l) = places.next().expect("every curve is in a patch");
         let at = |g: usize, axis: usize| (l * groups + g) * wide + p * row + axis * nv;
         let (h, h32, hv32) = (&mut self.h, &mut self.h32, &mut self.hv32);
         for n in 1..=modes {
-            let (cos, sin) = (
-                &self.cos[(n - 1) * nv..n * nv],
-                &self.sin[(n - 1) * nv..n * nv],
-            );
+            let (cos, sin) = (&self.cos[(n - 1) * nv..n * nv], &self.sin[(n - 1) * nv..n * nv]);
             let (a, b) = (series.cos[n - 1], series.sin[n - 1]);
             for axis in 0..3 {
                 let span = at(n - 1, axis)..at(n - 1, axis) + nv;
-                let (h, h32, hv32) = (
-                    &mut h[span.clone()],
-                    &mut h32[span.clone()],
-                    &mut hv32[span],
-                );
+                let (h, h32, hv32) = (&mut h[span.clone()], &mut h32[span.clone()], &mut hv32[span]);
                 kernels::trig_row(a[axis], b[axis], n as f64, cos, sin, h, h32, hv32);
             }
         }
         let width = 3 * self.curves;
         for axis in 0..3 {
             let span = at(modes, axis)..at(modes, axis) + nv;
-            let (h, h32, hv32) = (
-                &mut h[span.clone()],
-                &mut h32[span.clone()],
-                &mut hv32[span],
-            );
+            let (h, h32, hv32) = (&mut h[span.clone()], &mut h32[span.clone()], &mut hv32[span]);
             for j in 0..nv {
-                let (d, dd) = (
-                    self.residual[j * width + 3 * c + axis],
-                    self.dresidual[j * width + 3 * c + axis],
-                );
+                let (d, dd) = (self.residual[j * width + 3 * c + axis], self.dresidual[j * width + 3 * c + axis]);
                 (h[j], h32[j], hv32[j]) = (d, d as f32, dd as f32);
             }
         }
@@ -420,41 +379,12 @@ impl Mesher {
     /// of patches.
     fn products(&mut self, patches: std::ops::Range<usize>) {
         let row = 3 * self.mesh_options.nv;
-        let (m, k, n, wide) = (
-            self.rows,
-            CURVES_PER_PATCH * self.groups,
-            row * patches.len(),
-            row * self.patches,
-        );
-        let (x, xu, xv) = (
-            &mut self.x[..m * n],
-            &mut self.xu[..m * n],
-            &mut self.xv[..m * n],
-        );
+        let (m, k, n, wide) = (self.rows, CURVES_PER_PATCH * self.groups, row * patches.len(), row * self.patches);
+        let (x, xu, xv) = (&mut self.x[..m * n], &mut self.xu[..m * n], &mut self.xv[..m * n]);
         let from = patches.start * row;
         f64::gemm_strided(m, k, n, 1.0, &self.basis, &self.h[from..], wide, 0.0, x);
-        f32::gemm_strided(
-            m,
-            k,
-            n,
-            1.0,
-            &self.dbasis32,
-            &self.h32[from..],
-            wide,
-            0.0,
-            xu,
-        );
-        f32::gemm_strided(
-            m,
-            k,
-            n,
-            1.0,
-            &self.basis32,
-            &self.hv32[from..],
-            wide,
-            0.0,
-            xv,
-        );
+        f32::gemm_strided(m, k, n, 1.0, &self.dbasis32, &self.h32[from..], wide, 0.0, xu);
+        f32::gemm_strided(m, k, n, 1.0, &self.basis32, &self.hv32[from..], wide, 0.0, xv);
     }
 
     /// Copies patch p's products (at place `b` of its block) into the welded
@@ -469,9 +399,7 @@ impl Mesher {
         for i in 0..nu {
             let (lagrange, dlagrange) = self.lagrange[i];
             let mode0 = (0..4).fold(DVec3::ZERO, |s, l| s + means[l] * lagrange[l]);
-            let dmode0 = (0..4)
-                .fold(DVec3::ZERO, |s, l| s + means[l] * dlagrange[l])
-                .as_vec3();
+            let dmode0 = (0..4).fold(DVec3::ZERO, |s, l| s + means[l] * dlagrange[l]).as_vec3();
             let span = i * wide + b * row..i * wide + (b + 1) * row;
             kernels::unit_normals(
                 &self.xu[span.clone()],
@@ -517,10 +445,7 @@ mod tests {
     fn mesh_of(curves: &[BoundaryCurve], mesh_options: &MeshOptions) -> (Mesh, Surface) {
         let options = SolverOptions::default();
         let mut mesher = Mesher::new(curves.len(), 46, &options, mesh_options).unwrap();
-        (
-            mesher.mesh(curves).unwrap(),
-            Surface::new(curves, &options).unwrap(),
-        )
+        (mesher.mesh(curves).unwrap(), Surface::new(curves, &options).unwrap())
     }
 
     #[test]
@@ -562,18 +487,10 @@ mod tests {
         for p in 0..8 {
             for j in [0, 20, 40] {
                 let v = mo.v_at(j);
-                let want = (surface.eval(p, 1.0, v).normal()
-                    + surface.eval(p + 1, 0.0, v).normal())
-                .normalize();
+                let want = (surface.eval(p, 1.0, v).normal() + surface.eval(p + 1, 0.0, v).normal()).normalize();
                 let got = mesh.normals()[mesh.vertex(p + 1, 0, j)];
-                assert_eq!(
-                    mesh.vertex(p + 1, 0, j),
-                    mesh.vertex(p, 30, j),
-                    "the shared row is welded"
-                );
-                let err = (0..3)
-                    .map(|a| (got[a] - want.as_vec3()[a]).abs())
-                    .fold(0.0, f32::max);
+                assert_eq!(mesh.vertex(p + 1, 0, j), mesh.vertex(p, 30, j), "the shared row is welded");
+                let err = (0..3).map(|a| (got[a] - want.as_vec3()[a]).abs()).fold(0.0, f32::max);
                 assert!(err < 1e-5, "join {p}: {got:?} vs {want}");
             }
         }
@@ -587,10 +504,7 @@ mod tests {
         assert_eq!(uv(0, 0, 0), [0.0, 0.0]);
         assert_eq!(uv(8, 30, 40), [1.0, 1.0]);
         let [u, v] = uv(3, 15, 10);
-        assert!(
-            (u - (3.0 + 0.5) / 9.0).abs() < 1e-6 && (v - 0.25).abs() < 1e-6,
-            "{u} {v}"
-        );
+        assert!((u - (3.0 + 0.5) / 9.0).abs() < 1e-6 && (v - 0.25).abs() < 1e-6, "{u} {v}");
     }
 
     #[test]
@@ -599,42 +513,25 @@ mod tests {
         let (mesh, _) = mesh_of(&curves, &MeshOptions::default().with_grid(5, 6));
         let rows = mesh.rows();
         assert_eq!(mesh.indices().len(), (rows - 1) * 5 * 6);
-        assert!(mesh
-            .indices()
-            .iter()
-            .all(|&i| (i as usize) < mesh.positions().len()));
+        assert!(mesh.indices().iter().all(|&i| (i as usize) < mesh.positions().len()));
         let p = |i: u32| glam::Vec3::from_array(mesh.positions()[i as usize]);
         let n = |i: u32| glam::Vec3::from_array(mesh.normals()[i as usize]);
         for t in mesh.indices().chunks(3) {
             let face = (p(t[1]) - p(t[0])).cross(p(t[2]) - p(t[0]));
-            assert!(
-                face.dot(n(t[0]) + n(t[1]) + n(t[2])) > 0.0,
-                "triangle {t:?} winds against its normals"
-            );
+            assert!(face.dot(n(t[0]) + n(t[1]) + n(t[2])) > 0.0, "triangle {t:?} winds against its normals");
         }
     }
 
     #[test]
     fn a_failed_update_leaves_the_mesh_as_it_was() {
         let curves = smooth_chain(28, 46, CurveShape::Wavy);
-        let mut mesher =
-            Mesher::new(28, 46, &SolverOptions::default(), &MeshOptions::default()).unwrap();
+        let mut mesher = Mesher::new(28, 46, &SolverOptions::default(), &MeshOptions::default()).unwrap();
         let mut mesh = mesher.mesh(&curves).unwrap();
         let before = mesh.clone();
         let mut bad = curves.clone();
         bad[5] = BoundaryCurve::new(vec![DVec3::NAN; 46]);
-        assert!(matches!(
-            mesher.update(&bad, &mut mesh),
-            Err(SolveError::NonFiniteSample {
-                curve: 6,
-                sample: 1,
-                ..
-            })
-        ));
-        assert!(matches!(
-            mesher.update(&curves[..10], &mut mesh),
-            Err(SolveError::PlanMismatch { .. })
-        ));
+        assert!(matches!(mesher.update(&bad, &mut mesh), Err(SolveError::NonFiniteSample { curve: 6, sample: 1, .. })));
+        assert!(matches!(mesher.update(&curves[..10], &mut mesh), Err(SolveError::PlanMismatch { .. })));
         assert_eq!(mesh, before);
     }
 }

@@ -27,8 +27,8 @@ pub use export::{write_obj, MeshDocument};
 pub use fourier::{sample_parameter, BoundaryCurve, CurveSeries, SeriesPlan};
 pub use mesh::{Mesh, Mesher};
 pub use options::{
-    MeshOptions, SolverOptions, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV, DEFAULT_U_KNOTS,
-    DEFAULT_V_RANGE, MAX_GRID,
+    MeshOptions, SolverOptions, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV, DEFAULT_U_KNOTS, DEFAULT_V_RANGE,
+    MAX_GRID,
 };
 pub use spline::Stencil;
 pub use surface::{PatchCoefficients, Surface, SurfacePoint, CURVES_PER_PATCH};

@@ -40,11 +40,7 @@ pub struct SolverOptions {
 
 impl Default for SolverOptions {
     fn default() -> Self {
-        Self {
-            modes: DEFAULT_MODES,
-            a: DEFAULT_A,
-            u_knots: DEFAULT_U_KNOTS,
-        }
+        Self { modes: DEFAULT_MODES, a: DEFAULT_A, u_knots: DEFAULT_U_KNOTS }
     }
 }
 
@@ -76,11 +72,7 @@ impl SolverOptions {
     pub fn validate(&self, samples: usize) -> Result<(), SolveError> {
         let max = (samples / 2).saturating_sub(1);
         if self.modes > max {
-            return Err(SolveError::ModesOutOfRange {
-                modes: self.modes,
-                max,
-                samples,
-            });
+            return Err(SolveError::ModesOutOfRange { modes: self.modes, max, samples });
         }
         if !(self.a.is_finite() && self.a > 0.0) {
             return Err(SolveError::InvalidA { a: self.a });
@@ -112,11 +104,7 @@ pub struct MeshOptions {
 
 impl Default for MeshOptions {
     fn default() -> Self {
-        Self {
-            nu: DEFAULT_NU,
-            nv: DEFAULT_NV,
-            v_range: DEFAULT_V_RANGE,
-        }
+        Self { nu: DEFAULT_NU, nv: DEFAULT_NV, v_range: DEFAULT_V_RANGE }
     }
 }
 
@@ -138,17 +126,11 @@ impl MeshOptions {
     pub fn validate(&self) -> Result<(), SolveError> {
         let ok = |n: usize| (2..=MAX_GRID).contains(&n);
         if !ok(self.nu) || !ok(self.nv) {
-            return Err(SolveError::InvalidGrid {
-                nu: self.nu,
-                nv: self.nv,
-                max: MAX_GRID,
-            });
+            return Err(SolveError::InvalidGrid { nu: self.nu, nv: self.nv, max: MAX_GRID });
         }
         let [v0, v1] = self.v_range;
         if !(v0.is_finite() && v1.is_finite() && v0 < v1 && v1 - v0 <= 2.0 * PI + 1e-12) {
-            return Err(SolveError::InvalidVRange {
-                v_range: self.v_range,
-            });
+            return Err(SolveError::InvalidVRange { v_range: self.v_range });
         }
         Ok(())
     }
@@ -175,10 +157,7 @@ mod tests {
     #[test]
     fn defaults_are_the_papers() {
         let o = SolverOptions::default();
-        assert_eq!(
-            (o.modes, o.a, o.u_knots),
-            (3, 1.0, [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0])
-        );
+        assert_eq!((o.modes, o.a, o.u_knots), (3, 1.0, [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0]));
         assert_eq!(o.w(), 4.0);
         let m = MeshOptions::default();
         assert_eq!((m.nu, m.nv, m.v_range), (31, 41, [0.0, PI]));
@@ -190,48 +169,24 @@ mod tests {
         let o = SolverOptions::default();
         assert!(matches!(
             o.clone().with_modes(23).validate(46),
-            Err(SolveError::ModesOutOfRange {
-                modes: 23,
-                max: 22,
-                samples: 46
-            })
+            Err(SolveError::ModesOutOfRange { modes: 23, max: 22, samples: 46 })
         ));
         assert!(o.clone().with_modes(22).validate(46).is_ok());
         for a in [0.0, -1.0, f64::NAN, f64::INFINITY] {
-            assert!(
-                matches!(
-                    o.clone().with_a(a).validate(46),
-                    Err(SolveError::InvalidA { .. })
-                ),
-                "a = {a}"
-            );
+            assert!(matches!(o.clone().with_a(a).validate(46), Err(SolveError::InvalidA { .. })), "a = {a}");
         }
-        for k in [
-            [0.0, 0.5, 0.5, 1.0],
-            [0.1, 0.3, 0.6, 1.0],
-            [0.0, 0.3, 0.6, 0.9],
-            [0.0, f64::NAN, 0.6, 1.0],
-        ] {
+        for k in [[0.0, 0.5, 0.5, 1.0], [0.1, 0.3, 0.6, 1.0], [0.0, 0.3, 0.6, 0.9], [0.0, f64::NAN, 0.6, 1.0]] {
             assert!(
-                matches!(
-                    o.clone().with_u_knots(k).validate(46),
-                    Err(SolveError::InvalidUKnots { .. })
-                ),
+                matches!(o.clone().with_u_knots(k).validate(46), Err(SolveError::InvalidUKnots { .. })),
                 "knots {k:?}"
             );
         }
         let m = MeshOptions::default();
         for (nu, nv) in [(1, 41), (31, 0), (MAX_GRID + 1, 2)] {
-            assert!(matches!(
-                m.clone().with_grid(nu, nv).validate(),
-                Err(SolveError::InvalidGrid { .. })
-            ));
+            assert!(matches!(m.clone().with_grid(nu, nv).validate(), Err(SolveError::InvalidGrid { .. })));
         }
         for r in [[1.0, 1.0], [0.0, 7.0], [f64::NAN, 1.0], [2.0, 1.0]] {
-            assert!(matches!(
-                m.clone().with_v_range(r).validate(),
-                Err(SolveError::InvalidVRange { .. })
-            ));
+            assert!(matches!(m.clone().with_v_range(r).validate(), Err(SolveError::InvalidVRange { .. })));
         }
     }
 

@@ -40,11 +40,7 @@ impl Stencil {
             0.5 * (3.0 * s2 - 2.0 * s) / h,
         ];
         let indices = std::array::from_fn(|k| (m + samples - 1 + k) % samples);
-        Self {
-            indices,
-            weights,
-            slopes,
-        }
+        Self { indices, weights, slopes }
     }
 
     /// The spline and its derivative from `values` (one per sample, as many
@@ -77,11 +73,7 @@ mod tests {
         let values: Vec<f64> = (0..46).map(|m| ((m * 7) % 11) as f64 - 3.0).collect();
         for m in 0..46 {
             let (v, _) = Stencil::at(sample_parameter(m, 46), 46).apply(&values);
-            assert!(
-                (v - values[m]).abs() < 1e-12,
-                "sample {m}: {v} vs {}",
-                values[m]
-            );
+            assert!((v - values[m]).abs() < 1e-12, "sample {m}: {v} vs {}", values[m]);
         }
     }
 
@@ -93,15 +85,9 @@ mod tests {
         assert_eq!(at_zero.indices, [6, 7, 0, 1]);
         let at_tau = Stencil::at(TAU, 8);
         let (a, b) = (at_zero.apply(&values), at_tau.apply(&values));
-        assert!(
-            (a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-9,
-            "{a:?} vs {b:?}"
-        );
+        assert!((a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-9, "{a:?} vs {b:?}");
         // Hand-worked: at s = ½ the weights are (−1, 9, 9, −1)/16.
-        assert_eq!(
-            at_zero.weights,
-            [-1.0 / 16.0, 9.0 / 16.0, 9.0 / 16.0, -1.0 / 16.0]
-        );
+        assert_eq!(at_zero.weights, [-1.0 / 16.0, 9.0 / 16.0, 9.0 / 16.0, -1.0 / 16.0]);
     }
 
     #[test]
@@ -122,17 +108,13 @@ mod tests {
         let values: Vec<f64> = (0..46).map(|m| (m as f64 * 0.9).sin() * 3.0).collect();
         let eps = 1e-7;
         for v in [0.05, 1.234, 4.0] {
-            let fd = (Stencil::at(v + eps, 46).apply(&values).0
-                - Stencil::at(v - eps, 46).apply(&values).0)
-                / (2.0 * eps);
+            let fd =
+                (Stencil::at(v + eps, 46).apply(&values).0 - Stencil::at(v - eps, 46).apply(&values).0) / (2.0 * eps);
             assert!((fd - Stencil::at(v, 46).apply(&values).1).abs() < 1e-5);
         }
         let vm = sample_parameter(10, 46);
         let left = Stencil::at(vm - 1e-12, 46).apply(&values).1;
         let right = Stencil::at(vm, 46).apply(&values).1;
-        assert!(
-            (left - right).abs() < 1e-6,
-            "C¹ at a sample: {left} vs {right}"
-        );
+        assert!((left - right).abs() < 1e-6, "C¹ at a sample: {left} vs {right}");
     }
 }

@@ -74,12 +74,7 @@ impl Surface {
         let basis = UBasis::new(options.modes, options.a, options.u_knots)?;
         let mut series = Vec::with_capacity(curves.len());
         SeriesPlan::new(samples, options.modes).fit_all(curves, &mut series);
-        Ok(Self {
-            options: options.clone(),
-            samples,
-            basis,
-            series,
-        })
+        Ok(Self { options: options.clone(), samples, basis, series })
     }
 
     pub fn options(&self) -> &SolverOptions {
@@ -109,17 +104,9 @@ impl Surface {
     /// # Panics
     /// If `patch >= self.patch_count()`.
     pub fn eval(&self, patch: usize, u: f64, v: f64) -> SurfacePoint {
-        assert!(
-            patch < self.patch_count(),
-            "patch {patch} of {}",
-            self.patch_count()
-        );
+        assert!(patch < self.patch_count(), "patch {patch} of {}", self.patch_count());
         let stencil = Stencil::at(v, self.samples);
-        let mut point = SurfacePoint {
-            position: DVec3::ZERO,
-            du: DVec3::ZERO,
-            dv: DVec3::ZERO,
-        };
+        let mut point = SurfacePoint { position: DVec3::ZERO, du: DVec3::ZERO, dv: DVec3::ZERO };
         for (g, group) in self.basis.groups().iter().enumerate() {
             let (psi, dpsi) = group.eval(u);
             for l in 0..CURVES_PER_PATCH {
@@ -156,27 +143,15 @@ impl Surface {
     /// # Panics
     /// If `patch >= self.patch_count()`.
     pub fn coefficients(&self, patch: usize) -> PatchCoefficients {
-        assert!(
-            patch < self.patch_count(),
-            "patch {patch} of {}",
-            self.patch_count()
-        );
+        assert!(patch < self.patch_count(), "patch {patch} of {}", self.patch_count());
         let curves = &self.series[3 * patch..3 * patch + 4];
-        let knot_values = |f: &dyn Fn(&CurveSeries) -> DVec3| -> [DVec3; 4] {
-            std::array::from_fn(|l| f(&curves[l]))
-        };
+        let knot_values = |f: &dyn Fn(&CurveSeries) -> DVec3| -> [DVec3; 4] { std::array::from_fn(|l| f(&curves[l])) };
         let groups = self.basis.groups();
         let modes = self.options.modes;
         let a0 = groups[0].coefficients(knot_values(&|s| s.mean));
-        let a = (1..=modes)
-            .map(|n| groups[n].coefficients(knot_values(&|s| s.cos[n - 1])))
-            .collect();
-        let b = (1..=modes)
-            .map(|n| groups[n].coefficients(knot_values(&|s| s.sin[n - 1])))
-            .collect();
-        let r = (0..self.samples)
-            .map(|m| groups[modes + 1].coefficients(knot_values(&|s| s.residual[m])))
-            .collect();
+        let a = (1..=modes).map(|n| groups[n].coefficients(knot_values(&|s| s.cos[n - 1]))).collect();
+        let b = (1..=modes).map(|n| groups[n].coefficients(knot_values(&|s| s.sin[n - 1]))).collect();
+        let r = (0..self.samples).map(|m| groups[modes + 1].coefficients(knot_values(&|s| s.residual[m]))).collect();
         let rates = groups[1..]
             .iter()
             .map(|g| match g.kind() {
@@ -206,18 +181,10 @@ mod tests {
         let curves = smooth_chain(28, 46, CurveShape::Wavy);
         let s = Surface::new(&curves, &SolverOptions::default()).unwrap();
         for (c, curve) in curves.iter().enumerate() {
-            let (patch, u) = if c == 27 {
-                (8, 1.0)
-            } else {
-                (c / 3, (c % 3) as f64 / 3.0)
-            };
+            let (patch, u) = if c == 27 { (8, 1.0) } else { (c / 3, (c % 3) as f64 / 3.0) };
             for (m, &p) in curve.samples().iter().enumerate() {
                 let got = s.eval(patch, u, s.sample_parameter(m)).position;
-                assert!(
-                    (got - p).length() < 1e-12,
-                    "curve {} sample {m}: {got} vs {p}",
-                    c + 1
-                );
+                assert!((got - p).length() < 1e-12, "curve {} sample {m}: {got} vs {p}", c + 1);
             }
         }
     }
@@ -236,8 +203,7 @@ mod tests {
                 let a0 = k.a0[0] + k.a0[1] * u + k.a0[2] * u * u + k.a0[3] * u * u * u;
                 let exp_term = |c: &[DVec3; 4], rate: f64| {
                     // Scaled form: (c1 + c3 u) e^{λ(u−1)} + (c2 + c4 u) e^{−λu}.
-                    (c[0] + c[2] * u) * (rate * (u - 1.0)).exp()
-                        + (c[1] + c[3] * u) * (-rate * u).exp()
+                    (c[0] + c[2] * u) * (rate * (u - 1.0)).exp() + (c[1] + c[3] * u) * (-rate * u).exp()
                 };
                 let mut x = a0;
                 for n in 1..=4 {
@@ -247,20 +213,11 @@ mod tests {
                 }
                 x += exp_term(&k.r[m], k.rates[4]);
                 let got = s.eval(patch, u, v).position;
-                assert!(
-                    (x - got).length() < 1e-10,
-                    "patch {patch} u {u} m {m}: {x} vs {got}"
-                );
+                assert!((x - got).length() < 1e-10, "patch {patch} u {u} m {m}: {x} vs {got}");
             }
         }
         let rates = s.coefficients(0).rates;
-        assert!(
-            rates
-                .iter()
-                .zip([1.3, 2.6, 3.9, 5.2, 6.5])
-                .all(|(r, want)| (r - want).abs() < 1e-12),
-            "{rates:?}"
-        );
+        assert!(rates.iter().zip([1.3, 2.6, 3.9, 5.2, 6.5]).all(|(r, want)| (r - want).abs() < 1e-12), "{rates:?}");
     }
 
     #[test]
@@ -271,21 +228,11 @@ mod tests {
         for patch in [0, 4, 8] {
             for (u, v) in [(0.05, 0.3), (0.5, 1.57), (0.77, 2.9), (0.33, 4.4)] {
                 let p = s.eval(patch, u, v);
-                let fu = (s.eval(patch, u + h, v).position - s.eval(patch, u - h, v).position)
-                    / (2.0 * h);
-                let fv = (s.eval(patch, u, v + h).position - s.eval(patch, u, v - h).position)
-                    / (2.0 * h);
+                let fu = (s.eval(patch, u + h, v).position - s.eval(patch, u - h, v).position) / (2.0 * h);
+                let fv = (s.eval(patch, u, v + h).position - s.eval(patch, u, v - h).position) / (2.0 * h);
                 let scale = 1.0 + p.du.length() + p.dv.length();
-                assert!(
-                    (fu - p.du).length() < 1e-6 * scale,
-                    "X_u at p{patch} ({u},{v}): {fu} vs {}",
-                    p.du
-                );
-                assert!(
-                    (fv - p.dv).length() < 1e-6 * scale,
-                    "X_v at p{patch} ({u},{v}): {fv} vs {}",
-                    p.dv
-                );
+                assert!((fu - p.du).length() < 1e-6 * scale, "X_u at p{patch} ({u},{v}): {fu} vs {}", p.du);
+                assert!((fv - p.dv).length() < 1e-6 * scale, "X_v at p{patch} ({u},{v}): {fv} vs {}", p.dv);
             }
         }
     }
@@ -298,15 +245,8 @@ mod tests {
             for k in 0..=60 {
                 let v = std::f64::consts::TAU * k as f64 / 60.0;
                 let (a, b) = (s.eval(p, 1.0, v), s.eval(p + 1, 0.0, v));
-                assert!(
-                    (a.position - b.position).length() < 1e-12,
-                    "join {p}/{} at v {v}",
-                    p + 1
-                );
-                assert!(
-                    (a.dv - b.dv).length() < 1e-10,
-                    "X_v along the shared curve at join {p}"
-                );
+                assert!((a.position - b.position).length() < 1e-12, "join {p}/{} at v {v}", p + 1);
+                assert!((a.dv - b.dv).length() < 1e-10, "X_v along the shared curve at join {p}");
             }
         }
     }
@@ -335,25 +275,14 @@ mod tests {
         let s = Surface::new(&curves, &SolverOptions::default()).unwrap();
         for p in 0..3 {
             for u in [0.0, 0.1, 0.25, 0.5, 0.9] {
-                let ring: Vec<DVec3> = (0..24)
-                    .map(|k| s.eval(p, u, k as f64 * 0.26).position)
-                    .collect();
+                let ring: Vec<DVec3> = (0..24).map(|k| s.eval(p, u, k as f64 * 0.26).position).collect();
                 let r0 = ring[0].x.hypot(ring[0].z);
                 for q in &ring {
                     let r = q.x.hypot(q.z);
-                    assert!(
-                        (r - r0).abs() < 1e-12,
-                        "ring p{p} u {u} is not round: {r} vs {r0}"
-                    );
-                    assert!(
-                        (q.y - (3 * p) as f64 - 3.0 * u).abs() < 1e-12,
-                        "height is linear in u"
-                    );
+                    assert!((r - r0).abs() < 1e-12, "ring p{p} u {u} is not round: {r} vs {r0}");
+                    assert!((q.y - (3 * p) as f64 - 3.0 * u).abs() < 1e-12, "height is linear in u");
                 }
-                assert!(
-                    (r0 - radius).abs() < 2e-3 * radius,
-                    "radius {r0} at p{p} u {u}"
-                );
+                assert!((r0 - radius).abs() < 2e-3 * radius, "radius {r0} at p{p} u {u}");
             }
         }
     }

@@ -25,8 +25,7 @@ pub fn smooth_chain(count: usize, samples: usize, shape: CurveShape) -> Vec<Boun
                             CurveShape::Wavy => DVec3::new(
                                 (2.0 + 0.3 * t.sin()) * v.cos() + 0.2 * (3.0 * v + t).cos(),
                                 t + 0.1 * (2.0 * v).sin(),
-                                (1.5 + 0.2 * (0.7 * t).cos()) * v.sin()
-                                    + 0.3 * v.sin().abs().powi(3),
+                                (1.5 + 0.2 * (0.7 * t).cos()) * v.sin() + 0.3 * v.sin().abs().powi(3),
                             ),
                         }
                     })

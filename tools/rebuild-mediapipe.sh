@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Maintainers only (not CI: it downloads a package). Rebuilds the built-in
+# stylised face from MediaPipe's canonical face mesh (npm @mediapipe/face_mesh
+# 0.4.1657299874, Apache-2.0) and reports any difference from the files
+# committed in src/face/models/mediapipe-canonical/.
+#
+#   tools/rebuild-mediapipe.sh           rebuild into a temporary folder and compare
+#   tools/rebuild-mediapipe.sh --write   and then replace the committed files
+source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
+cd "$root"
+
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+echo "== fetching @mediapipe/face_mesh 0.4.1657299874"
+(cd "$work" && npm pack --silent @mediapipe/face_mesh@0.4.1657299874 >/dev/null && tar -xzf mediapipe-face_mesh-0.4.1657299874.tgz)
+python3 tools/mediapipe_canonical.py "$work/package" "$work/canonical"
+
+echo "== importing (the canonical mesh is a mask: curves end where it does; no photo: the texture is painted)"
+cargo build --release --quiet
+out="$work/out"
+mkdir -p "$out"
+./target/release/pdeface import \
+  --mesh "$work/canonical/canonical.obj" --landmarks "$work/canonical/canonical.landmarks.json" \
+  --follow-mesh-edge --paint \
+  --name mediapipe-canonical \
+  --attribution "The canonical face mesh of MediaPipe (@mediapipe/face_mesh 0.4.1657299874), Copyright The MediaPipe Authors" \
+  --license Apache-2.0 \
+  -o "$out/mediapipe-canonical.json" --texture-output "$out/mediapipe-canonical.jpg" \
+  --landmarks-output "$out/mediapipe-canonical.landmarks.json"
+
+committed=src/face/models/mediapipe-canonical
+mkdir -p "$committed"
+status=0
+for f in mediapipe-canonical.json mediapipe-canonical.jpg mediapipe-canonical.landmarks.json; do
+  if cmp -s "$out/$f" "$committed/$f"; then
+    echo "same:    $f"
+  else
+    echo "differs: $f"
+    status=1
+  fi
+done
+if [ "${1:-}" = "--write" ]; then
+  cp "$out"/mediapipe-canonical.* "$committed/"
+  echo "wrote the rebuilt files into $committed/"
+  status=0
+fi
+exit $status
