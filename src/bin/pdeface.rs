@@ -58,13 +58,13 @@ enum Command {
 
 #[derive(Args)]
 struct ImportArgs {
-    /// The scan: a triangle mesh with texture coordinates (Wavefront OBJ).
+    /// The scan: a triangle mesh with texture coordinates (Wavefront OBJ, or glTF: .gltf, .glb).
     #[arg(long, value_name = "FILE")]
     mesh: PathBuf,
     /// Its landmarks: menpo .ljson (68 iBUG points) or JSON of named points.
     #[arg(long, value_name = "FILE")]
     landmarks: PathBuf,
-    /// The scan's texture image. Default: the one its material names.
+    /// The scan's texture image. Default: the one its material names (OBJ) or holds (glTF).
     #[arg(long, value_name = "FILE")]
     texture: Option<PathBuf>,
     /// The scan's units.
@@ -157,20 +157,25 @@ impl OutputArg {
 }
 
 fn import_scan(args: &ImportArgs) -> Result<()> {
-    let scan = import::Scan::from_obj(&args.mesh)?;
+    let scan = import::Scan::read(&args.mesh)?;
     let text = std::fs::read_to_string(&args.landmarks)
         .with_context(|| format!("cannot read the landmarks {}", args.landmarks.display()))?;
     let landmarks = import::LandmarkSet::from_json(&text, &args.landmarks.display().to_string())?;
     let texture = if args.paint {
         None
     } else {
-        let texture_in = args.texture.clone().or_else(|| scan.texture().map(PathBuf::from)).with_context(|| {
-            format!("{} names no texture image: give one with --texture, or --paint", args.mesh.display())
-        })?;
-        let image = image::open(&texture_in).with_context(|| {
-            format!("the texture {} is not an image this tool reads (JPEG or PNG)", texture_in.display())
-        })?;
-        Some(image.to_rgb8())
+        match (args.texture.clone().or_else(|| scan.texture().map(PathBuf::from)), scan.embedded_texture()) {
+            (Some(texture_in), _) => {
+                let image = image::open(&texture_in).with_context(|| {
+                    format!("the texture {} is not an image this tool reads (JPEG or PNG)", texture_in.display())
+                })?;
+                Some(image.to_rgb8())
+            }
+            (None, Some(embedded)) => Some(embedded.clone()),
+            (None, None) => {
+                anyhow::bail!("{} names no texture image: give one with --texture, or --paint", args.mesh.display())
+            }
+        }
     };
     let texture_out = args.texture_output.clone().unwrap_or_else(|| args.output.with_extension("jpg"));
     let units = match args.units {

@@ -2,7 +2,8 @@
 
 use std::path::{Path, PathBuf};
 
-use glam::{DVec2, DVec3};
+use glam::{DMat4, DVec2, DVec3};
+use image::RgbImage;
 
 use crate::import::ImportError;
 
@@ -16,6 +17,8 @@ pub struct Scan {
     /// The texture image the mesh's material names, if any (`map_Kd`),
     /// resolved against the mesh file's folder.
     texture: Option<PathBuf>,
+    /// The texture image the file holds itself (glTF), if any.
+    embedded_texture: Option<RgbImage>,
 }
 
 impl Scan {
@@ -50,7 +53,61 @@ impl Scan {
                 message: format!("triangle {} names a vertex past the {} there are", t + 1, positions.len()),
             });
         }
-        Ok(Self { positions, uvs, triangles, texture })
+        Ok(Self { positions, uvs, triangles, texture, embedded_texture: None })
+    }
+
+    /// Reads a scan by its file's extension: `.obj`, or `.gltf` / `.glb`.
+    pub fn read(path: &Path) -> Result<Self, ImportError> {
+        match path.extension().and_then(|e| e.to_str()).map(str::to_lowercase).as_deref() {
+            Some("obj") => Self::from_obj(path),
+            Some("gltf" | "glb") => Self::from_gltf(path),
+            _ => Err(ImportError::Mesh { path: path.to_path_buf(), message: "not .obj, .gltf or .glb".into() }),
+        }
+    }
+
+    /// Reads a glTF 2.0 scene (`.gltf` or `.glb`): every triangle primitive
+    /// of every node of its default scene, in world coordinates, with its
+    /// first texture coordinates (flipped to OBJ's way up, t = 0 at the
+    /// image's bottom) and its base colour texture.
+    pub fn from_gltf(path: &Path) -> Result<Self, ImportError> {
+        let bad = |message: String| ImportError::Mesh { path: path.to_path_buf(), message };
+        let (doc, buffers, images) = gltf::import(path).map_err(|e| bad(e.to_string()))?;
+        let scene = doc.default_scene().or_else(|| doc.scenes().next()).ok_or_else(|| bad("no scene".into()))?;
+        let (mut positions, mut uvs, mut triangles) = (Vec::new(), Vec::new(), Vec::new());
+        let mut texture_index = None;
+        let mut stack: Vec<(gltf::Node, DMat4)> = scene.nodes().map(|n| (n, DMat4::IDENTITY)).collect();
+        while let Some((node, parent)) = stack.pop() {
+            let local = DMat4::from_cols_array_2d(&node.transform().matrix().map(|c| c.map(f64::from)));
+            let world = parent * local;
+            stack.extend(node.children().map(|c| (c, world)));
+            let Some(mesh) = node.mesh() else { continue };
+            for primitive in mesh.primitives().filter(|p| p.mode() == gltf::mesh::Mode::Triangles) {
+                let reader = primitive.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
+                let Some(points) = reader.read_positions() else { continue };
+                let base = positions.len() as u32;
+                positions.extend(points.map(|p| world.transform_point3(DVec3::from_array(p.map(f64::from)))));
+                let Some(coords) = reader.read_tex_coords(0) else {
+                    return Err(ImportError::NoTextureCoordinates { path: path.to_path_buf() });
+                };
+                uvs.extend(coords.into_f32().map(|[s, t]| DVec2::new(s as f64, 1.0 - t as f64)));
+                let count = positions.len() as u32 - base;
+                let indices: Vec<u32> = match reader.read_indices() {
+                    Some(i) => i.into_u32().collect(),
+                    None => (0..count).collect(),
+                };
+                triangles.extend(indices.chunks_exact(3).map(|t| [base + t[0], base + t[1], base + t[2]]));
+                texture_index = texture_index.or_else(|| {
+                    primitive
+                        .material()
+                        .pbr_metallic_roughness()
+                        .base_color_texture()
+                        .map(|t| t.texture().source().index())
+                });
+            }
+        }
+        let mut scan = Self::new(positions, uvs, triangles, None, path)?;
+        scan.embedded_texture = texture_index.and_then(|i| images.get(i)).and_then(rgb_image);
+        Ok(scan)
     }
 
     /// Reads a Wavefront OBJ with texture coordinates (polygons are
@@ -95,10 +152,27 @@ impl Scan {
         self.texture.as_deref()
     }
 
+    /// The texture image the mesh file holds itself, if any.
+    pub fn embedded_texture(&self) -> Option<&RgbImage> {
+        self.embedded_texture.as_ref()
+    }
+
     /// The scan with every vertex mapped by `f` (texture coordinates kept).
     pub fn map_positions(&self, f: impl Fn(DVec3) -> DVec3) -> Self {
         Self { positions: self.positions.iter().map(|&p| f(p)).collect(), ..self.clone() }
     }
+}
+
+/// A glTF image as RGB, for the 8-bit formats a photo texture comes in.
+fn rgb_image(data: &gltf::image::Data) -> Option<RgbImage> {
+    use gltf::image::Format;
+    let channels = match data.format {
+        Format::R8G8B8 => 3,
+        Format::R8G8B8A8 => 4,
+        _ => return None,
+    };
+    let pixels = data.pixels.chunks_exact(channels).flat_map(|p| [p[0], p[1], p[2]]).collect();
+    RgbImage::from_raw(data.width, data.height, pixels)
 }
 
 #[cfg(test)]
@@ -125,6 +199,45 @@ mod tests {
         assert_eq!(scan.triangles().len(), 2);
         assert_eq!(scan.uvs()[2], DVec2::new(1.0, 1.0));
         assert_eq!(scan.texture(), Some(path.parent().unwrap().join("skin.jpg").as_path()));
+    }
+
+    #[test]
+    fn reads_a_gltf_quad_in_world_coordinates_with_flipped_texture_coordinates() {
+        let mut bytes = Vec::new();
+        for p in [[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]] {
+            p.iter().for_each(|x| bytes.extend_from_slice(&x.to_le_bytes()));
+        }
+        for t in [[0.0f32, 1.0], [1.0, 1.0], [1.0, 0.0], [0.0, 0.0]] {
+            t.iter().for_each(|x| bytes.extend_from_slice(&x.to_le_bytes()));
+        }
+        for i in [0u16, 1, 2, 0, 2, 3] {
+            bytes.extend_from_slice(&i.to_le_bytes());
+        }
+        let data = base64::encode(&bytes);
+        let doc = serde_json::json!({
+            "asset": {"version": "2.0"},
+            "scene": 0,
+            "scenes": [{"nodes": [0]}],
+            "nodes": [{"mesh": 0, "translation": [0.0, 0.0, 5.0]}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2}]}],
+            "buffers": [{"byteLength": bytes.len(), "uri": format!("data:application/octet-stream;base64,{data}")}],
+            "bufferViews": [
+                {"buffer": 0, "byteOffset": 0, "byteLength": 48},
+                {"buffer": 0, "byteOffset": 48, "byteLength": 32},
+                {"buffer": 0, "byteOffset": 80, "byteLength": 12}
+            ],
+            "accessors": [
+                {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+                {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
+                {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}
+            ]
+        });
+        let path = write("quad.gltf", &doc.to_string());
+        let scan = Scan::read(&path).unwrap();
+        assert_eq!(scan.triangles().len(), 2);
+        assert_eq!(scan.positions()[2], DVec3::new(1.0, 1.0, 5.0), "the node's translation applies");
+        assert_eq!(scan.uvs()[0], DVec2::new(0.0, 0.0), "glTF's t = 1 (bottom) is OBJ's t = 0");
+        assert!(scan.embedded_texture().is_none());
     }
 
     #[test]
