@@ -5,6 +5,8 @@
 //! on PDE-Based Surfaces* (2008). Equation numbers in the docs are the paper's.
 //!
 //! - [`pde`]: the solver. Closed boundary curves in, surfaces and meshes out.
+//! - [`expr`]: expressions, transforms of the curves with an intensity, and
+//!   the expression string.
 //! - [`face`]: the face model. 28 generating curves of 23 points, their JSON
 //!   format, validation, and the closed curves the solver takes.
 //! - `import` (feature `import`, native): textured scans and landmarks in,
@@ -20,6 +22,7 @@
 //! assert_eq!(mesh.positions().len(), (9 * 30 + 1) * 41);
 //! ```
 
+pub mod expr;
 pub mod face;
 #[cfg(feature = "import")]
 pub mod import;

@@ -137,3 +137,17 @@ fn import_names_each_bad_input() {
     let err = run(&mesh, &landmarks);
     assert!(err.contains("texture.jpg") && err.contains("not an image"), "{err}");
 }
+
+#[test]
+fn an_expression_moves_the_curves_and_a_bad_one_is_named() {
+    let neutral = json(&pdeface(&["curves"]));
+    let smiling = json(&pdeface(&["curves", "--expression", "paper-smile:0.7"]));
+    assert_ne!(neutral["curves"][5], smiling["curves"][5], "curve 6 moves");
+    assert_eq!(neutral["curves"][20], smiling["curves"][20], "curve 21 does not");
+    let err = stderr(&pdeface(&["mesh", "--expression", "paper-smlie"]));
+    assert!(err.contains("did you mean paper-smile"), "{err}");
+    let err = stderr(&pdeface(&["curves", "--expression", "paper-smile:2"]));
+    assert!(err.contains("intensities run from 0 to 1"), "{err}");
+    let out = pdeface(&["expressions"]);
+    assert!(String::from_utf8(out.stdout).unwrap().lines().any(|l| l.starts_with("paper-brow-raise-left\t")));
+}

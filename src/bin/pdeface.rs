@@ -7,6 +7,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use pde_face::expr::{Control, Expression};
 use pde_face::face::{self, FaceMesher, FaceModel, ModelMeta};
 use pde_face::import;
 use pde_face::pde::{
@@ -34,6 +35,8 @@ enum Command {
     Import(ImportArgs),
     /// List the built-in models: name, attribution, licence.
     Models,
+    /// List the expression controls: name and what it does.
+    Expressions,
     Mesh {
         #[command(flatten)]
         model: ModelArg,
@@ -117,6 +120,10 @@ struct ModelArg {
     /// A built-in model's name or a model file (JSON). Default: the first built-in.
     #[arg(long, value_name = "NAME|FILE")]
     model: Option<String>,
+    /// An expression to put on the face, e.g. "paper-smile:0.7, paper-brow-raise-left"
+    /// (see `pdeface expressions`).
+    #[arg(long, value_name = "SPEC", default_value = "")]
+    expression: String,
 }
 
 #[derive(Args)]
@@ -133,15 +140,24 @@ enum MeshFormat {
 }
 
 impl ModelArg {
+    /// The model, with the expression on it.
     fn load(&self) -> Result<FaceModel> {
+        let expression =
+            Expression::parse(&self.expression).with_context(|| format!("the expression {:?}", self.expression))?;
         let name = self.model.as_deref().unwrap_or(face::BUILTIN_MODELS[0]);
-        if let Some(model) = face::builtin(name) {
-            return Ok(model);
-        }
-        let text = std::fs::read_to_string(name).with_context(|| {
-            format!("cannot read the model file {name:?} (built-in models: {})", face::BUILTIN_MODELS.join(", "))
-        })?;
-        FaceModel::from_json(&text).with_context(|| format!("the model file {name:?} is invalid"))
+        let neutral = match face::builtin(name) {
+            Some(model) => model,
+            None => {
+                let text = std::fs::read_to_string(name).with_context(|| {
+                    format!(
+                        "cannot read the model file {name:?} (built-in models: {})",
+                        face::BUILTIN_MODELS.join(", ")
+                    )
+                })?;
+                FaceModel::from_json(&text).with_context(|| format!("the model file {name:?} is invalid"))?
+            }
+        };
+        expression.apply(&neutral).with_context(|| format!("the expression {:?} on {name}", self.expression))
     }
 }
 
@@ -230,6 +246,11 @@ fn save_image(img: &image::RgbImage, path: &std::path::Path) -> Result<()> {
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Import(args) => import_scan(&args)?,
+        Command::Expressions => {
+            for control in Control::ALL {
+                println!("{}\t{}", control.name(), control.description());
+            }
+        }
         Command::Models => {
             for (k, name) in face::BUILTIN_MODELS.iter().enumerate() {
                 let meta = face::builtin(name).expect("listed models exist").meta().clone();
