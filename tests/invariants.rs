@@ -43,6 +43,17 @@ fn the_solver_knows_nothing_of_faces_gpus_or_javascript() {
 }
 
 #[test]
+fn expressions_know_nothing_of_gpus_or_javascript() {
+    let files = src("expr");
+    assert!(!files.is_empty(), "found the expressions' files");
+    for (path, text) in files {
+        for word in ["crate::render", "crate::web", "wgpu", "wasm_bindgen::", "#[wasm_bindgen]", "web_sys", "js_sys"] {
+            assert!(!text.contains(word), "{path} mentions {word}");
+        }
+    }
+}
+
+#[test]
 fn only_the_web_layer_touches_javascript() {
     for (path, text) in sources(&Path::new(env!("CARGO_MANIFEST_DIR")).join("src")) {
         if path.contains("/src/web/") {
