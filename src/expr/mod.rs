@@ -8,12 +8,14 @@
 //!
 //! This module knows faces, but nothing of GPUs or JavaScript.
 
+mod designed;
 mod paper;
 
 use std::fmt;
 
 use crate::face::{FaceModel, ModelError};
 
+pub use designed::{eye_close, eye_profile, EYE_CLOSE};
 pub use paper::{brow_raise, mouth_open, smile_or_frown, zero, Displacement};
 
 /// An expression control: a named transform of the curves at intensity 1.
@@ -29,16 +31,22 @@ pub enum Control {
     PaperBrowRaiseRight,
     /// `paper-brow-raise-left`: eq. 8 with the point index mirrored.
     PaperBrowRaiseLeft,
+    /// `eye-close-right`: the face's right eye closes (ours, [`eye_close`]).
+    EyeCloseRight,
+    /// `eye-close-left`: the face's left eye closes.
+    EyeCloseLeft,
 }
 
 impl Control {
     /// Every control, in the order `pdeface expressions` lists them.
-    pub const ALL: [Control; 5] = [
+    pub const ALL: [Control; 7] = [
         Control::PaperSmile,
         Control::PaperFrown,
         Control::PaperMouthOpen,
         Control::PaperBrowRaiseRight,
         Control::PaperBrowRaiseLeft,
+        Control::EyeCloseRight,
+        Control::EyeCloseLeft,
     ];
 
     /// The control's name in expression strings.
@@ -49,6 +57,8 @@ impl Control {
             Control::PaperMouthOpen => "paper-mouth-open",
             Control::PaperBrowRaiseRight => "paper-brow-raise-right",
             Control::PaperBrowRaiseLeft => "paper-brow-raise-left",
+            Control::EyeCloseRight => "eye-close-right",
+            Control::EyeCloseLeft => "eye-close-left",
         }
     }
 
@@ -60,6 +70,12 @@ impl Control {
             Control::PaperMouthOpen => "the paper's mouth opening (section 4.2), as printed",
             Control::PaperBrowRaiseRight => "the paper's right eyebrow raise (eq. 8), as printed",
             Control::PaperBrowRaiseLeft => "the paper's left eyebrow raise (eq. 8, mirrored), as printed",
+            Control::EyeCloseRight => {
+                "the face's right eye closes: the upper lid onto the lower, the skin above following"
+            }
+            Control::EyeCloseLeft => {
+                "the face's left eye closes: the upper lid onto the lower, the skin above following"
+            }
         }
     }
 
@@ -77,6 +93,8 @@ impl Control {
             Control::PaperMouthOpen => mouth_open(neutral),
             Control::PaperBrowRaiseRight => brow_raise(neutral, false),
             Control::PaperBrowRaiseLeft => brow_raise(neutral, true),
+            Control::EyeCloseRight => eye_close(neutral, false),
+            Control::EyeCloseLeft => eye_close(neutral, true),
         }
     }
 }

@@ -1,0 +1,97 @@
+//! Transforms the paper shows without formulas, designed in its style: a
+//! displacement of the points of a region, with a smooth sine-like profile
+//! across the region, scaled by the local spacing between curves.
+
+use std::f64::consts::PI;
+
+use glam::DVec3;
+
+use crate::expr::paper::{zero, Displacement};
+use crate::face::{FaceModel, POINTS};
+
+/// How far each curve of an eye moves towards the lower lid when the eye
+/// closes, as a fraction of its height above the lower lid (curve 18):
+/// curves 19 (across the eye) and 20 (the upper lid) by all of it, so that
+/// they close in order, and the skin above following, curve 21 by 0.5 and
+/// curve 22 by 0.2 of the upper lid's fall.
+pub const EYE_CLOSE: [(usize, f64); 4] = [(19, 1.0), (20, 1.0), (21, 0.5), (22, 0.2)];
+
+/// The eye's profile across its points: `sin(π (i − 4) / 7)` for the right
+/// eye's points i = 5..10 (zero just outside the corners, at 4 and 11, and
+/// largest mid-eye); the left eye mirrors the index, i → 24 − i.
+pub fn eye_profile(i: usize) -> f64 {
+    if (5..=10).contains(&i) {
+        (PI * (i as f64 - 4.0) / 7.0).sin()
+    } else {
+        0.0
+    }
+}
+
+/// Eye closing, one eye (ours, after the paper's Figure 7): the upper lid
+/// (curve 20) comes down onto the lower lid (curve 18) and the skin above
+/// follows. For the right eye, curves j of [`EYE_CLOSE`] with factor f and
+/// points i = 5..10:
+/// `y −= s(i) f_j (c_j(y_i) − c_18(y_i))` for curves 19 and 20, and
+/// `y −= s(i) f_j (c_20(y_i) − c_18(y_i))` for curves 21 and 22, with
+/// `s(i) = sin(π (i − 4) / 7)`; x and z unchanged. The left eye: the same
+/// with i → 24 − i.
+///
+/// The eye's picture lies between curves 18 and 20 in the texture, so it
+/// closes with them and the upper lid's skin covers it.
+pub fn eye_close(neutral: &FaceModel, left: bool) -> Displacement {
+    let c = |j: usize, i: usize| neutral.point(j, i);
+    let mut d = zero();
+    for i in 5..=10 {
+        let p = if left { POINTS + 1 - i } else { i };
+        let s = eye_profile(i);
+        let lid_fall = c(20, p).y - c(18, p).y;
+        for (j, f) in EYE_CLOSE {
+            let height = if j <= 20 { c(j, p).y - c(18, p).y } else { lid_fall };
+            d[j - 1][p - 1] = DVec3::new(0.0, -s * f * height, 0.0);
+        }
+    }
+    d
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::*;
+    use crate::expr::tests::grid_face;
+    use crate::face;
+
+    #[test]
+    fn the_upper_lid_comes_down_onto_the_lower_mid_eye() {
+        // The grid face: curve j at y = j, so c20 − c18 = 2.
+        let d = eye_close(&grid_face(), false);
+        let mid = (PI * 3.0 / 7.0).sin(); // i = 7
+        assert!((d[19][6].y + mid * 2.0).abs() < 1e-12, "upper lid at point 7: {}", d[19][6]);
+        assert!((d[18][6].y + mid * 1.0).abs() < 1e-12, "curve 19");
+        assert!((d[20][6].y + mid * 0.5 * 2.0).abs() < 1e-12, "curve 21 follows by half");
+        assert_eq!(d[17], [DVec3::ZERO; POINTS], "the lower lid stays");
+        assert_eq!(d[19][3], DVec3::ZERO, "outside the eye nothing moves");
+    }
+
+    #[test]
+    fn a_closed_eye_keeps_its_curves_in_order_and_the_left_mirrors_the_right() {
+        let f = face::analytic_test_face();
+        let (r, l) = (eye_close(&f, false), eye_close(&f, true));
+        for j in 0..28 {
+            for i in 0..POINTS {
+                assert!((r[j][i] - l[j][POINTS - 1 - i]).length() < 1e-12);
+            }
+        }
+        let james = face::builtin("james").unwrap();
+        let d = eye_close(&james, false);
+        for i in 5..=10 {
+            let y = |j: usize| james.point(j, i).y + d[j - 1][i - 1].y;
+            assert!(y(18) < y(19) && y(19) < y(20) && y(20) < y(21) && y(21) < y(22), "point {i}");
+            if (6..=9).contains(&i) {
+                let open = james.point(20, i).y - james.point(18, i).y;
+                assert!(y(20) - y(18) < 0.25 * open, "mid-eye point {i} is closed to a quarter");
+            }
+        }
+    }
+}
