@@ -53,6 +53,37 @@ pub fn eye_close(neutral: &FaceModel, left: bool) -> Displacement {
     d
 }
 
+/// How much of the full shift each curve of the lower lip and chin takes in
+/// [`lip_shift`], for curves 3..7: the lip's top (curve 7) all of it, fading
+/// towards the chin.
+pub const LIP_SHIFT: [f64; 5] = [0.3, 0.55, 0.8, 0.95, 1.0];
+
+/// The full sideways shift of the lower lip, as a fraction of the mouth's
+/// width (the distance between its corners on curve 7).
+pub const LIP_SHIFT_WIDTH: f64 = 0.2;
+
+/// A sideways shift of the lower lip (ours, after the paper's Figure 7): for
+/// curves j = 3..7 and points i = 6..18,
+/// `x ± = ε(j) sin(π (i − 6) / 12) · 0.2 |c_7(x_18) − c_7(x_6)|`
+/// (+ towards the face's left, − its right), with ε of [`LIP_SHIFT`]; y and
+/// z unchanged. The mouth's corners and the upper lip (curve 8 up) stay, so
+/// the lower lip slides under the upper one.
+pub fn lip_shift(neutral: &FaceModel, left: bool) -> Displacement {
+    let c = |j: usize, i: usize| neutral.point(j, i);
+    let width = (c(7, 18).x - c(7, 6).x).abs();
+    let sign = if left { 1.0 } else { -1.0 };
+    let mut d = zero();
+    for (k, e) in LIP_SHIFT.iter().enumerate() {
+        let j = k + 3;
+        // The sine is zero at the corners, 6 and 18: they are left exactly where they are.
+        for i in 7..=17 {
+            let s = (PI * (i as f64 - 6.0) / 12.0).sin();
+            d[j - 1][i - 1].x = sign * e * s * LIP_SHIFT_WIDTH * width;
+        }
+    }
+    d
+}
+
 #[cfg(test)]
 mod tests {
     #[cfg(target_arch = "wasm32")]
@@ -72,6 +103,28 @@ mod tests {
         assert!((d[20][6].y + mid * 0.5 * 2.0).abs() < 1e-12, "curve 21 follows by half");
         assert_eq!(d[17], [DVec3::ZERO; POINTS], "the lower lid stays");
         assert_eq!(d[19][3], DVec3::ZERO, "outside the eye nothing moves");
+    }
+
+    #[test]
+    fn the_lower_lip_shifts_sideways_and_the_corners_stay() {
+        // The grid face: mouth width on curve 7 = 12.
+        let left = lip_shift(&grid_face(), true);
+        assert!((left[6][11].x - 0.2 * 12.0).abs() < 1e-12, "the lip's middle moves by a fifth of the mouth");
+        assert!((left[2][11].x - 0.3 * 0.2 * 12.0).abs() < 1e-12, "curve 3 by 0.3 of that");
+        assert_eq!((left[6][5], left[6][17]), (DVec3::ZERO, DVec3::ZERO), "the corners stay");
+        assert_eq!(left[7], [DVec3::ZERO; POINTS], "the upper lip stays");
+        let right = lip_shift(&grid_face(), false);
+        assert!((right[6][11].x + left[6][11].x).abs() < 1e-12, "the right shift is the left one reversed");
+        // On james, the points of each moved curve stay in order across the face.
+        let james = face::builtin("james").unwrap();
+        for d in [lip_shift(&james, true), lip_shift(&james, false)] {
+            for j in 3..=7 {
+                for i in 1..POINTS {
+                    let (a, b) = (james.point(j, i).x + d[j - 1][i - 1].x, james.point(j, i + 1).x + d[j - 1][i].x);
+                    assert!(a < b, "curve {j}: points {i} and {} cross", i + 1);
+                }
+            }
+        }
     }
 
     #[test]

@@ -15,7 +15,7 @@ use std::fmt;
 
 use crate::face::{FaceModel, ModelError};
 
-pub use designed::{eye_close, eye_profile, EYE_CLOSE};
+pub use designed::{eye_close, eye_profile, lip_shift, EYE_CLOSE, LIP_SHIFT, LIP_SHIFT_WIDTH};
 pub use paper::{brow_raise, mouth_open, smile_or_frown, zero, Displacement};
 
 /// An expression control: a named transform of the curves at intensity 1.
@@ -35,11 +35,15 @@ pub enum Control {
     EyeCloseRight,
     /// `eye-close-left`: the face's left eye closes.
     EyeCloseLeft,
+    /// `lip-shift-right`: the lower lip slides towards the face's right ([`lip_shift`]).
+    LipShiftRight,
+    /// `lip-shift-left`: the lower lip slides towards the face's left.
+    LipShiftLeft,
 }
 
 impl Control {
     /// Every control, in the order `pdeface expressions` lists them.
-    pub const ALL: [Control; 7] = [
+    pub const ALL: [Control; 9] = [
         Control::PaperSmile,
         Control::PaperFrown,
         Control::PaperMouthOpen,
@@ -47,6 +51,8 @@ impl Control {
         Control::PaperBrowRaiseLeft,
         Control::EyeCloseRight,
         Control::EyeCloseLeft,
+        Control::LipShiftRight,
+        Control::LipShiftLeft,
     ];
 
     /// The control's name in expression strings.
@@ -59,6 +65,8 @@ impl Control {
             Control::PaperBrowRaiseLeft => "paper-brow-raise-left",
             Control::EyeCloseRight => "eye-close-right",
             Control::EyeCloseLeft => "eye-close-left",
+            Control::LipShiftRight => "lip-shift-right",
+            Control::LipShiftLeft => "lip-shift-left",
         }
     }
 
@@ -76,6 +84,8 @@ impl Control {
             Control::EyeCloseLeft => {
                 "the face's left eye closes: the upper lid onto the lower, the skin above following"
             }
+            Control::LipShiftRight => "the lower lip slides towards the face's right",
+            Control::LipShiftLeft => "the lower lip slides towards the face's left",
         }
     }
 
@@ -95,6 +105,8 @@ impl Control {
             Control::PaperBrowRaiseLeft => brow_raise(neutral, true),
             Control::EyeCloseRight => eye_close(neutral, false),
             Control::EyeCloseLeft => eye_close(neutral, true),
+            Control::LipShiftRight => lip_shift(neutral, false),
+            Control::LipShiftLeft => lip_shift(neutral, true),
         }
     }
 }
