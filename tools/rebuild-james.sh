@@ -29,19 +29,4 @@ mkdir -p "$out"
   --license BSD-3-Clause \
   -o "$out/james.json" --texture-output "$out/james.jpg" --landmarks-output "$out/james.landmarks.json"
 
-committed=src/face/models/james
-status=0
-for f in james.json james.jpg james.landmarks.json; do
-  if cmp -s "$out/$f" "$committed/$f"; then
-    echo "same:    $f"
-  else
-    echo "differs: $f ($(stat -c %s "$out/$f") bytes rebuilt, $(stat -c %s "$committed/$f" 2>/dev/null || echo 0) committed)"
-    status=1
-  fi
-done
-if [ "${1:-}" = "--write" ]; then
-  cp "$out"/james.json "$out"/james.jpg "$out"/james.landmarks.json "$committed/"
-  echo "wrote the rebuilt files into $committed/"
-  status=0
-fi
-exit $status
+compare_rebuilt "$out" src/face/models/james "${1:-}" james.json james.jpg james.landmarks.json

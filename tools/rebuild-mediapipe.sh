@@ -28,20 +28,4 @@ mkdir -p "$out"
   -o "$out/mediapipe-canonical.json" --texture-output "$out/mediapipe-canonical.jpg" \
   --landmarks-output "$out/mediapipe-canonical.landmarks.json"
 
-committed=src/face/models/mediapipe-canonical
-mkdir -p "$committed"
-status=0
-for f in mediapipe-canonical.json mediapipe-canonical.jpg mediapipe-canonical.landmarks.json; do
-  if cmp -s "$out/$f" "$committed/$f"; then
-    echo "same:    $f"
-  else
-    echo "differs: $f"
-    status=1
-  fi
-done
-if [ "${1:-}" = "--write" ]; then
-  cp "$out"/mediapipe-canonical.* "$committed/"
-  echo "wrote the rebuilt files into $committed/"
-  status=0
-fi
-exit $status
+compare_rebuilt "$out" src/face/models/mediapipe-canonical "${1:-}" mediapipe-canonical.json mediapipe-canonical.jpg mediapipe-canonical.landmarks.json

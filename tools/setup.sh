@@ -37,3 +37,28 @@ ensure_node() {
     apt-get update -qq && apt-get install -y -qq nodejs npm
   fi
 }
+
+# Compares the rebuilt files FILE... in folder OUT with those committed in
+# folder COMMITTED, printing "same" or "differs" for each; with --write as
+# MODE, copies the rebuilt ones over. Returns 1 when any differs (and not
+# writing). Used by the maintainers' rebuild scripts.
+compare_rebuilt() {
+  local out="$1" committed="$2" mode="$3"
+  shift 3
+  local status=0 f
+  mkdir -p "$committed"
+  for f in "$@"; do
+    if cmp -s "$out/$f" "$committed/$f"; then
+      echo "same:    $f"
+    else
+      echo "differs: $f"
+      status=1
+    fi
+  done
+  if [ "$mode" = "--write" ]; then
+    for f in "$@"; do cp "$out/$f" "$committed/$f"; done
+    echo "wrote the rebuilt files into $committed/"
+    status=0
+  fi
+  return $status
+}

@@ -4,6 +4,7 @@
 
 use std::f64::consts::PI;
 
+use glam::DVec3;
 use image::{Rgb, RgbImage};
 
 use crate::face::{self, FaceModel, SAMPLES};
@@ -43,29 +44,40 @@ pub fn mouth_strip() -> (f64, f64, f64, f64) {
 /// neutral surface's point at its (U, V), sampled at the nearest source
 /// texel so that nothing blends across the seams of the scan's texture atlas.
 /// (Rays along the surface's normal were tried first: the normals turn at
-/// the patches' joins, and the texture showed the joins as lines.) The strip between curves 7 and 8 is painted as the mouth's
-/// interior, fading out towards the corners.
+/// the patches' joins, and the texture showed the joins as lines.) The strip
+/// between curves 7 and 8 is painted as the mouth's interior, fading out
+/// towards the corners.
 pub fn bake(model: &FaceModel, index: &ScanIndex, texture: &RgbImage, size: u32) -> Result<RgbImage, ImportError> {
+    let (w, h) = texture.dimensions();
+    texture_of(model, size, |at| {
+        let hit = index.nearest(at);
+        let px = ((hit.uv.x * w as f64).floor() as i64).clamp(0, w as i64 - 1) as u32;
+        let py = (((1.0 - hit.uv.y) * h as f64).floor() as i64).clamp(0, h as i64 - 1) as u32;
+        texture.get_pixel(px, py).0
+    })
+}
+
+/// A `size × size` texture of `model` whose texel at (U, V) has the colour
+/// `colour` gives the neutral surface's point there, with the mouth's
+/// interior painted over it (see [`with_mouth_interior`]). What [`bake`] and
+/// [`paint`](crate::import::paint) share.
+pub fn texture_of(model: &FaceModel, size: u32, colour: impl Fn(DVec3) -> [u8; 3]) -> Result<RgbImage, ImportError> {
     if !(16..=8192).contains(&size) {
         return Err(ImportError::Options { message: format!("the texture size {size} is not between 16 and 8192") });
     }
     let surface = face::surface(model, &SolverOptions::default())
         .map_err(|e| ImportError::Options { message: format!("the model does not solve: {e}") })?;
-    let (w, h) = texture.dimensions();
     Ok(RgbImage::from_fn(size, size, |x, y| {
         let (big_u, big_v) = texel_uv(x, y, size);
         let (p, u, v) = patch_at(big_u, big_v);
-        let hit = index.nearest(surface.eval(p, u, v).position);
-        let px = ((hit.uv.x * w as f64).floor() as i64).clamp(0, w as i64 - 1) as u32;
-        let py = (((1.0 - hit.uv.y) * h as f64).floor() as i64).clamp(0, h as i64 - 1) as u32;
-        with_mouth_interior(texture.get_pixel(px, py).0, big_u, big_v)
+        with_mouth_interior(colour(surface.eval(p, u, v).position), big_u, big_v)
     }))
 }
 
 /// `skin`, or towards [`MOUTH_INTERIOR`] where `(U, V)` lies in the strip
 /// between curves 7 and 8 and the mouth's corners: fully in its middle half,
 /// fading out towards the corners.
-pub fn with_mouth_interior(skin: [u8; 3], big_u: f64, big_v: f64) -> Rgb<u8> {
+fn with_mouth_interior(skin: [u8; 3], big_u: f64, big_v: f64) -> Rgb<u8> {
     let (u7, u8, v6, v18) = mouth_strip();
     if big_u > u7 && big_u < u8 && big_v > v6 && big_v < v18 {
         let t = ((big_v - v6).min(v18 - big_v) / (0.25 * (v18 - v6))).min(1.0);

@@ -9,10 +9,9 @@
 use glam::{DVec2, DVec3};
 use image::RgbImage;
 
-use crate::face::{self, FaceModel};
-use crate::import::bake::{patch_at, texel_uv, with_mouth_interior};
+use crate::face::FaceModel;
+use crate::import::bake::texture_of;
 use crate::import::{FaceLandmarks, ImportError};
-use crate::pde::SolverOptions;
 
 /// The colours of a painted face.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -43,19 +42,10 @@ pub const SOFT: f64 = 0.08;
 /// Paints a `size × size` texture for `model` from its landmarks `lm` (both
 /// in the model's frame).
 pub fn paint(model: &FaceModel, lm: &FaceLandmarks, palette: &Palette, size: u32) -> Result<RgbImage, ImportError> {
-    if !(16..=8192).contains(&size) {
-        return Err(ImportError::Options { message: format!("the texture size {size} is not between 16 and 8192") });
-    }
-    let surface = face::surface(model, &SolverOptions::default())
-        .map_err(|e| ImportError::Options { message: format!("the model does not solve: {e}") })?;
     let shapes = Shapes::new(lm);
-    Ok(RgbImage::from_fn(size, size, |x, y| {
-        let (big_u, big_v) = texel_uv(x, y, size);
-        let (p, u, v) = patch_at(big_u, big_v);
-        let at = surface.eval(p, u, v).position;
-        let colour = shapes.colour(DVec2::new(at.x, at.y), palette);
-        with_mouth_interior(colour.map(|c| c.round().clamp(0.0, 255.0) as u8), big_u, big_v)
-    }))
+    texture_of(model, size, |at| {
+        shapes.colour(DVec2::new(at.x, at.y), palette).map(|c| c.round().clamp(0.0, 255.0) as u8)
+    })
 }
 
 /// The painted shapes, in the front view `(x, y)`.
