@@ -94,6 +94,94 @@ impl CurveSeries {
     }
 }
 
+/// The fitted series of a chain of C closed curves of S samples each: the
+/// coefficients `A` of the truncated series (`(2N + 1) × 3C`: the means, then
+/// `a_n`, then `b_n`) and the residuals `d_m` (`S × 3C`), each row holding
+/// `[x, y, z]` of curve 0, then curve 1, ….
+///
+/// Both tables are linear in the samples, so the fit of `Σ t_k Y_k` is
+/// `Σ t_k` times their fits: [`CurveFit::add_scaled`] blends fits without
+/// refitting.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CurveFit {
+    curves: usize,
+    samples: usize,
+    modes: usize,
+    coefficients: Vec<f64>,
+    residual: Vec<f64>,
+}
+
+impl CurveFit {
+    pub fn curves(&self) -> usize {
+        self.curves
+    }
+
+    pub fn samples(&self) -> usize {
+        self.samples
+    }
+
+    pub fn modes(&self) -> usize {
+        self.modes
+    }
+
+    fn at(table: &[f64], width: usize, row: usize, c: usize) -> DVec3 {
+        DVec3::from_slice(&table[row * width + 3 * c..])
+    }
+
+    /// `a_0` of curve c.
+    pub fn mean(&self, c: usize) -> DVec3 {
+        Self::at(&self.coefficients, 3 * self.curves, 0, c)
+    }
+
+    /// `(a_n, b_n)` of curve c, n = 1..N.
+    pub fn mode(&self, c: usize, n: usize) -> (DVec3, DVec3) {
+        let width = 3 * self.curves;
+        (Self::at(&self.coefficients, width, n, c), Self::at(&self.coefficients, width, self.modes + n, c))
+    }
+
+    /// The residual table, `S × 3C`.
+    pub fn residual_rows(&self) -> &[f64] {
+        &self.residual
+    }
+
+    /// Curve c's series, as [`CurveSeries`].
+    pub fn series(&self, c: usize) -> CurveSeries {
+        CurveSeries {
+            mean: self.mean(c),
+            cos: (1..=self.modes).map(|n| self.mode(c, n).0).collect(),
+            sin: (1..=self.modes).map(|n| self.mode(c, n).1).collect(),
+            residual: (0..self.samples).map(|m| Self::at(&self.residual, 3 * self.curves, m, c)).collect(),
+        }
+    }
+
+    /// Whether `other` fits as many curves of as many samples to as many modes.
+    pub fn same_shape(&self, other: &CurveFit) -> bool {
+        (self.curves, self.samples, self.modes) == (other.curves, other.samples, other.modes)
+    }
+
+    /// `self += t · other`: the fit of the curves `self`'s plus t times
+    /// `other`'s, by linearity.
+    ///
+    /// # Panics
+    /// If the fits differ in shape ([`CurveFit::same_shape`]).
+    pub fn add_scaled(&mut self, t: f64, other: &CurveFit) {
+        assert!(self.same_shape(other), "blending fits of different shapes");
+        for (a, b) in self.coefficients.iter_mut().zip(&other.coefficients) {
+            *a += t * b;
+        }
+        for (a, b) in self.residual.iter_mut().zip(&other.residual) {
+            *a += t * b;
+        }
+    }
+
+    /// Makes `self` a copy of `other`, reusing its storage.
+    pub fn assign(&mut self, other: &CurveFit) {
+        (self.curves, self.samples, self.modes) = (other.curves, other.samples, other.modes);
+        self.coefficients.clone_from(&other.coefficients);
+        self.residual.clone_from(&other.residual);
+    }
+}
+
 /// The discrete Fourier transform of closed curves of `S` samples, truncated
 /// to N modes, done for many curves at once as two matrix products.
 ///
@@ -111,10 +199,6 @@ pub struct SeriesPlan {
     transform: Vec<f64>,
     /// E, `S × (2N + 1)`.
     synthesis: Vec<f64>,
-    /// Y, then the residual, `S × 3C`.
-    columns: Vec<f64>,
-    /// A, `(2N + 1) × 3C`.
-    coefficients: Vec<f64>,
 }
 
 impl SeriesPlan {
@@ -135,51 +219,40 @@ impl SeriesPlan {
                 synthesis[m * terms + modes + n] = sin;
             }
         }
-        Self { samples, modes, transform, synthesis, columns: Vec::new(), coefficients: Vec::new() }
+        Self { samples, modes, transform, synthesis }
     }
 
     pub fn samples(&self) -> usize {
         self.samples
     }
 
-    /// The residuals of the last [`SeriesPlan::fit_all`], `S × 3C`: row m
-    /// holds `d_m` of every curve, `[x, y, z]` of curve 0, then curve 1, ….
-    pub fn residual_rows(&self) -> &[f64] {
-        &self.columns
-    }
-
-    /// Fits `series[c]` to `curves[c]` for every curve (each of `S` samples),
-    /// reusing the storage of both.
-    pub fn fit_all(&mut self, curves: &[BoundaryCurve], series: &mut Vec<CurveSeries>) {
-        let (s, n, terms, width) = (self.samples, self.modes, 2 * self.modes + 1, 3 * curves.len());
-        self.columns.resize(s * width, 0.0);
-        self.coefficients.resize(terms * width, 0.0);
+    /// Fits every curve (each of `S` samples) into `fit`, reusing its storage.
+    pub fn fit_into(&self, curves: &[BoundaryCurve], fit: &mut CurveFit) {
+        let (s, terms, width) = (self.samples, 2 * self.modes + 1, 3 * curves.len());
+        (fit.curves, fit.samples, fit.modes) = (curves.len(), s, self.modes);
+        fit.residual.resize(s * width, 0.0);
+        fit.coefficients.resize(terms * width, 0.0);
         for (c, curve) in curves.iter().enumerate() {
             debug_assert_eq!(curve.samples.len(), s);
             for (m, p) in curve.samples.iter().enumerate() {
-                self.columns[m * width + 3 * c..m * width + 3 * c + 3].copy_from_slice(&p.to_array());
+                fit.residual[m * width + 3 * c..m * width + 3 * c + 3].copy_from_slice(&p.to_array());
             }
         }
-        f64::gemm(terms, s, width, &self.transform, &self.columns, &mut self.coefficients);
-        f64::gemm_into(s, terms, width, -1.0, &self.synthesis, &self.coefficients, 1.0, &mut self.columns);
-        series.resize_with(curves.len(), CurveSeries::default);
-        let at = |table: &[f64], row: usize, c: usize| DVec3::from_slice(&table[row * width + 3 * c..]);
-        for (c, out) in series.iter_mut().enumerate() {
-            out.mean = at(&self.coefficients, 0, c);
-            out.cos.clear();
-            out.cos.extend((1..=n).map(|k| at(&self.coefficients, k, c)));
-            out.sin.clear();
-            out.sin.extend((1..=n).map(|k| at(&self.coefficients, n + k, c)));
-            out.residual.clear();
-            out.residual.extend((0..s).map(|m| at(&self.columns, m, c)));
-        }
+        f64::gemm(terms, s, width, &self.transform, &fit.residual, &mut fit.coefficients);
+        f64::gemm_into(s, terms, width, -1.0, &self.synthesis, &fit.coefficients, 1.0, &mut fit.residual);
     }
 
-    /// Fits a new series to one curve.
-    pub fn fit(&mut self, curve: &BoundaryCurve) -> CurveSeries {
-        let mut series = Vec::with_capacity(1);
-        self.fit_all(std::slice::from_ref(curve), &mut series);
-        series.pop().expect("one curve, one series")
+    /// Fits a chain of curves.
+    pub fn fit(&self, curves: &[BoundaryCurve]) -> CurveFit {
+        let mut fit = CurveFit::default();
+        self.fit_into(curves, &mut fit);
+        fit
+    }
+
+    /// Fits a series to every curve.
+    pub fn fit_all(&self, curves: &[BoundaryCurve]) -> Vec<CurveSeries> {
+        let fit = self.fit(curves);
+        (0..curves.len()).map(|c| fit.series(c)).collect()
     }
 }
 
@@ -194,6 +267,26 @@ mod tests {
         BoundaryCurve::new((0..samples).map(|m| f(sample_parameter(m, samples))).collect())
     }
 
+    fn fit_one(c: &BoundaryCurve) -> CurveSeries {
+        SeriesPlan::new(46, 3).fit_all(std::slice::from_ref(c)).remove(0)
+    }
+
+    #[test]
+    fn fits_blend_linearly() {
+        let a = curve(|v| DVec3::new(v.cos(), (3.0 * v).sin().abs(), v.sin()), 46);
+        let b = curve(|v| DVec3::new((5.0 * v).cos(), 1.0, (2.0 * v).sin().powi(3)), 46);
+        let plan = SeriesPlan::new(46, 3);
+        let both = BoundaryCurve::new(a.samples().iter().zip(b.samples()).map(|(p, q)| *p + 0.3 * *q).collect());
+        let mut blend = plan.fit(std::slice::from_ref(&a));
+        blend.add_scaled(0.3, &plan.fit(std::slice::from_ref(&b)));
+        let direct = plan.fit(std::slice::from_ref(&both));
+        for (x, y) in
+            blend.coefficients.iter().chain(&blend.residual).zip(direct.coefficients.iter().chain(&direct.residual))
+        {
+            assert!((x - y).abs() < 1e-14);
+        }
+    }
+
     #[test]
     fn sample_parameters_follow_the_convention() {
         // Point 12 of a face curve (m = 11) sits at π/2; the first at π/46.
@@ -206,7 +299,7 @@ mod tests {
     #[test]
     fn a_trigonometric_polynomial_is_recovered_exactly_with_no_residual() {
         let f = |v: f64| DVec3::new(1.0 + 2.0 * v.cos() - 0.5 * (3.0 * v).sin(), 4.0, 0.25 * (2.0 * v).cos() + v.sin());
-        let series = SeriesPlan::new(46, 3).fit(&curve(f, 46));
+        let series = fit_one(&curve(f, 46));
         let close = |a: DVec3, b: DVec3| (a - b).length() < 1e-13;
         assert!(close(series.mean, DVec3::new(1.0, 4.0, 0.0)));
         assert!(close(series.cos[0], DVec3::new(2.0, 0.0, 0.0)) && close(series.sin[0], DVec3::new(0.0, 0.0, 1.0)));
@@ -222,7 +315,7 @@ mod tests {
     fn series_plus_residual_gives_back_every_sample() {
         let f = |v: f64| DVec3::new((5.0 * v).sin().abs(), (v * 7.0).cos(), v.sin().powi(3));
         let c = curve(f, 46);
-        let series = SeriesPlan::new(46, 3).fit(&c);
+        let series = fit_one(&c);
         for (m, &p) in c.samples().iter().enumerate() {
             let (value, _) = series.eval(sample_parameter(m, 46));
             assert!((value + series.residual[m] - p).length() < 1e-13, "sample {m}");
@@ -232,7 +325,7 @@ mod tests {
     #[test]
     fn the_series_derivative_matches_finite_differences() {
         let c = curve(|v| DVec3::new(v.cos() + (2.0 * v).sin(), (3.0 * v).cos(), 0.0), 46);
-        let series = SeriesPlan::new(46, 3).fit(&c);
+        let series = fit_one(&c);
         let h = 1e-6;
         for v in [0.3, 1.9] {
             let fd = (series.eval(v + h).0 - series.eval(v - h).0) / (2.0 * h);

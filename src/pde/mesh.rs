@@ -15,7 +15,7 @@ use std::f64::consts::PI;
 use glam::{DVec3, Vec3};
 
 use crate::pde::basis::UBasis;
-use crate::pde::fourier::{validate_curves, CurveSeries, SeriesPlan};
+use crate::pde::fourier::{validate_curves, CurveFit, SeriesPlan};
 use crate::pde::gemm::Gemm;
 use crate::pde::kernels;
 use crate::pde::spline::Stencil;
@@ -150,7 +150,8 @@ pub struct Mesher {
     cos: Vec<f64>,
     /// `sin n v_j`, laid out as `cos`.
     sin: Vec<f64>,
-    series: Vec<CurveSeries>,
+    /// The fit being meshed.
+    fit: CurveFit,
     /// `d(v_j)` of every curve, `nv × 3C`, as [`SeriesPlan::residual_rows`].
     residual: Vec<f64>,
     /// `d'(v_j)`, laid out as `residual`.
@@ -233,7 +234,7 @@ impl Mesher {
             stencils,
             cos,
             sin,
-            series: vec![CurveSeries::default(); curves],
+            fit: CurveFit::default(),
             residual: vec![0.0; nv * 3 * curves],
             dresidual: vec![0.0; nv * 3 * curves],
             h: vec![0.0; k * wide],
@@ -286,6 +287,39 @@ impl Mesher {
     /// # Panics
     /// If `mesh` was not made by a mesher of the same plan.
     pub fn update(&mut self, curves: &[BoundaryCurve], mesh: &mut Mesh) -> Result<(), SolveError> {
+        self.check(curves)?;
+        self.plan.fit_into(curves, &mut self.fit);
+        self.draw(mesh);
+        Ok(())
+    }
+
+    /// The fit of `curves` (the series and residuals that the surface is
+    /// made of, linear in the curves), for [`Mesher::update_fitted`].
+    pub fn fit(&self, curves: &[BoundaryCurve]) -> Result<CurveFit, SolveError> {
+        self.check(curves)?;
+        Ok(self.plan.fit(curves))
+    }
+
+    /// As [`Mesher::update`], from a fit (for example a blend of fits, see
+    /// [`CurveFit::add_scaled`]) rather than from curves.
+    ///
+    /// # Panics
+    /// If `mesh` was not made by a mesher of the same plan.
+    pub fn update_fitted(&mut self, fit: &CurveFit, mesh: &mut Mesh) -> Result<(), SolveError> {
+        if (fit.curves(), fit.samples(), fit.modes()) != (self.curves, self.plan.samples(), self.options.modes) {
+            return Err(SolveError::PlanMismatch {
+                expected_curves: self.curves,
+                expected_samples: self.plan.samples(),
+                curves: fit.curves(),
+                samples: fit.samples(),
+            });
+        }
+        self.fit.assign(fit);
+        self.draw(mesh);
+        Ok(())
+    }
+
+    fn check(&self, curves: &[BoundaryCurve]) -> Result<(), SolveError> {
         let samples = validate_curves(curves)?;
         if curves.len() != self.curves || samples != self.plan.samples() {
             return Err(SolveError::PlanMismatch {
@@ -295,14 +329,18 @@ impl Mesher {
                 samples,
             });
         }
+        Ok(())
+    }
+
+    /// Meshes `self.fit` into `mesh`.
+    fn draw(&mut self, mesh: &mut Mesh) {
         let (nu, nv) = (self.mesh_options.nu, self.mesh_options.nv);
         assert!(
             (mesh.patches, mesh.nu, mesh.nv, mesh.positions.len()) == (self.patches, nu, nv, mesh.rows() * nv),
             "the mesh was not made by this mesher"
         );
-        self.plan.fit_all(curves, &mut self.series);
         self.interpolate_residuals();
-        for c in 0..curves.len() {
+        for c in 0..self.curves {
             self.fill_v_tables(c);
         }
         for first in (0..self.patches).step_by(self.block) {
@@ -312,14 +350,13 @@ impl Mesher {
                 self.write_patch(p, p - first, mesh);
             }
         }
-        Ok(())
     }
 
     /// The Catmull–Rom residual `d(v_j)` and its slope, for every curve at
     /// once: each is a combination of four rows of the residual table.
     fn interpolate_residuals(&mut self) {
         let width = 3 * self.curves;
-        let rows = self.plan.residual_rows();
+        let rows = self.fit.residual_rows();
         for (j, stencil) in self.stencils.iter().enumerate() {
             let span = j * width..(j + 1) * width;
             let four = stencil.indices.map(|m| &rows[m * width..(m + 1) * width]);
@@ -339,7 +376,6 @@ impl Mesher {
     fn fill_v_tables(&mut self, c: usize) {
         let (nv, modes, groups) = (self.mesh_options.nv, self.options.modes, self.groups);
         let (row, wide) = (3 * nv, 3 * nv * self.patches);
-        let series = &self.series[c];
         // (patch, l) of every patch that meets curve c.
         let mut places = (c.div_ceil(3).saturating_sub(1)..=(c / 3).min(self.patches - 1)).map(|p| (p, c - 3 * p));
         let (p, l) = places.next().expect("every curve is in a patch");
@@ -347,7 +383,7 @@ impl Mesher {
         let (h, h32, hv32) = (&mut self.h, &mut self.h32, &mut self.hv32);
         for n in 1..=modes {
             let (cos, sin) = (&self.cos[(n - 1) * nv..n * nv], &self.sin[(n - 1) * nv..n * nv]);
-            let (a, b) = (series.cos[n - 1], series.sin[n - 1]);
+            let (a, b) = self.fit.mode(c, n);
             for axis in 0..3 {
                 let span = at(n - 1, axis)..at(n - 1, axis) + nv;
                 let (h, h32, hv32) = (&mut h[span.clone()], &mut h32[span.clone()], &mut hv32[span]);
@@ -395,7 +431,7 @@ impl Mesher {
         let row = 3 * nv;
         let wide = row * (self.patches - (p - b)).min(self.block);
         let last_patch = p + 1 == self.patches;
-        let means: [DVec3; 4] = std::array::from_fn(|l| self.series[3 * p + l].mean);
+        let means: [DVec3; 4] = std::array::from_fn(|l| self.fit.mean(3 * p + l));
         for i in 0..nu {
             let (lagrange, dlagrange) = self.lagrange[i];
             let mode0 = (0..4).fold(DVec3::ZERO, |s, l| s + means[l] * lagrange[l]);

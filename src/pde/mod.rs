@@ -24,7 +24,7 @@ pub(crate) mod test_curves;
 pub use basis::{Group, GroupKind, UBasis};
 pub use error::SolveError;
 pub use export::{write_obj, MeshDocument};
-pub use fourier::{sample_parameter, BoundaryCurve, CurveSeries, SeriesPlan};
+pub use fourier::{sample_parameter, BoundaryCurve, CurveFit, CurveSeries, SeriesPlan};
 pub use mesh::{Mesh, Mesher};
 pub use options::{
     MeshOptions, SolverOptions, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV, DEFAULT_U_KNOTS, DEFAULT_V_RANGE,

@@ -72,8 +72,7 @@ impl Surface {
         let samples = validate_curves(curves)?;
         options.validate(samples)?;
         let basis = UBasis::new(options.modes, options.a, options.u_knots)?;
-        let mut series = Vec::with_capacity(curves.len());
-        SeriesPlan::new(samples, options.modes).fit_all(curves, &mut series);
+        let series = SeriesPlan::new(samples, options.modes).fit_all(curves);
         Ok(Self { options: options.clone(), samples, basis, series })
     }
 
