@@ -148,6 +148,22 @@ fn an_expression_moves_the_curves_and_a_bad_one_is_named() {
     assert!(err.contains("did you mean paper-smile"), "{err}");
     let err = stderr(&pdeface(&["curves", "--expression", "paper-smile:2"]));
     assert!(err.contains("intensities run from 0 to 1"), "{err}");
-    let out = pdeface(&["expressions"]);
-    assert!(String::from_utf8(out.stdout).unwrap().lines().any(|l| l.starts_with("paper-brow-raise-left\t")));
+    // A tracker's name with no counterpart is accepted, and said.
+    let out = pdeface(&["curves", "--expression", "mouthSmileLeft:0.5, tongueOut"]);
+    assert!(out.status.success());
+    assert!(String::from_utf8(out.stderr).unwrap().contains("tongueOut has no counterpart"));
+}
+
+#[test]
+fn the_expression_list_gives_facs_numbers_sides_and_other_names() {
+    let out = String::from_utf8(pdeface(&["expressions"]).stdout).unwrap();
+    let line = |name: &str| out.lines().find(|l| l.split_whitespace().next() == Some(name)).unwrap_or_default();
+    let au12 = line("au12-left");
+    assert!(au12.contains("AU12") && au12.contains("left") && au12.contains("mouthSmileLeft"), "{au12}");
+    assert!(line("smile").contains("au6-right + au6-left + au12-right + au12-left"), "{}", line("smile"));
+    assert!(line("cheekPuff").contains("unsupported"));
+    let doc = json(&pdeface(&["expressions", "--json"]));
+    let controls = doc["controls"].as_array().unwrap();
+    assert!(controls.iter().any(|c| c["name"] == "au30-left" && c["facs"] == 30 && c["side"] == "left"));
+    assert!(doc["names"].as_array().unwrap().iter().any(|n| n["name"] == "happiness" && n["source"] == "emfacs"));
 }

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use pde_face::expr::{Control, Expression};
+use pde_face::expr::{Control, Expression, Name, Source};
 use pde_face::face::{self, FaceMesher, FaceModel, ModelMeta};
 use pde_face::import;
 use pde_face::pde::{
@@ -30,13 +30,18 @@ enum Command {
         #[command(flatten)]
         output: OutputArg,
     },
-    /// Solve the nine PDE patches and write the mesh as JSON (unwelded, patch by patch) or OBJ (welded).
     /// Make a face model and its baked texture from a textured scan and its landmarks.
     Import(ImportArgs),
     /// List the built-in models: name, attribution, licence.
     Models,
-    /// List the expression controls: name and what it does.
-    Expressions,
+    /// List the expression controls (name, FACS number, side, what it does, other names) and every
+    /// other name an expression may use, with what it means.
+    Expressions {
+        /// Write the lists as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Solve the nine PDE patches and write the mesh as JSON (unwelded, patch by patch) or OBJ (welded).
     Mesh {
         #[command(flatten)]
         model: ModelArg,
@@ -120,8 +125,8 @@ struct ModelArg {
     /// A built-in model's name or a model file (JSON). Default: the first built-in.
     #[arg(long, value_name = "NAME|FILE")]
     model: Option<String>,
-    /// An expression to put on the face, e.g. "paper-smile:0.7, paper-brow-raise-left"
-    /// (see `pdeface expressions`).
+    /// An expression to put on the face, e.g. "smile:0.8, au2-left:0.5, blink": names (see
+    /// `pdeface expressions`) with intensities in [0, 1] or FACS letters A-E; a bare name is 1.
     #[arg(long, value_name = "SPEC", default_value = "")]
     expression: String,
 }
@@ -157,6 +162,9 @@ impl ModelArg {
                 FaceModel::from_json(&text).with_context(|| format!("the model file {name:?} is invalid"))?
             }
         };
+        for n in expression.unsupported() {
+            eprintln!("pdeface: note: {} has no counterpart on this face ({}); it moves nothing", n.as_str(), n.note());
+        }
         expression.apply(&neutral).with_context(|| format!("the expression {:?} on {name}", self.expression))
     }
 }
@@ -243,14 +251,66 @@ fn save_image(img: &image::RgbImage, path: &std::path::Path) -> Result<()> {
     Ok(())
 }
 
+/// `pdeface expressions`: the controls, then every other name.
+fn list_expressions(json: bool) -> Result<()> {
+    let also_called = |c: Control| -> Vec<&str> {
+        Name::all().filter(|n| n.source() != Source::Control && n.meaning() == [(c, 1.0)]).map(|n| n.as_str()).collect()
+    };
+    let meaning = |n: Name| -> String {
+        let parts: Vec<String> = n
+            .meaning()
+            .iter()
+            .map(|&(c, w)| if w == 1.0 { c.name().to_string() } else { format!("{}:{w}", c.name()) })
+            .collect();
+        parts.join(" + ")
+    };
+    // Names that are not a control's other name.
+    let names = Name::all().filter(|&n| n.source() != Source::Control && !matches!(n.meaning(), [(_, 1.0)]));
+    let mut out = std::io::stdout().lock();
+    if json {
+        let controls: Vec<_> = Control::all()
+            .map(|c| {
+                serde_json::json!({ "name": c.name(), "facs": c.facs(), "side": c.side().name(),
+                                    "title": c.title(), "aliases": also_called(c) })
+            })
+            .collect();
+        let names: Vec<_> = names
+            .map(|n| {
+                let parts: Vec<_> = n.meaning().iter().map(|&(c, w)| serde_json::json!([c.name(), w])).collect();
+                serde_json::json!({ "name": n.as_str(), "source": n.source().name(), "supported": n.supported(),
+                                    "meaning": parts, "note": n.note() })
+            })
+            .collect();
+        serde_json::to_writer_pretty(&mut out, &serde_json::json!({ "controls": controls, "names": names }))?;
+        writeln!(out)?;
+        return Ok(());
+    }
+    writeln!(out, "{:<24} {:<5} {:<7} {:<58} also called", "control", "facs", "side", "what it does")?;
+    for c in Control::all() {
+        let facs = c.facs().map(|n| format!("AU{n}")).unwrap_or_else(|| "-".into());
+        writeln!(
+            out,
+            "{:<24} {facs:<5} {:<7} {:<58} {}",
+            c.name(),
+            c.side().name(),
+            c.title(),
+            also_called(c).join(", ")
+        )?;
+    }
+    writeln!(out, "\n{:<22} {:<9} means", "name", "from")?;
+    for n in names {
+        let what = if n.supported() { meaning(n) } else { "unsupported: moves nothing".to_string() };
+        let note = if n.note().is_empty() { String::new() } else { format!("  ({})", n.note()) };
+        writeln!(out, "{:<22} {:<9} {what}{note}", n.as_str(), n.source().name())?;
+    }
+    writeln!(out, "\nIntensities run from 0 to 1; FACS letters: A = 0.2, B = 0.4, C = 0.6, D = 0.8, E = 1.")?;
+    Ok(())
+}
+
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Import(args) => import_scan(&args)?,
-        Command::Expressions => {
-            for control in Control::ALL {
-                println!("{}\t{}", control.name(), control.description());
-            }
-        }
+        Command::Expressions { json } => list_expressions(json)?,
         Command::Models => {
             for (k, name) in face::BUILTIN_MODELS.iter().enumerate() {
                 let meta = face::builtin(name).expect("listed models exist").meta().clone();

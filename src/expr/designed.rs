@@ -9,6 +9,92 @@ use glam::DVec3;
 use crate::expr::paper::{zero, Displacement};
 use crate::face::{FaceModel, POINTS};
 
+/// A length of the neutral face that a designed transform is measured in,
+/// read at the transform's own side (a left transform reads the mirrored
+/// point, 24 − i).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Span {
+    /// `c_high(y_i) − c_low(y_i)` at point i: the height between two curves.
+    Height { low: usize, high: usize, point: usize },
+    /// `|c_j(x_{24−i}) − c_j(x_i)|`: the width of curve j between point i
+    /// and its mirror image.
+    Width { curve: usize, point: usize },
+}
+
+impl Span {
+    /// The span's length on `neutral`, read on the right (`left = false`) or
+    /// the left side.
+    pub fn length(self, neutral: &FaceModel, left: bool) -> f64 {
+        let side = |i: usize| if left { POINTS + 1 - i } else { i };
+        match self {
+            Span::Height { low, high, point } => neutral.point(high, side(point)).y - neutral.point(low, side(point)).y,
+            Span::Width { curve, point } => {
+                (neutral.point(curve, POINTS + 1 - point).x - neutral.point(curve, point).x).abs()
+            }
+        }
+    }
+}
+
+/// A smooth bump of motion over a region of the face points, the building
+/// block of the action units (ours, in the paper's style).
+///
+/// For the right side, point i of curve j of `curves` (with weight `w_j`)
+/// moves by
+/// `Δ = w_j s(i) L (−m_side, m_up, m_forward)`, with
+/// `s(i) = cos²(π (i − c) / (2 r))` where `|i − c| < r`, else 0,
+/// c the bump's `centre`, r its reach, `inward` for points towards the
+/// midline (i > c) and `outward` for the others, L the [`Span`] `unit` on the
+/// neutral face and m the `motion`, in units of L: towards the side (the
+/// face's right, −x), up (+y) and forward (+z). The left side mirrors it:
+/// point 24 − i moves as point i would, with `+m_side` (towards the face's
+/// left), reading its own neutral coordinates.
+///
+/// `s` is 1 at the centre and falls to 0 with zero slope at the reach, so a
+/// bump that reaches the midline (c + r ≤ 12) leaves it, and the other half of
+/// the face, exactly still and joins it smoothly: a one-sided expression has
+/// no step at point 12. Weights may be negative (that part moves the other
+/// way).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bump {
+    pub curves: &'static [(usize, f64)],
+    pub centre: f64,
+    pub inward: f64,
+    pub outward: f64,
+    pub motion: [f64; 3],
+    pub unit: Span,
+}
+
+impl Bump {
+    /// The bump's profile `s(i)` across the right side's points.
+    pub fn profile(&self, i: usize) -> f64 {
+        let d = i as f64 - self.centre;
+        let reach = if d > 0.0 { self.inward } else { self.outward };
+        if d.abs() >= reach {
+            0.0
+        } else {
+            (PI * d / (2.0 * reach)).cos().powi(2)
+        }
+    }
+
+    /// Adds the bump's displacement of `neutral`, on the right or left side, to `d`.
+    pub fn add_to(&self, neutral: &FaceModel, left: bool, d: &mut Displacement) {
+        let length = self.unit.length(neutral, left);
+        let side = if left { 1.0 } else { -1.0 };
+        let [m_side, m_up, m_forward] = self.motion;
+        let motion = DVec3::new(side * m_side, m_up, m_forward) * length;
+        for i in 1..=POINTS {
+            let s = self.profile(i);
+            if s == 0.0 {
+                continue;
+            }
+            let p = if left { POINTS + 1 - i } else { i };
+            for &(j, w) in self.curves {
+                d[j - 1][p - 1] += motion * (w * s);
+            }
+        }
+    }
+}
+
 /// How far each curve of an eye moves towards the lower lid when the eye
 /// closes, as a fraction of its height above the lower lid (curve 18):
 /// curves 19 (across the eye) and 20 (the upper lid) by all of it, so that

@@ -8,115 +8,32 @@
 //!
 //! This module knows faces, but nothing of GPUs or JavaScript.
 
+mod animation;
+mod controls;
 mod designed;
+mod facs;
+mod names;
 mod paper;
+mod rig;
 
 use std::fmt;
 
 use crate::face::{FaceModel, ModelError};
 
-pub use designed::{eye_close, eye_profile, lip_shift, EYE_CLOSE, LIP_SHIFT, LIP_SHIFT_WIDTH};
+pub use animation::{Blinker, Easing, Keyframe, Timeline};
+pub use controls::{Control, Side};
+pub use designed::{eye_close, eye_profile, lip_shift, Bump, Span, EYE_CLOSE, LIP_SHIFT, LIP_SHIFT_WIDTH};
+pub use facs::{facs_letter, ActionUnit, Design, Sides, ACTION_UNITS, FACS_LETTERS};
+pub use names::{arkit_names, Name, Source};
 pub use paper::{brow_raise, mouth_open, smile_or_frown, zero, Displacement};
-
-/// An expression control: a named transform of the curves at intensity 1.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Control {
-    /// `paper-smile`: eq. 7 with the smile's factors, as printed.
-    PaperSmile,
-    /// `paper-frown`: eq. 7 with the frown's factors and sign, as printed.
-    PaperFrown,
-    /// `paper-mouth-open`: section 4.2, as printed (the seventh factor ours).
-    PaperMouthOpen,
-    /// `paper-brow-raise-right`: eq. 8, as printed.
-    PaperBrowRaiseRight,
-    /// `paper-brow-raise-left`: eq. 8 with the point index mirrored.
-    PaperBrowRaiseLeft,
-    /// `eye-close-right`: the face's right eye closes (ours, [`eye_close`]).
-    EyeCloseRight,
-    /// `eye-close-left`: the face's left eye closes.
-    EyeCloseLeft,
-    /// `lip-shift-right`: the lower lip slides towards the face's right ([`lip_shift`]).
-    LipShiftRight,
-    /// `lip-shift-left`: the lower lip slides towards the face's left.
-    LipShiftLeft,
-}
-
-impl Control {
-    /// Every control, in the order `pdeface expressions` lists them.
-    pub const ALL: [Control; 9] = [
-        Control::PaperSmile,
-        Control::PaperFrown,
-        Control::PaperMouthOpen,
-        Control::PaperBrowRaiseRight,
-        Control::PaperBrowRaiseLeft,
-        Control::EyeCloseRight,
-        Control::EyeCloseLeft,
-        Control::LipShiftRight,
-        Control::LipShiftLeft,
-    ];
-
-    /// The control's name in expression strings.
-    pub fn name(self) -> &'static str {
-        match self {
-            Control::PaperSmile => "paper-smile",
-            Control::PaperFrown => "paper-frown",
-            Control::PaperMouthOpen => "paper-mouth-open",
-            Control::PaperBrowRaiseRight => "paper-brow-raise-right",
-            Control::PaperBrowRaiseLeft => "paper-brow-raise-left",
-            Control::EyeCloseRight => "eye-close-right",
-            Control::EyeCloseLeft => "eye-close-left",
-            Control::LipShiftRight => "lip-shift-right",
-            Control::LipShiftLeft => "lip-shift-left",
-        }
-    }
-
-    /// A line on what the control does.
-    pub fn description(self) -> &'static str {
-        match self {
-            Control::PaperSmile => "the paper's smile (eq. 7), as printed",
-            Control::PaperFrown => "the paper's frown (eq. 7), as printed",
-            Control::PaperMouthOpen => "the paper's mouth opening (section 4.2), as printed",
-            Control::PaperBrowRaiseRight => "the paper's right eyebrow raise (eq. 8), as printed",
-            Control::PaperBrowRaiseLeft => "the paper's left eyebrow raise (eq. 8, mirrored), as printed",
-            Control::EyeCloseRight => {
-                "the face's right eye closes: the upper lid onto the lower, the skin above following"
-            }
-            Control::EyeCloseLeft => {
-                "the face's left eye closes: the upper lid onto the lower, the skin above following"
-            }
-            Control::LipShiftRight => "the lower lip slides towards the face's right",
-            Control::LipShiftLeft => "the lower lip slides towards the face's left",
-        }
-    }
-
-    /// The control by name, ignoring case.
-    pub fn by_name(name: &str) -> Option<Control> {
-        let name = name.to_ascii_lowercase();
-        Control::ALL.into_iter().find(|c| c.name() == name)
-    }
-
-    /// The control's displacement of `neutral`'s face points at intensity 1.
-    pub fn displacement(self, neutral: &FaceModel) -> Displacement {
-        match self {
-            Control::PaperSmile => smile_or_frown(neutral, true),
-            Control::PaperFrown => smile_or_frown(neutral, false),
-            Control::PaperMouthOpen => mouth_open(neutral),
-            Control::PaperBrowRaiseRight => brow_raise(neutral, false),
-            Control::PaperBrowRaiseLeft => brow_raise(neutral, true),
-            Control::EyeCloseRight => eye_close(neutral, false),
-            Control::EyeCloseLeft => eye_close(neutral, true),
-            Control::LipShiftRight => lip_shift(neutral, false),
-            Control::LipShiftLeft => lip_shift(neutral, true),
-        }
-    }
-}
+pub use rig::Rig;
 
 /// Why an expression string or state was refused.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ExprError {
     #[error("unknown expression {name:?}{}", suggest(.suggestions))]
     UnknownControl { name: String, suggestions: Vec<&'static str> },
-    #[error("the intensity of {name} is not a number: {text:?}")]
+    #[error("the intensity of {name} is not a number or a FACS letter A to E: {text:?}")]
     BadNumber { name: String, text: String },
     #[error("the intensity of {name} is {value}; intensities run from 0 to 1")]
     OutOfRange { name: String, value: f64 },
@@ -136,11 +53,16 @@ fn suggest(names: &[&'static str]) -> String {
     }
 }
 
-/// An expression state: controls with intensities in [0, 1]. The empty
-/// state is the neutral face.
+/// An expression state: names with intensities in [0, 1]. The empty state
+/// is the neutral face.
+///
+/// The state moves each control by the sum, over its names, of intensity
+/// times the control's weight in the name ([`Expression::weights`]), so
+/// names that share a control add up (`smile, au12:0.5` pulls the lip
+/// corners by 1.5).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Expression {
-    items: Vec<(Control, f64)>,
+    items: Vec<(Name, f64)>,
 }
 
 impl Expression {
@@ -149,21 +71,46 @@ impl Expression {
         Self::default()
     }
 
-    /// This state with `control` at `intensity` (replacing any it had).
-    pub fn with(mut self, control: Control, intensity: f64) -> Result<Self, ExprError> {
-        check_intensity(control.name(), intensity)?;
-        self.items.retain(|(c, _)| *c != control);
-        self.items.push((control, intensity));
+    /// This state with `name` at `intensity` (replacing any it had).
+    pub fn with(mut self, name: Name, intensity: f64) -> Result<Self, ExprError> {
+        self.set(name, intensity)?;
         Ok(self)
     }
 
-    pub fn items(&self) -> &[(Control, f64)] {
+    /// Sets `name` to `intensity` (replacing any it had; 0 keeps it, at 0).
+    pub fn set(&mut self, name: Name, intensity: f64) -> Result<(), ExprError> {
+        check_intensity(name.as_str(), intensity)?;
+        match self.items.iter_mut().find(|(n, _)| *n == name) {
+            Some(item) => item.1 = intensity,
+            None => self.items.push((name, intensity)),
+        }
+        Ok(())
+    }
+
+    /// This state with `control` at `intensity`.
+    pub fn with_control(self, control: Control, intensity: f64) -> Result<Self, ExprError> {
+        self.with(Name::of(control), intensity)
+    }
+
+    pub fn items(&self) -> &[(Name, f64)] {
         &self.items
     }
 
+    /// The intensity of `name` in this state (0 when absent).
+    pub fn intensity(&self, name: Name) -> f64 {
+        self.items.iter().find(|(n, _)| *n == name).map_or(0.0, |item| item.1)
+    }
+
+    /// The names in this state that move nothing on this face (ARKit names
+    /// with no counterpart), to report rather than drop.
+    pub fn unsupported(&self) -> impl Iterator<Item = Name> + '_ {
+        self.items.iter().map(|item| item.0).filter(|n| !n.supported())
+    }
+
     /// Parses an expression string: comma-separated `name` or
-    /// `name:intensity` items, e.g. `paper-smile:0.7, paper-brow-raise-left`
-    /// (a bare name means intensity 1; names ignore case; spaces are
+    /// `name:intensity` items, e.g. `smile:0.8, au2-left:0.5, blink` (a bare
+    /// name means intensity 1; an intensity is a number in [0, 1] or a FACS
+    /// letter A–E, see [`FACS_LETTERS`]; names ignore case; spaces are
     /// ignored around names and numbers; an empty string is neutral).
     pub fn parse(text: &str) -> Result<Self, ExprError> {
         let mut state = Expression::neutral();
@@ -179,28 +126,40 @@ impl Expression {
                 Some((n, v)) => (n.trim(), Some(v.trim())),
                 None => (item, None),
             };
-            let control = Control::by_name(name)
+            let name = Name::by_name(name)
                 .ok_or_else(|| ExprError::UnknownControl { name: name.to_string(), suggestions: nearest(name) })?;
             let intensity = match number {
                 None => 1.0,
-                Some(v) => v
-                    .parse::<f64>()
-                    .map_err(|_| ExprError::BadNumber { name: control.name().into(), text: v.to_string() })?,
+                Some(v) => parse_intensity(v)
+                    .ok_or_else(|| ExprError::BadNumber { name: name.as_str().into(), text: v.to_string() })?,
             };
-            check_intensity(control.name(), intensity)?;
-            if state.items.iter().any(|(c, _)| *c == control) {
-                return Err(ExprError::Repeated { name: control.name().into() });
+            check_intensity(name.as_str(), intensity)?;
+            if state.items.iter().any(|(n, _)| *n == name) {
+                return Err(ExprError::Repeated { name: name.as_str().into() });
             }
-            state.items.push((control, intensity));
+            state.items.push((name, intensity));
         }
         Ok(state)
     }
 
+    /// The weight of each control in this state, `w_c = Σ_names t_n w_{n,c}`,
+    /// in control order, zeros left out.
+    pub fn weights(&self) -> Vec<(Control, f64)> {
+        let mut weights = Vec::new();
+        for &(name, t) in &self.items {
+            for &(c, w) in name.meaning() {
+                names::merge(&mut weights, c, t * w);
+            }
+        }
+        weights.retain(|&(_, w)| w != 0.0);
+        weights
+    }
+
     /// The displacement of `neutral`'s face points in this state:
-    /// `Σ t_c D_c`.
+    /// `Σ_c w_c D_c` over [`Expression::weights`].
     pub fn displacement(&self, neutral: &FaceModel) -> Displacement {
         let mut total = zero();
-        for &(control, t) in &self.items {
+        for (control, t) in self.weights() {
             for (row, d) in total.iter_mut().zip(control.displacement(neutral)) {
                 for (p, q) in row.iter_mut().zip(d) {
                     *p += q * t;
@@ -213,14 +172,28 @@ impl Expression {
     /// `neutral` in this state: its curves plus the displacement, checked as
     /// any model is.
     pub fn apply(&self, neutral: &FaceModel) -> Result<FaceModel, ExprError> {
-        let moved = neutral
-            .curves()
-            .iter()
-            .zip(self.displacement(neutral))
-            .map(|(curve, d)| std::array::from_fn(|i| curve[i] + d[i]))
-            .collect();
-        FaceModel::new(neutral.meta().clone(), neutral.z_mirror(), moved).map_err(ExprError::Invalid)
+        moved(neutral, &self.displacement(neutral))
     }
+
+    /// The state `(1 − s) a + s b`: every name of either at the blend of its
+    /// intensities (0 where absent). Since displacements are linear in the
+    /// intensities, its curves are the same blend of the two states' curves.
+    pub fn mix(a: &Expression, b: &Expression, s: f64) -> Expression {
+        let mut out = Expression::neutral();
+        for &(name, _) in a.items.iter().chain(&b.items) {
+            if out.items.iter().all(|(n, _)| *n != name) {
+                let t = (1.0 - s) * a.intensity(name) + s * b.intensity(name);
+                out.items.push((name, t.clamp(0.0, 1.0)));
+            }
+        }
+        out
+    }
+}
+
+/// `neutral`'s face points moved by `d`, as a checked model.
+pub(crate) fn moved(neutral: &FaceModel, d: &Displacement) -> Result<FaceModel, ExprError> {
+    let curves = neutral.curves().iter().zip(d).map(|(curve, d)| std::array::from_fn(|i| curve[i] + d[i])).collect();
+    FaceModel::new(neutral.meta().clone(), neutral.z_mirror(), curves).map_err(ExprError::Invalid)
 }
 
 impl fmt::Display for Expression {
@@ -229,10 +202,21 @@ impl fmt::Display for Expression {
         let items: Vec<String> = self
             .items
             .iter()
-            .map(|&(c, t)| if t == 1.0 { c.name().to_string() } else { format!("{}:{t}", c.name()) })
+            .map(|&(n, t)| if t == 1.0 { n.as_str().to_string() } else { format!("{}:{t}", n.as_str()) })
             .collect();
         f.write_str(&items.join(", "))
     }
+}
+
+/// A number, or a FACS letter A–E (either case).
+fn parse_intensity(text: &str) -> Option<f64> {
+    let mut chars = text.chars();
+    if let (Some(c), None) = (chars.next(), chars.next()) {
+        if let Some(&(_, t)) = FACS_LETTERS.iter().find(|(l, _)| l.eq_ignore_ascii_case(&c)) {
+            return Some(t);
+        }
+    }
+    text.parse::<f64>().ok()
 }
 
 fn check_intensity(name: &str, value: f64) -> Result<(), ExprError> {
@@ -245,14 +229,14 @@ fn check_intensity(name: &str, value: f64) -> Result<(), ExprError> {
     Ok(())
 }
 
-/// The known names nearest to `name` (Levenshtein distance), at most three.
+/// The known names nearest to `name` (Levenshtein distance, ignoring case), at most three.
 fn nearest(name: &str) -> Vec<&'static str> {
     let name = name.to_ascii_lowercase();
     let mut scored: Vec<(usize, &'static str)> =
-        Control::ALL.iter().map(|c| (strsim::levenshtein(&name, c.name()), c.name())).collect();
+        Name::all().map(|n| (strsim::levenshtein(&name, &n.as_str().to_ascii_lowercase()), n.as_str())).collect();
     scored.sort();
     let best = scored.first().map_or(0, |s| s.0);
-    scored.into_iter().filter(|(d, _)| *d <= best + 2 && *d <= name.len().max(4)).take(3).map(|(_, n)| n).collect()
+    scored.into_iter().filter(|(d, _)| *d <= best + 1 && *d <= name.len().max(4) / 2).take(3).map(|(_, n)| n).collect()
 }
 
 #[cfg(test)]
@@ -264,6 +248,7 @@ pub(crate) mod tests {
 
     use super::*;
     use crate::face::{self, ModelMeta, CURVES, POINTS};
+    use crate::pde::{MeshOptions, SolverOptions};
 
     /// A face of straight lines: point i of curve j at `((i − 12) + 0.1 j, j, 10)`.
     pub(crate) fn grid_face() -> FaceModel {
@@ -273,55 +258,107 @@ pub(crate) mod tests {
         FaceModel::new(ModelMeta::default(), 0.0, curves).unwrap()
     }
 
+    fn name(n: &str) -> Name {
+        Name::by_name(n).unwrap()
+    }
+
     #[test]
     fn intensity_zero_is_the_identity_and_intensity_is_linear() {
         let james = face::builtin("james").unwrap();
-        for control in Control::ALL {
-            let zero = Expression::neutral().with(control, 0.0).unwrap().apply(&james).unwrap();
+        for control in Control::all() {
+            let zero = Expression::neutral().with_control(control, 0.0).unwrap().apply(&james).unwrap();
             assert_eq!(zero.curves(), james.curves(), "{}", control.name());
-            let half = Expression::neutral().with(control, 0.5).unwrap().displacement(&james);
+            let half = Expression::neutral().with_control(control, 0.5).unwrap().displacement(&james);
             let full = control.displacement(&james);
+            assert!(full.iter().flatten().any(|d| d.length() > 1e-3), "{} moves something", control.name());
             for (a, b) in half.iter().flatten().zip(full.iter().flatten()) {
                 assert!((*a * 2.0 - *b).length() < 1e-12, "{}", control.name());
             }
         }
     }
 
+    /// `d` mirrored: point 24 − i, x negated.
+    fn mirrored(d: &Displacement) -> Displacement {
+        d.iter().map(|row| std::array::from_fn(|i| row[POINTS - 1 - i] * DVec3::new(-1.0, 1.0, 1.0))).collect()
+    }
+
     #[test]
-    fn the_left_brow_raise_mirrors_the_right_on_a_symmetric_face() {
+    fn a_left_control_mirrors_its_right_one_on_a_symmetric_face() {
         let f = face::analytic_test_face();
-        let (r, l) = (brow_raise(&f, false), brow_raise(&f, true));
-        for j in 0..CURVES {
-            for i in 0..POINTS {
-                let (a, b) = (r[j][i], l[j][POINTS - 1 - i]);
-                assert!((a.x + b.x).abs() < 1e-12 && (a.y - b.y).abs() < 1e-12 && (a.z - b.z).abs() < 1e-12);
+        let mut pairs = 0;
+        for right in Control::all().filter(|c| c.side() == Side::Right) {
+            let left = Control::by_name(&right.name().replace("right", "left")).unwrap();
+            let (r, l) = (right.displacement(&f), mirrored(&left.displacement(&f)));
+            for (a, b) in r.iter().flatten().zip(l.iter().flatten()) {
+                assert!((*a - *b).length() < 1e-12, "{} against {}", right.name(), left.name());
+            }
+            pairs += 1;
+        }
+        assert_eq!(pairs, 15);
+        // A middle control is its own mirror image.
+        for c in Control::all().filter(|c| c.side() == Side::Middle && !c.name().starts_with("paper")) {
+            let d = c.displacement(&f);
+            for (a, b) in d.iter().flatten().zip(mirrored(&d).iter().flatten()) {
+                assert!((*a - *b).length() < 1e-12, "{}", c.name());
             }
         }
     }
 
     #[test]
-    fn every_control_at_full_intensity_keeps_the_faces_valid_but_the_papers_frown() {
+    fn one_sided_expressions_join_the_still_side_smoothly() {
+        // No kink at the midline: the moving side fades out with zero slope
+        // before it (the mouth, the lower brow), or meets the other side's
+        // bump as a smooth sum (the inner brow). Eq. 7 applied to one half
+        // would bend there by its whole peak.
+        let james = face::builtin("james").unwrap();
+        for n in ["smile-right", "frown-left", "brow-raise-right", "au12-left", "au15-right", "au10-left"] {
+            let d = Expression::parse(n).unwrap().displacement(&james);
+            let peak = d.iter().flatten().map(|d| d.length()).fold(0.0, f64::max);
+            for (j, row) in d.iter().enumerate() {
+                for i in 10..13 {
+                    let bend = (row[i - 1] - row[i] * 2.0 + row[i + 1]).length();
+                    assert!(bend < 0.3 * peak, "{n}: curve {} bends by {bend} at point {}", j + 1, i + 1);
+                }
+                if !n.starts_with("brow") && !n.starts_with("au10") {
+                    assert!(row[11].length() < 1e-12, "{n}: the midline stays");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn every_name_at_full_intensity_keeps_the_faces_valid_but_the_papers_frown() {
         for model in ["james", "mediapipe-canonical", "analytic-test-face"] {
             let f = face::builtin(model).unwrap();
-            for control in Control::ALL.into_iter().filter(|&c| c != Control::PaperFrown) {
-                let moved = Expression::neutral().with(control, 1.0).unwrap().apply(&f).unwrap();
-                // No neighbouring curves cross at any point.
+            for n in Name::all().filter(|n| n.as_str() != "paper-frown" && n.source() != Source::Arkit) {
+                let moved = Expression::neutral().with(n, 1.0).unwrap().apply(&f).unwrap();
+                // No neighbouring curves cross at any point, and all is finite.
                 for j in 1..CURVES {
                     for i in 1..=POINTS {
-                        let (below, above) = (moved.point(j, i).y, moved.point(j + 1, i).y);
+                        let (below, above) = (moved.point(j, i), moved.point(j + 1, i));
+                        assert!(below.is_finite() && above.is_finite());
                         assert!(
-                            below < above,
+                            below.y < above.y,
                             "{model} {}: curves {j} and {} cross at point {i}",
-                            control.name(),
+                            n.as_str(),
                             j + 1
                         );
+                    }
+                }
+                // Nor do neighbouring points of a curve (where they are apart).
+                for j in 1..=CURVES {
+                    for i in 1..POINTS {
+                        if f.point(j, i + 1).x - f.point(j, i).x > 1e-9 {
+                            let gap = moved.point(j, i + 1).x - moved.point(j, i).x;
+                            assert!(gap > 0.0, "{model} {}: curve {j}, points {i} and {}", n.as_str(), i + 1);
+                        }
                     }
                 }
             }
             // As printed, eq. 7's frown moves curve 4 down by 0.55 |c₁₁ − c₄|,
             // several of our gaps: past t ≈ 0.45 it crosses curve 3, and the
             // result is refused, naming the curves.
-            let frown = |t: f64| Expression::neutral().with(Control::PaperFrown, t).unwrap().apply(&f);
+            let frown = |t: f64| Expression::neutral().with(name("paper-frown"), t).unwrap().apply(&f);
             assert!(frown(0.45).is_ok(), "{model}");
             let err = frown(1.0).unwrap_err();
             assert!(err.to_string().contains("curve 4 is not above curve 3"), "{model}: {err}");
@@ -329,14 +366,80 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn every_control_reads_right_in_its_direction() {
+        // Signs of the main movement at the feature, on james.
+        let james = face::builtin("james").unwrap();
+        let d = |n: &str, j: usize, i: usize| Expression::parse(n).unwrap().displacement(&james)[j - 1][i - 1];
+        assert!(d("au12-right", 7, 6).y > 0.4 && d("au12-right", 7, 6).x < 0.0, "the right corner goes up and out");
+        assert!(d("au12-left", 7, 18).x > 0.0);
+        assert!(d("au15", 7, 6).y < -0.3, "the corner goes down");
+        assert!(d("au1", 24, 10).y > 0.3 && d("au2", 24, 6).y > 0.3 && d("au4", 24, 9).y < -0.2);
+        assert!(d("au25", 7, 12).y < 0.0 && d("au25", 8, 12).y > 0.0, "the lips part");
+        assert_eq!(d("au25", 7, 6), DVec3::ZERO, "not at the corners");
+        assert!(d("au30-left", 1, 12).x > 0.5, "the jaw to the face's left");
+        assert!(d("au5", 20, 7).y > 0.0 && d("au7", 18, 7).y > 0.0 && d("au43", 20, 7).y < 0.0);
+    }
+
+    #[test]
+    fn blending_fits_equals_re_solving() {
+        let james = face::builtin("james").unwrap();
+        let (options, mesh_options) = (SolverOptions::default(), MeshOptions::default());
+        let mut rig = Rig::new(&james, &options, &mesh_options).unwrap();
+        let mut solver = face::FaceMesher::new(&options, &mesh_options).unwrap();
+        let size = james.size() as f32;
+        for text in ["", "smile:0.8, au2-left:0.5, blink", "surprise", "paper-smile:0.7, lip-shift-left", "fear"] {
+            let state = Expression::parse(text).unwrap();
+            let blended = rig.mesh(&state).unwrap();
+            let solved = solver.mesh(&state.apply(&james).unwrap()).unwrap();
+            for (a, b) in blended.positions().iter().zip(solved.positions()) {
+                let miss = (0..3).map(|k| (a[k] - b[k]).abs()).fold(0.0, f32::max);
+                assert!(miss <= 4.0 * f32::EPSILON * size, "{text:?}: {a:?} against {b:?}");
+            }
+            for (a, b) in blended.normals().iter().zip(solved.normals()) {
+                assert!((0..3).all(|k| (a[k] - b[k]).abs() < 1e-5), "{text:?}");
+            }
+        }
+        // A state that moves the curves out of order is refused, the mesh kept.
+        let mut mesh = rig.mesh(&Expression::parse("smile").unwrap()).unwrap();
+        let before = mesh.clone();
+        let err = rig.update(&Expression::parse("paper-frown").unwrap(), &mut mesh).unwrap_err();
+        assert!(matches!(err, ExprError::Invalid(_)));
+        assert_eq!(mesh, before);
+    }
+
+    #[test]
+    fn names_that_share_controls_add_up() {
+        let w = Expression::parse("smile, au12:0.5").unwrap().weights();
+        let corner = w.iter().find(|(c, _)| c.name() == "au12-left").unwrap().1;
+        assert_eq!(corner, 1.5);
+        let tracker = Expression::parse("mouthSmileLeft:0.3, eyeLookUpLeft:0.9, tongueOut:0.1").unwrap();
+        let unsupported: Vec<_> = tracker.unsupported().map(|n| n.as_str()).collect();
+        assert_eq!(unsupported, ["eyeLookUpLeft", "tongueOut"], "accepted and reported");
+        assert_eq!(tracker.weights().len(), 1);
+        assert_eq!(tracker.to_string(), "mouthSmileLeft:0.3, eyeLookUpLeft:0.9, tongueOut:0.1");
+    }
+
+    #[test]
     fn expression_strings_parse_forgivingly_and_round_trip() {
-        let e = Expression::parse("  Paper-Smile : 0.7 ,paper-brow-raise-left").unwrap();
-        assert_eq!(e.items(), &[(Control::PaperSmile, 0.7), (Control::PaperBrowRaiseLeft, 1.0)]);
-        assert_eq!(e.to_string(), "paper-smile:0.7, paper-brow-raise-left");
+        let e = Expression::parse("  Paper-Smile : 0.7 ,paper-brow-raise-left, AU5:b, MOUTHSMILELEFT").unwrap();
+        assert_eq!(
+            e.items(),
+            &[
+                (name("paper-smile"), 0.7),
+                (name("paper-brow-raise-left"), 1.0),
+                (name("au5"), 0.4),
+                (name("mouthSmileLeft"), 1.0)
+            ]
+        );
+        assert_eq!(e.to_string(), "paper-smile:0.7, paper-brow-raise-left, au5:0.4, mouthSmileLeft");
         assert_eq!(Expression::parse(&e.to_string()).unwrap(), e);
         assert_eq!(Expression::parse("").unwrap(), Expression::neutral());
-        let tiny = Expression::neutral().with(Control::PaperFrown, 0.1 + 0.2).unwrap();
+        let tiny = Expression::neutral().with(name("paper-frown"), 0.1 + 0.2).unwrap();
         assert_eq!(Expression::parse(&tiny.to_string()).unwrap(), tiny, "floats print exactly");
+        for n in Name::all() {
+            let one = Expression::neutral().with(n, 0.25).unwrap();
+            assert_eq!(Expression::parse(&one.to_string()).unwrap(), one, "{}", n.as_str());
+        }
     }
 
     #[test]
@@ -346,13 +449,27 @@ pub(crate) mod tests {
             matches!(err("paper-smlie"), ExprError::UnknownControl { ref suggestions, .. } if suggestions[0] == "paper-smile")
         );
         assert!(err("paper-smlie").to_string().contains("did you mean paper-smile"));
+        assert!(err("simle").to_string().contains("did you mean smile"), "{}", err("simle"));
+        assert!(err("au13").to_string().contains("au12") || err("au13").to_string().contains("au1"));
         assert!(matches!(err("paper-smile:lots"), ExprError::BadNumber { ref text, .. } if text == "lots"));
+        assert!(matches!(err("paper-smile:F"), ExprError::BadNumber { .. }), "letters run A to E");
         assert!(matches!(err("paper-smile:NaN"), ExprError::BadNumber { .. }));
         assert!(matches!(err("paper-smile:1.5"), ExprError::OutOfRange { value, .. } if value == 1.5));
         assert!(matches!(err("paper-smile:-0.1"), ExprError::OutOfRange { .. }));
         assert!(matches!(err("paper-smile:inf"), ExprError::OutOfRange { .. }));
-        assert!(matches!(err("paper-smile, paper-smile:0.2"), ExprError::Repeated { .. }));
+        assert!(matches!(err("paper-smile, Paper-Smile:0.2"), ExprError::Repeated { .. }));
         assert!(matches!(err("paper-smile,,paper-frown"), ExprError::EmptyItem { item: 2 }));
-        assert!(matches!(Expression::neutral().with(Control::PaperSmile, f64::NAN), Err(ExprError::BadNumber { .. })));
+        assert!(matches!(Expression::neutral().with(name("smile"), f64::NAN), Err(ExprError::BadNumber { .. })));
+    }
+
+    #[test]
+    fn mixing_states_blends_their_curves() {
+        let james = face::builtin("james").unwrap();
+        let (a, b) = (Expression::parse("smile, au2-left:0.5").unwrap(), Expression::parse("frown:0.5").unwrap());
+        let mid = Expression::mix(&a, &b, 0.25);
+        let (da, db, dm) = (a.displacement(&james), b.displacement(&james), mid.displacement(&james));
+        for ((x, y), m) in da.iter().flatten().zip(db.iter().flatten()).zip(dm.iter().flatten()) {
+            assert!((*x * 0.75 + *y * 0.25 - *m).length() < 1e-12);
+        }
     }
 }

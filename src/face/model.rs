@@ -215,10 +215,17 @@ impl FaceModel {
 
     /// As [`FaceModel::boundary_curves`], reusing `out`'s storage.
     pub fn boundary_curves_into(&self, out: &mut Vec<BoundaryCurve>) {
-        out.resize_with(CURVES, || BoundaryCurve::new(Vec::with_capacity(SAMPLES)));
-        for (curve, c) in out.iter_mut().zip(&self.curves) {
-            curve.assign(c.iter().copied().chain(c.iter().rev().map(|&p| self.mirror(p))));
-        }
+        closed_curves_into(&self.curves, |p| self.mirror(p), out);
+    }
+
+    /// The closed curves of a displacement of the face points (`[curve][point]`):
+    /// the change of [`FaceModel::boundary_curves`] when every point moves by
+    /// its displacement, its mirror image by the mirrored displacement
+    /// `(dx, dy, −dz)`.
+    pub fn displacement_curves(displacement: &[FaceCurve]) -> Vec<BoundaryCurve> {
+        let mut out = Vec::with_capacity(displacement.len());
+        closed_curves_into(displacement, |d| DVec3::new(d.x, d.y, -d.z), &mut out);
+        out
     }
 
     /// The size of the face: the diagonal of the face points' bounding box.
@@ -227,6 +234,14 @@ impl FaceModel {
         let lo = points.clone().fold(DVec3::splat(f64::INFINITY), |a, &p| a.min(p));
         let hi = points.fold(DVec3::splat(f64::NEG_INFINITY), |a, &p| a.max(p));
         (hi - lo).length()
+    }
+}
+
+/// `p1 … p23` then `mirror(p23) … mirror(p1)` of each curve (conventions §2).
+fn closed_curves_into(curves: &[FaceCurve], mirror: impl Fn(DVec3) -> DVec3, out: &mut Vec<BoundaryCurve>) {
+    out.resize_with(curves.len(), || BoundaryCurve::new(Vec::with_capacity(SAMPLES)));
+    for (curve, c) in out.iter_mut().zip(curves) {
+        curve.assign(c.iter().copied().chain(c.iter().rev().map(|&p| mirror(p))));
     }
 }
 

@@ -1,0 +1,333 @@
+//! FACS-like action units (ours), each a sum of [`Bump`]s in the paper's
+//! style, with the reason for its design beside it.
+//!
+//! Curves and points follow the landmark layout (conventions §2): the lips
+//! meet between curves 7 and 8, the mouth's corners are points 6 and 18, the
+//! nose's base is curve 11, the eyes lie on curves 18–20 (right eye points
+//! 5–10) and the brows on 23–26. Every length is a [`Span`] of the neutral
+//! face, so a design scales with the face it moves.
+//!
+//! Each design keeps neighbouring curves in order at intensity 1 on every
+//! built-in face (tested): where a bump lifts a curve, the curve above lifts
+//! at least nearly as much, by less than their gap.
+
+use crate::expr::designed::{Bump, Span};
+
+/// Lip line to the base of the nose on the midline (james: 2.1 cm).
+pub const MOUTH: Span = Span::Height { low: 7, high: 11, point: 12 };
+/// Corner to corner of the mouth (james: 4.9 cm).
+pub const MOUTH_WIDTH: Span = Span::Width { curve: 7, point: 6 };
+/// The open eye, lower lid to upper lid, mid-eye (james: 0.64 cm).
+pub const EYE: Span = Span::Height { low: 18, high: 20, point: 7 };
+/// Upper lid to the middle of the brow (james: 1.2 cm).
+pub const BROW: Span = Span::Height { low: 20, high: 24, point: 8 };
+/// Base of the nose to the lower lid, under the eye (james: 5.0 cm).
+pub const CHEEK: Span = Span::Height { low: 11, high: 18, point: 6 };
+
+/// How an action unit acts on the two halves of the face.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sides {
+    /// Scored left and right (`au12-left`, `au12-right`; `au12` is both).
+    Each,
+    /// One movement about the midline (`au17`).
+    Middle,
+    /// Sided by direction: `au30-left` moves the jaw towards the face's left.
+    Towards,
+}
+
+/// What an action unit moves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Design {
+    Bumps(&'static [Bump]),
+    /// The eye closing of [`eye_close`](crate::expr::eye_close).
+    EyeClose,
+    /// Another unit's movement (for example AU45, a blink, is AU43 briefly).
+    Same(u8),
+    /// A paper transform by its control name.
+    Paper(&'static str),
+}
+
+/// A FACS action unit: number, name, sides and design.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ActionUnit {
+    pub number: u8,
+    pub name: &'static str,
+    pub sides: Sides,
+    pub design: Design,
+}
+
+/// The brow, from the skin above the lid (21) to the forehead (28): the
+/// brow curves 23–26 move whole, the skin around them follows by half.
+const BROW_CURVES: &[(usize, f64)] =
+    &[(21, 0.25), (22, 0.6), (23, 1.0), (24, 1.0), (25, 1.0), (26, 1.0), (27, 0.6), (28, 0.2)];
+
+/// Lip corner region, chin to cheek: the lip curves 7–8 at full weight.
+const CORNER_CURVES: &[(usize, f64)] = &[
+    (2, 0.1),
+    (3, 0.3),
+    (4, 0.55),
+    (5, 0.8),
+    (6, 0.95),
+    (7, 1.0),
+    (8, 1.0),
+    (9, 0.95),
+    (10, 0.8),
+    (11, 0.55),
+    (12, 0.3),
+    (13, 0.1),
+];
+
+/// A corner bump: centred on the right mouth corner (point 6), reaching to
+/// the midline and five points out.
+const fn corner(curves: &'static [(usize, f64)], motion: [f64; 3]) -> Bump {
+    Bump { curves, centre: 6.0, inward: 6.0, outward: 5.0, motion, unit: MOUTH }
+}
+
+/// A bump on the midline of the lips, reaching the mouth's corners.
+const fn lips(curves: &'static [(usize, f64)], reach: f64, motion: [f64; 3]) -> Bump {
+    Bump { curves, centre: 12.0, inward: reach, outward: reach, motion, unit: MOUTH }
+}
+
+/// AU1, inner brow raiser: the brow's inner end (point 10) up by 0.45 of
+/// the lid-to-brow height, reaching over the midline (to point 14), where
+/// both sides' bumps meet smoothly.
+const AU1: &[Bump] =
+    &[Bump { curves: BROW_CURVES, centre: 10.0, inward: 4.0, outward: 4.0, motion: [-0.05, 0.45, 0.02], unit: BROW }];
+
+/// AU2, outer brow raiser: the brow's outer end (point 6) up as much. With
+/// AU1 the bumps sum to the whole brow raised evenly (eq. 8 raises the middle
+/// of the brow; its profile is zero at both ends).
+const AU2: &[Bump] =
+    &[Bump { curves: BROW_CURVES, centre: 6.0, inward: 4.0, outward: 4.0, motion: [0.0, 0.45, 0.0], unit: BROW }];
+
+/// AU4, brow lowerer: the brow down and towards the midline, most at point
+/// 9, with the skin above the lid pushed down by nearly as much (less, and
+/// the join of patches 7 and 8 at curve 22 creases); the midline
+/// stays, so that one side lowers alone.
+const AU4: &[Bump] = &[Bump {
+    curves: &[(21, 0.45), (22, 0.85), (23, 1.0), (24, 1.0), (25, 1.0), (26, 1.0), (27, 0.5), (28, 0.1)],
+    centre: 9.0,
+    inward: 3.0,
+    outward: 4.0,
+    motion: [-0.08, -0.3, 0.0],
+    unit: BROW,
+}];
+
+/// AU5, upper lid raiser: the upper lid (20) up by 0.45 of the open eye,
+/// the skin above it following, the line across the eye (19) by 0.4.
+const AU5: &[Bump] = &[Bump {
+    curves: &[(19, 0.4), (20, 1.0), (21, 0.6), (22, 0.3)],
+    centre: 7.5,
+    inward: 3.5,
+    outward: 3.5,
+    motion: [0.0, 0.45, 0.0],
+    unit: EYE,
+}];
+
+/// AU6, cheek raiser: the cheek under the eye (curves 12–17 about point 5)
+/// up and forward. It stops below the lower lid (18), so that it combines
+/// with a closed eye (AU43) without the lids crossing.
+const AU6: &[Bump] = &[Bump {
+    curves: &[(10, 0.2), (11, 0.4), (12, 0.7), (13, 0.9), (14, 1.0), (15, 1.0), (16, 0.8), (17, 0.4)],
+    centre: 5.0,
+    inward: 4.0,
+    outward: 4.0,
+    motion: [0.0, 0.08, 0.04],
+    unit: CHEEK,
+}];
+
+/// AU7, lid tightener: the lower lid (18) up by a quarter of the open eye.
+const AU7: &[Bump] = &[Bump {
+    curves: &[(16, 0.2), (17, 0.5), (18, 1.0), (19, 0.5)],
+    centre: 7.5,
+    inward: 3.5,
+    outward: 3.5,
+    motion: [0.0, 0.25, 0.0],
+    unit: EYE,
+}];
+
+/// AU9, nose wrinkler: the nose's sides and base (curves 11–14 about the
+/// midline) up, the upper lip with them by a little.
+const AU9: &[Bump] = &[Bump {
+    curves: &[(9, 0.2), (10, 0.5), (11, 0.8), (12, 1.0), (13, 1.0), (14, 0.8), (15, 0.5), (16, 0.2)],
+    centre: 12.0,
+    inward: 4.0,
+    outward: 4.0,
+    motion: [0.0, 0.12, 0.0],
+    unit: MOUTH,
+}];
+
+/// AU10, upper lip raiser: the upper lip (8–10) up, most at point 9, a
+/// third of that at the midline, so that both sides make the snarl's
+/// squared upper lip.
+const AU10: &[Bump] = &[Bump {
+    curves: &[(8, 1.0), (9, 1.0), (10, 0.7), (11, 0.35), (12, 0.1)],
+    centre: 9.0,
+    inward: 5.0,
+    outward: 4.0,
+    motion: [0.0, 0.15, 0.02],
+    unit: MOUTH,
+}];
+
+/// AU12, lip corner puller: the mouth's corner up, out and back, with the
+/// cheek above and the chin below following. Eq. 7 does not serve: its sine
+/// peaks at the midline and is zero at the corners, so it lifts the middle
+/// of the mouth (a pout); here the bump is centred on the corner and falls to
+/// zero at the midline, so the lip line curves up into a smile.
+const AU12: &[Bump] = &[corner(CORNER_CURVES, [0.14, 0.36, -0.12])];
+
+/// AU14, dimpler: the corner pulled back and a little in, the lips
+/// tightened there.
+const AU14: &[Bump] = &[Bump {
+    curves: &[(5, 0.4), (6, 0.8), (7, 1.0), (8, 1.0), (9, 0.8), (10, 0.4)],
+    centre: 6.0,
+    inward: 3.0,
+    outward: 3.0,
+    motion: [0.05, 0.02, -0.12],
+    unit: MOUTH,
+}];
+
+/// AU15, lip corner depressor: the mouth's corner down, the chin below it
+/// with it. Eq. 7's frown pulls the middle of the mouth region down by more
+/// than the gaps between our curves (and at full intensity crosses them);
+/// this moves the corners, which is what reads as sad.
+const AU15: &[Bump] = &[corner(
+    &[
+        (2, 0.2),
+        (3, 0.45),
+        (4, 0.7),
+        (5, 0.9),
+        (6, 1.0),
+        (7, 1.0),
+        (8, 1.0),
+        (9, 0.85),
+        (10, 0.55),
+        (11, 0.25),
+        (12, 0.05),
+    ],
+    [0.02, -0.2, 0.0],
+)];
+
+/// AU16, lower lip depressor: the lower lip (4–7) down in the middle,
+/// parting the lips, and turned out a little.
+const AU16: &[Bump] = &[lips(&[(3, 0.3), (4, 0.6), (5, 0.85), (6, 1.0), (7, 1.0)], 6.0, [0.0, -0.15, 0.03])];
+
+/// AU17, chin raiser: the chin boss (curves 1–4) up and forward, pushing
+/// the lower lip up below the lip line.
+const AU17: &[Bump] = &[lips(&[(1, 0.3), (2, 0.7), (3, 1.0), (4, 0.8), (5, 0.5), (6, 0.15)], 7.0, [0.0, 0.12, 0.08])];
+
+/// AU20, lip stretcher: the corners out towards the ears, a little down
+/// and back.
+const AU20: &[Bump] = &[corner(CORNER_CURVES, [0.22, -0.04, -0.05])];
+
+/// The lips' red, lower (4–6, up) and upper (9–11, down): a negative weight
+/// moves the other way, so one bump narrows both lips towards the lip line,
+/// which stays.
+const LIP_SQUEEZE: &[(usize, f64)] = &[(4, 0.3), (5, 0.8), (6, 0.4), (9, -0.4), (10, -0.8), (11, -0.3)];
+
+/// AU23, lip tightener: both lips narrowed towards the lip line.
+const AU23: &[Bump] = &[lips(LIP_SQUEEZE, 7.0, [0.0, 0.08, 0.0])];
+
+/// AU24, lip pressor: the lips narrowed less and pressed back.
+const AU24: &[Bump] = &[
+    lips(LIP_SQUEEZE, 7.0, [0.0, 0.05, 0.0]),
+    lips(&[(5, 0.5), (6, 1.0), (7, 1.0), (8, 1.0), (9, 1.0), (10, 0.5)], 7.0, [0.0, 0.0, -0.08]),
+];
+
+/// AU25, lips part: the lower lip down and the upper up, most in the middle
+/// and nothing at the corners, so the mouth opens as a lens between them.
+const AU25: &[Bump] = &[
+    lips(&[(4, 0.3), (5, 0.6), (6, 0.85), (7, 1.0)], 6.0, [0.0, -0.25, 0.0]),
+    lips(&[(8, 1.0), (9, 0.8), (10, 0.4), (11, 0.1)], 6.0, [0.0, 0.06, 0.0]),
+];
+
+/// AU27, mouth stretch: the jaw and lower lip well down and back, the upper
+/// lip a little up.
+const AU27: &[Bump] = &[
+    lips(&[(1, 1.0), (2, 1.0), (3, 1.0), (4, 1.0), (5, 1.0), (6, 1.0), (7, 1.0)], 8.0, [0.0, -0.45, -0.1]),
+    lips(&[(8, 1.0), (9, 0.7), (10, 0.3)], 6.0, [0.0, 0.05, 0.0]),
+];
+
+/// AU30, jaw sideways: the jaw, chin to lower lip, towards one side by a
+/// tenth of the mouth's width, the lower lip a little less. The bump reaches
+/// past the face's edges, so that it changes slowly from point to point:
+/// the chin's points are close together (james: 0.8 mm at the closest).
+const AU30: &[Bump] = &[Bump {
+    curves: &[(1, 1.0), (2, 1.0), (3, 1.0), (4, 0.95), (5, 0.9), (6, 0.8), (7, 0.7)],
+    centre: 12.0,
+    inward: 14.0,
+    outward: 14.0,
+    motion: [0.1, 0.0, 0.0],
+    unit: MOUTH_WIDTH,
+}];
+
+/// The action units, by number.
+pub const ACTION_UNITS: &[ActionUnit] = &[
+    au(1, "inner brow raiser", Sides::Each, Design::Bumps(AU1)),
+    au(2, "outer brow raiser", Sides::Each, Design::Bumps(AU2)),
+    au(4, "brow lowerer", Sides::Each, Design::Bumps(AU4)),
+    au(5, "upper lid raiser", Sides::Each, Design::Bumps(AU5)),
+    au(6, "cheek raiser", Sides::Each, Design::Bumps(AU6)),
+    au(7, "lid tightener", Sides::Each, Design::Bumps(AU7)),
+    au(9, "nose wrinkler", Sides::Middle, Design::Bumps(AU9)),
+    au(10, "upper lip raiser", Sides::Each, Design::Bumps(AU10)),
+    au(12, "lip corner puller", Sides::Each, Design::Bumps(AU12)),
+    au(14, "dimpler", Sides::Each, Design::Bumps(AU14)),
+    au(15, "lip corner depressor", Sides::Each, Design::Bumps(AU15)),
+    au(16, "lower lip depressor", Sides::Middle, Design::Bumps(AU16)),
+    au(17, "chin raiser", Sides::Middle, Design::Bumps(AU17)),
+    au(20, "lip stretcher", Sides::Each, Design::Bumps(AU20)),
+    au(23, "lip tightener", Sides::Middle, Design::Bumps(AU23)),
+    au(24, "lip pressor", Sides::Middle, Design::Bumps(AU24)),
+    au(25, "lips part", Sides::Middle, Design::Bumps(AU25)),
+    // The paper's mouth opening moves chin to lower lip down, fading towards
+    // the lip: a jaw drop. It parts the lips only a little; AU25 parts them.
+    au(26, "jaw drop", Sides::Middle, Design::Paper("paper-mouth-open")),
+    au(27, "mouth stretch", Sides::Middle, Design::Bumps(AU27)),
+    au(30, "jaw sideways", Sides::Towards, Design::Bumps(AU30)),
+    au(43, "eyes closed", Sides::Each, Design::EyeClose),
+    // A blink is AU43 held briefly; FACS scores it apart by its timing.
+    au(45, "blink", Sides::Middle, Design::Same(43)),
+    // A wink is AU43 on one side.
+    au(46, "wink", Sides::Each, Design::Same(43)),
+];
+
+const fn au(number: u8, name: &'static str, sides: Sides, design: Design) -> ActionUnit {
+    ActionUnit { number, name, sides, design }
+}
+
+/// The FACS intensity letters and the intensity each stands for: A trace
+/// 0.2, B slight 0.4, C marked 0.6, D severe 0.8, E maximum 1.0 (ours: the
+/// five letters evenly over (0, 1], as the 1–5 scale that tools such as
+/// OpenFace report, divided by 5).
+pub const FACS_LETTERS: [(char, f64); 5] = [('A', 0.2), ('B', 0.4), ('C', 0.6), ('D', 0.8), ('E', 1.0)];
+
+/// The FACS letter nearest an intensity (none for 0): A below 0.3, B below
+/// 0.5, C below 0.7, D below 0.9, else E.
+pub fn facs_letter(intensity: f64) -> Option<char> {
+    if intensity <= 0.0 || intensity.is_nan() {
+        return None;
+    }
+    let band = ((intensity - 0.1) / 0.2).floor().clamp(0.0, 4.0) as usize;
+    Some(FACS_LETTERS[band].0)
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::*;
+
+    #[test]
+    fn letters_map_onto_intensities_and_back() {
+        for (letter, t) in FACS_LETTERS {
+            assert_eq!(facs_letter(t), Some(letter));
+        }
+        assert_eq!(facs_letter(0.0), None);
+        assert_eq!(facs_letter(0.05), Some('A'));
+        assert_eq!(facs_letter(0.29), Some('A'));
+        assert_eq!(facs_letter(0.31), Some('B'));
+        assert_eq!(facs_letter(0.95), Some('E'));
+    }
+}

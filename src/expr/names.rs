@@ -1,0 +1,336 @@
+//! Every name an expression string may use, and what each means as
+//! weighted controls: the controls' own names, both sides of the action
+//! units (`au12`) and their FACS names (`lip-corner-puller-left`), everyday
+//! names, presets, and the names that ARKit / MediaPipe, VRM and EMFACS use.
+//!
+//! A name means a sum of controls with weights; at intensity t each control
+//! moves by t times its weight. Names that share controls add up.
+
+use std::collections::HashMap;
+use std::sync::OnceLock;
+
+use crate::expr::controls::{Control, Side};
+use crate::expr::facs::{Design, Sides, ACTION_UNITS};
+
+/// Where a name comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Source {
+    /// A control's own name (`au12-left`, `paper-smile`).
+    Control,
+    /// An action unit on both sides (`au12`), or its FACS name (`lip-corner-puller`).
+    Facs,
+    /// An everyday name (`smile`, `frown-left`).
+    Everyday,
+    /// One of the paper's combinations (Figure 7).
+    Paper,
+    /// An EMFACS emotion prototype (`happiness`).
+    Emfacs,
+    /// An ARKit / MediaPipe Face Landmarker blendshape (`mouthSmileLeft`).
+    Arkit,
+    /// A VRM expression preset (`happy`, `aa`, `blinkLeft`).
+    Vrm,
+}
+
+impl Source {
+    pub fn name(self) -> &'static str {
+        match self {
+            Source::Control => "control",
+            Source::Facs => "facs",
+            Source::Everyday => "everyday",
+            Source::Paper => "paper",
+            Source::Emfacs => "emfacs",
+            Source::Arkit => "arkit",
+            Source::Vrm => "vrm",
+        }
+    }
+}
+
+/// A name of an expression string: cheap to copy; see [`Name::all`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Name(u16);
+
+#[derive(Debug)]
+struct NameDef {
+    name: String,
+    source: Source,
+    /// Empty for an accepted name with no counterpart on the face.
+    meaning: Vec<(Control, f64)>,
+    note: &'static str,
+}
+
+/// Names in terms of earlier names: `(name, source, [(name, weight)], note)`.
+/// An empty meaning is a name we accept and report as unsupported.
+type Entry = (&'static str, Source, &'static [(&'static str, f64)], &'static str);
+
+use Source::{Arkit, Emfacs, Everyday, Paper, Vrm};
+
+const NAMED: &[Entry] = &[
+    ("smile", Everyday, &[("au6", 1.0), ("au12", 1.0)], "AU6+12"),
+    ("smile-right", Everyday, &[("au6-right", 1.0), ("au12-right", 1.0)], "AU6+12 on the face's right"),
+    ("smile-left", Everyday, &[("au6-left", 1.0), ("au12-left", 1.0)], "AU6+12 on the face's left"),
+    ("frown", Everyday, &[("au15", 1.0), ("au4", 0.4)], "AU15 with AU4 at 0.4"),
+    ("frown-right", Everyday, &[("au15-right", 1.0), ("au4-right", 0.4)], "AU15+4 on the face's right"),
+    ("frown-left", Everyday, &[("au15-left", 1.0), ("au4-left", 0.4)], "AU15+4 on the face's left"),
+    ("mouth-open", Everyday, &[("au25", 1.0), ("au26", 1.0)], "AU25+26"),
+    ("brow-raise", Everyday, &[("au1", 1.0), ("au2", 1.0)], "AU1+2"),
+    ("brow-raise-right", Everyday, &[("au1-right", 1.0), ("au2-right", 1.0)], "AU1+2 on the face's right"),
+    ("brow-raise-left", Everyday, &[("au1-left", 1.0), ("au2-left", 1.0)], "AU1+2 on the face's left"),
+    ("brow-raise-smile", Paper, &[("brow-raise", 1.0), ("smile", 1.0)], "the paper's Figure 7"),
+    ("brow-raise-frown", Paper, &[("brow-raise", 1.0), ("frown", 1.0)], "the paper's Figure 7"),
+    ("happiness", Emfacs, &[("au6", 1.0), ("au12", 1.0)], "AU6+12"),
+    ("sadness", Emfacs, &[("au1", 1.0), ("au4", 1.0), ("au15", 1.0)], "AU1+4+15"),
+    ("surprise", Emfacs, &[("au1", 1.0), ("au2", 1.0), ("au5", 0.4), ("au26", 1.0)], "AU1+2+5B+26"),
+    (
+        "fear",
+        Emfacs,
+        &[("au1", 1.0), ("au2", 1.0), ("au4", 1.0), ("au5", 1.0), ("au7", 1.0), ("au20", 1.0), ("au26", 1.0)],
+        "AU1+2+4+5+7+20+26",
+    ),
+    ("anger", Emfacs, &[("au4", 1.0), ("au5", 1.0), ("au7", 1.0), ("au23", 1.0)], "AU4+5+7+23"),
+    ("disgust", Emfacs, &[("au9", 1.0), ("au15", 1.0), ("au16", 1.0)], "AU9+15+16"),
+    // ARKit's 52 blendshapes (also MediaPipe Face Landmarker's). Left and
+    // right are the face's own, as in Apple's documentation.
+    ("browDownLeft", Arkit, &[("au4-left", 1.0)], ""),
+    ("browDownRight", Arkit, &[("au4-right", 1.0)], ""),
+    ("browInnerUp", Arkit, &[("au1", 1.0)], ""),
+    ("browOuterUpLeft", Arkit, &[("au2-left", 1.0)], ""),
+    ("browOuterUpRight", Arkit, &[("au2-right", 1.0)], ""),
+    ("cheekPuff", Arkit, &[], "no cheek inflation"),
+    ("cheekSquintLeft", Arkit, &[("au6-left", 1.0)], ""),
+    ("cheekSquintRight", Arkit, &[("au6-right", 1.0)], ""),
+    ("eyeBlinkLeft", Arkit, &[("au43-left", 1.0)], ""),
+    ("eyeBlinkRight", Arkit, &[("au43-right", 1.0)], ""),
+    ("eyeLookDownLeft", Arkit, &[], "no eyeballs: gaze is not modelled"),
+    ("eyeLookDownRight", Arkit, &[], "no eyeballs: gaze is not modelled"),
+    ("eyeLookInLeft", Arkit, &[], "no eyeballs: gaze is not modelled"),
+    ("eyeLookInRight", Arkit, &[], "no eyeballs: gaze is not modelled"),
+    ("eyeLookOutLeft", Arkit, &[], "no eyeballs: gaze is not modelled"),
+    ("eyeLookOutRight", Arkit, &[], "no eyeballs: gaze is not modelled"),
+    ("eyeLookUpLeft", Arkit, &[], "no eyeballs: gaze is not modelled"),
+    ("eyeLookUpRight", Arkit, &[], "no eyeballs: gaze is not modelled"),
+    ("eyeSquintLeft", Arkit, &[("au7-left", 1.0)], ""),
+    ("eyeSquintRight", Arkit, &[("au7-right", 1.0)], ""),
+    ("eyeWideLeft", Arkit, &[("au5-left", 1.0)], ""),
+    ("eyeWideRight", Arkit, &[("au5-right", 1.0)], ""),
+    ("jawForward", Arkit, &[], "no jaw thrust"),
+    ("jawLeft", Arkit, &[("au30-left", 1.0)], ""),
+    ("jawOpen", Arkit, &[("au26", 1.0)], ""),
+    ("jawRight", Arkit, &[("au30-right", 1.0)], ""),
+    ("mouthClose", Arkit, &[], "no lips held closed over an open jaw"),
+    ("mouthDimpleLeft", Arkit, &[("au14-left", 1.0)], ""),
+    ("mouthDimpleRight", Arkit, &[("au14-right", 1.0)], ""),
+    ("mouthFrownLeft", Arkit, &[("au15-left", 1.0)], ""),
+    ("mouthFrownRight", Arkit, &[("au15-right", 1.0)], ""),
+    ("mouthFunnel", Arkit, &[], "no lip funneler (AU22)"),
+    ("mouthLeft", Arkit, &[("lip-shift-left", 1.0)], "the lower lip only"),
+    ("mouthLowerDownLeft", Arkit, &[("au16", 0.5)], "half of AU16, which is not sided"),
+    ("mouthLowerDownRight", Arkit, &[("au16", 0.5)], "half of AU16, which is not sided"),
+    ("mouthPressLeft", Arkit, &[("au24", 0.5)], "half of AU24, which is not sided"),
+    ("mouthPressRight", Arkit, &[("au24", 0.5)], "half of AU24, which is not sided"),
+    ("mouthPucker", Arkit, &[], "no lip pucker (AU18)"),
+    ("mouthRight", Arkit, &[("lip-shift-right", 1.0)], "the lower lip only"),
+    ("mouthRollLower", Arkit, &[], "no lip suck (AU28)"),
+    ("mouthRollUpper", Arkit, &[], "no lip suck (AU28)"),
+    ("mouthShrugLower", Arkit, &[("au17", 1.0)], ""),
+    ("mouthShrugUpper", Arkit, &[], "no upper-lip shrug"),
+    ("mouthSmileLeft", Arkit, &[("au12-left", 1.0)], ""),
+    ("mouthSmileRight", Arkit, &[("au12-right", 1.0)], ""),
+    ("mouthStretchLeft", Arkit, &[("au20-left", 1.0)], ""),
+    ("mouthStretchRight", Arkit, &[("au20-right", 1.0)], ""),
+    ("mouthUpperUpLeft", Arkit, &[("au10-left", 1.0)], ""),
+    ("mouthUpperUpRight", Arkit, &[("au10-right", 1.0)], ""),
+    ("noseSneerLeft", Arkit, &[("au9", 0.5)], "half of AU9, which is not sided"),
+    ("noseSneerRight", Arkit, &[("au9", 0.5)], "half of AU9, which is not sided"),
+    ("tongueOut", Arkit, &[], "no tongue"),
+    // VRM's expression presets ("blink" is AU45's own name).
+    ("happy", Vrm, &[("smile", 1.0)], ""),
+    ("angry", Vrm, &[("anger", 1.0)], ""),
+    ("sad", Vrm, &[("sadness", 1.0)], ""),
+    ("relaxed", Vrm, &[("au12", 0.5), ("au6", 0.4), ("au43", 0.25)], "a soft smile, lids lowered"),
+    ("surprised", Vrm, &[("surprise", 1.0)], ""),
+    ("aa", Vrm, &[("au25", 1.0), ("au26", 1.0), ("au27", 0.4)], "mouth open wide"),
+    ("ih", Vrm, &[("au25", 0.5), ("au20", 0.5), ("au12", 0.2)], "lips parted and spread"),
+    ("ou", Vrm, &[("au25", 0.4), ("au23", 0.8), ("au26", 0.3)], "lips parted and narrowed (no pucker)"),
+    ("ee", Vrm, &[("au25", 0.35), ("au20", 0.8)], "lips parted and stretched"),
+    ("oh", Vrm, &[("au25", 0.7), ("au26", 0.7), ("au23", 0.4)], "mouth open, lips narrowed"),
+    ("blinkLeft", Vrm, &[("au43-left", 1.0)], ""),
+    ("blinkRight", Vrm, &[("au43-right", 1.0)], ""),
+];
+
+/// The ARKit / MediaPipe blendshape names, all 52 of them, accepted.
+pub fn arkit_names() -> impl Iterator<Item = &'static str> {
+    NAMED.iter().filter(|e| e.1 == Arkit).map(|e| e.0)
+}
+
+/// The names, and an index by lower-case name.
+#[derive(Default)]
+struct Table {
+    defs: Vec<NameDef>,
+    index: HashMap<String, Name>,
+}
+
+impl Table {
+    fn add(&mut self, name: String, source: Source, meaning: Vec<(Control, f64)>, note: &'static str) {
+        let key = name.to_ascii_lowercase();
+        assert!(!self.index.contains_key(&key), "the name {name} is defined twice");
+        self.index.insert(key, Name(self.defs.len() as u16));
+        self.defs.push(NameDef { name, source, meaning, note });
+    }
+}
+
+fn table() -> &'static Table {
+    static TABLE: OnceLock<Table> = OnceLock::new();
+    TABLE.get_or_init(|| {
+        let mut t = Table::default();
+        for c in Control::all() {
+            t.add(c.name().to_string(), Source::Control, vec![(c, 1.0)], "");
+        }
+        let control = |name: &str| Control::by_name(name).expect("a control of the action units");
+        for unit in ACTION_UNITS {
+            let (n, title) = (unit.number, unit.name.replace(' ', "-"));
+            let sided = |side: Side| match unit.design {
+                Design::Same(m) => control(&format!("au{m}-{}", side.name())),
+                _ => control(&format!("au{n}-{}", side.name())),
+            };
+            let both = || vec![(sided(Side::Right), 1.0), (sided(Side::Left), 1.0)];
+            let own = match (unit.sides, unit.design) {
+                (Sides::Middle, Design::Same(m)) => {
+                    let both = vec![(control(&format!("au{m}-right")), 1.0), (control(&format!("au{m}-left")), 1.0)];
+                    t.add(format!("au{n}"), Source::Facs, both.clone(), "");
+                    both
+                }
+                (Sides::Middle, Design::Paper(p)) => {
+                    t.add(format!("au{n}"), Source::Facs, vec![(control(p), 1.0)], "");
+                    vec![(control(p), 1.0)]
+                }
+                (Sides::Middle, _) => vec![(control(&format!("au{n}")), 1.0)],
+                (Sides::Each, _) => {
+                    if let Design::Same(_) = unit.design {
+                        for side in [Side::Right, Side::Left] {
+                            t.add(format!("au{n}-{}", side.name()), Source::Facs, vec![(sided(side), 1.0)], "");
+                        }
+                    } else {
+                        t.add(format!("au{n}"), Source::Facs, both(), "both sides");
+                    }
+                    both()
+                }
+                (Sides::Towards, _) => Vec::new(),
+            };
+            // The FACS name: both sides (not for a wink, which has one), and each side.
+            let one_sided_only = matches!(unit.design, Design::Same(_)) && unit.sides == Sides::Each;
+            if !own.is_empty() && !one_sided_only {
+                t.add(title.clone(), Source::Facs, own, "");
+            }
+            if unit.sides != Sides::Middle {
+                for side in [Side::Right, Side::Left] {
+                    t.add(format!("{title}-{}", side.name()), Source::Facs, vec![(sided(side), 1.0)], "");
+                }
+            }
+        }
+        for &(name, source, parts, note) in NAMED {
+            let mut meaning: Vec<(Control, f64)> = Vec::new();
+            for &(part, weight) in parts {
+                let part = t.index.get(part).unwrap_or_else(|| panic!("{name} refers to the unknown name {part}"));
+                for &(c, w) in &t.defs[part.0 as usize].meaning {
+                    merge(&mut meaning, c, w * weight);
+                }
+            }
+            t.add(name.to_string(), source, meaning, note);
+        }
+        t
+    })
+}
+
+/// Adds `weight` of `control` to a list of weighted controls, kept in order.
+pub(crate) fn merge(meaning: &mut Vec<(Control, f64)>, control: Control, weight: f64) {
+    match meaning.binary_search_by_key(&control, |&(c, _)| c) {
+        Ok(k) => meaning[k].1 += weight,
+        Err(k) => meaning.insert(k, (control, weight)),
+    }
+}
+
+impl Name {
+    /// Every name, controls first, then the action units' names, then the
+    /// rest in the order of the table above.
+    pub fn all() -> impl Iterator<Item = Name> {
+        (0..table().defs.len() as u16).map(Name)
+    }
+
+    /// The name, ignoring case.
+    pub fn by_name(name: &str) -> Option<Name> {
+        table().index.get(&name.to_ascii_lowercase()).copied()
+    }
+
+    /// The name of a control.
+    pub fn of(control: Control) -> Name {
+        Name::by_name(control.name()).expect("every control has its name")
+    }
+
+    fn def(self) -> &'static NameDef {
+        &table().defs[self.0 as usize]
+    }
+
+    pub fn as_str(self) -> &'static str {
+        &self.def().name
+    }
+
+    pub fn source(self) -> Source {
+        self.def().source
+    }
+
+    /// What the name moves: controls with weights, in control order.
+    pub fn meaning(self) -> &'static [(Control, f64)] {
+        &self.def().meaning
+    }
+
+    /// Whether the name moves anything (some ARKit names have no
+    /// counterpart on this face: they are accepted and reported).
+    pub fn supported(self) -> bool {
+        !self.def().meaning.is_empty()
+    }
+
+    /// A line on the name: why it is unsupported, or what it is made of.
+    pub fn note(self) -> &'static str {
+        self.def().note
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::*;
+
+    fn meaning(name: &str) -> Vec<(&'static str, f64)> {
+        Name::by_name(name).unwrap().meaning().iter().map(|&(c, w)| (c.name(), w)).collect()
+    }
+
+    #[test]
+    fn names_resolve_to_weighted_controls() {
+        assert_eq!(meaning("AU12"), [("au12-right", 1.0), ("au12-left", 1.0)]);
+        assert_eq!(meaning("lip-corner-puller-left"), [("au12-left", 1.0)]);
+        assert_eq!(meaning("smile-left"), [("au6-left", 1.0), ("au12-left", 1.0)]);
+        assert_eq!(meaning("wink-right"), [("au43-right", 1.0)]);
+        assert_eq!(meaning("blink"), [("au43-right", 1.0), ("au43-left", 1.0)]);
+        assert_eq!(meaning("au26"), [("paper-mouth-open", 1.0)]);
+        assert_eq!(meaning("jaw-sideways-left"), [("au30-left", 1.0)]);
+        assert_eq!(Name::by_name("au30"), None, "the jaw goes one way");
+        assert_eq!(Name::by_name("au46"), None, "a wink has one side");
+        assert_eq!(meaning("surprise").iter().find(|m| m.0 == "au5-left").unwrap().1, 0.4, "5B");
+        assert_eq!(meaning("noseSneerLeft"), [("au9", 0.5)]);
+        assert_eq!(meaning("brow-raise-smile").len(), 8);
+    }
+
+    #[test]
+    fn every_arkit_and_vrm_name_is_known() {
+        assert_eq!(arkit_names().count(), 52);
+        let unsupported: Vec<_> = arkit_names().filter(|n| !Name::by_name(n).unwrap().supported()).collect();
+        assert_eq!(unsupported.len(), 17, "{unsupported:?}");
+        for n in ["happy", "angry", "sad", "relaxed", "surprised", "aa", "ih", "ou", "ee", "oh", "blink"] {
+            assert!(Name::by_name(n).unwrap().supported(), "{n}");
+        }
+        assert_eq!(meaning("blinkLeft"), [("au43-left", 1.0)]);
+        assert!(Name::all().all(|n| Name::by_name(n.as_str()) == Some(n)));
+    }
+}

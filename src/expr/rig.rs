@@ -1,0 +1,84 @@
+//! A face rigged for expressions: its neutral fit and every control's fit
+//! delta, solved once, so that an expression costs a blend, not a solve.
+
+use crate::expr::{moved, Control, Displacement, ExprError, Expression};
+use crate::face::{FaceModel, CURVES, SAMPLES};
+use crate::pde::{CurveFit, Mesh, MeshOptions, Mesher, SolveError, SolverOptions};
+
+/// A neutral face with, for each control c, its displacement `D_c` and the
+/// fit of that displacement `ΔF_c = F(neutral + D_c) − F(neutral)`.
+///
+/// The fit `F` (the curves' Fourier coefficients and residuals, from which
+/// eq. 2's coefficients and the remainder follow linearly) is linear in the
+/// curves, so a state with control weights `w_c` has the fit
+/// `F(neutral) + Σ_c w_c ΔF_c`: [`Rig::update`] blends it and meshes it,
+/// with no Fourier transform of the curves. The moved curves are still
+/// summed and checked, so a state that the solver route refuses is refused
+/// here too, and the mesh is left as it was.
+#[derive(Clone, Debug)]
+pub struct Rig {
+    neutral: FaceModel,
+    mesher: Mesher,
+    neutral_fit: CurveFit,
+    displacements: Vec<Displacement>,
+    deltas: Vec<CurveFit>,
+    blend: CurveFit,
+}
+
+impl Rig {
+    /// Rigs `neutral` for meshes with these options: one fit per control.
+    pub fn new(neutral: &FaceModel, options: &SolverOptions, mesh_options: &MeshOptions) -> Result<Self, SolveError> {
+        let mesher = Mesher::new(CURVES, SAMPLES, options, mesh_options)?;
+        let neutral_fit = mesher.fit(&neutral.boundary_curves())?;
+        let (mut displacements, mut deltas) = (Vec::new(), Vec::new());
+        for control in Control::all() {
+            let d = control.displacement(neutral);
+            // By linearity, F(neutral + D) − F(neutral) = F(D's own curves).
+            deltas.push(mesher.fit(&FaceModel::displacement_curves(&d))?);
+            displacements.push(d);
+        }
+        let blend = neutral_fit.clone();
+        Ok(Self { neutral: neutral.clone(), mesher, neutral_fit, displacements, deltas, blend })
+    }
+
+    pub fn neutral(&self) -> &FaceModel {
+        &self.neutral
+    }
+
+    pub fn mesher(&self) -> &Mesher {
+        &self.mesher
+    }
+
+    /// The neutral face in `state`, checked (as [`Expression::apply`], from
+    /// the stored displacements).
+    pub fn face(&self, state: &Expression) -> Result<FaceModel, ExprError> {
+        let mut total = crate::expr::zero();
+        for (control, w) in state.weights() {
+            for (row, d) in total.iter_mut().zip(&self.displacements[control.index()]) {
+                for (p, q) in row.iter_mut().zip(d) {
+                    *p += *q * w;
+                }
+            }
+        }
+        moved(&self.neutral, &total)
+    }
+
+    /// A new mesh of the face in `state`.
+    pub fn mesh(&mut self, state: &Expression) -> Result<Mesh, ExprError> {
+        let mut mesh = self.mesher.new_mesh();
+        self.update(state, &mut mesh)?;
+        Ok(mesh)
+    }
+
+    /// Rewrites `mesh` (made by [`Rig::mesher`]) with the face in `state`,
+    /// by blending fits. On error, `mesh` is left as it was.
+    pub fn update(&mut self, state: &Expression, mesh: &mut Mesh) -> Result<(), ExprError> {
+        self.face(state)?;
+        self.blend.assign(&self.neutral_fit);
+        for (control, w) in state.weights() {
+            self.blend.add_scaled(w, &self.deltas[control.index()]);
+        }
+        self.mesher.update_fitted(&self.blend, mesh).expect("the rig's fits match its mesher");
+        Ok(())
+    }
+}
