@@ -18,7 +18,7 @@ mod rig;
 
 use std::fmt;
 
-use crate::face::{FaceModel, ModelError};
+use crate::face::{FaceModel, ModelError, CURVES, POINTS};
 
 pub use animation::{Blinker, Easing, Keyframe, Timeline};
 pub use controls::{Control, Side};
@@ -43,6 +43,8 @@ pub enum ExprError {
     EmptyItem { item: usize },
     #[error("the expression moves the curves out of order: {0}")]
     Invalid(ModelError),
+    #[error("the expression moves curve {curve} down through curve {below} at point {point}; lower some intensities")]
+    Crossing { curve: usize, below: usize, point: usize },
 }
 
 fn suggest(names: &[&'static str]) -> String {
@@ -57,9 +59,12 @@ fn suggest(names: &[&'static str]) -> String {
 /// is the neutral face.
 ///
 /// The state moves each control by the sum, over its names, of intensity
-/// times the control's weight in the name ([`Expression::weights`]), so
-/// names that share a control add up (`smile, au12:0.5` pulls the lip
-/// corners by 1.5).
+/// times the control's weight in the name, up to 1 ([`Expression::weights`]):
+/// names that share a control add up, but no control goes past its own full
+/// movement (`smile:0.6, au12:0.2` pulls the lip corners by 0.8, `smile,
+/// au12:0.5` by 1). Ours: overlapping names (a preset and a slider, a
+/// tracker's left and right) then never fold the face by doubling a
+/// control.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Expression {
     items: Vec<(Name, f64)>,
@@ -142,8 +147,8 @@ impl Expression {
         Ok(state)
     }
 
-    /// The weight of each control in this state, `w_c = Σ_names t_n w_{n,c}`,
-    /// in control order, zeros left out.
+    /// The weight of each control in this state,
+    /// `w_c = min(1, Σ_names t_n w_{n,c})`, in control order, zeros left out.
     pub fn weights(&self) -> Vec<(Control, f64)> {
         let mut weights = Vec::new();
         for &(name, t) in &self.items {
@@ -152,6 +157,9 @@ impl Expression {
             }
         }
         weights.retain(|&(_, w)| w != 0.0);
+        for w in &mut weights {
+            w.1 = w.1.min(1.0);
+        }
         weights
     }
 
@@ -177,7 +185,9 @@ impl Expression {
 
     /// The state `(1 − s) a + s b`: every name of either at the blend of its
     /// intensities (0 where absent). Since displacements are linear in the
-    /// intensities, its curves are the same blend of the two states' curves.
+    /// intensities, its curves are the same blend of the two states' curves
+    /// (wherever no control of either state is at its cap of 1 from
+    /// overlapping names).
     pub fn mix(a: &Expression, b: &Expression, s: f64) -> Expression {
         let mut out = Expression::neutral();
         for &(name, _) in a.items.iter().chain(&b.items) {
@@ -190,10 +200,24 @@ impl Expression {
     }
 }
 
-/// `neutral`'s face points moved by `d`, as a checked model.
+/// `neutral`'s face points moved by `d`, as a checked model. Beyond the
+/// model's own rules, no curve may pass down through its lower neighbour at
+/// any point where it was above it (the surface would fold there).
 pub(crate) fn moved(neutral: &FaceModel, d: &Displacement) -> Result<FaceModel, ExprError> {
     let curves = neutral.curves().iter().zip(d).map(|(curve, d)| std::array::from_fn(|i| curve[i] + d[i])).collect();
-    FaceModel::new(neutral.meta().clone(), neutral.z_mirror(), curves).map_err(ExprError::Invalid)
+    let face = FaceModel::new(neutral.meta().clone(), neutral.z_mirror(), curves).map_err(ExprError::Invalid)?;
+    for below in 1..CURVES {
+        for point in 1..=POINTS {
+            let (was, is) = (
+                neutral.point(below + 1, point).y - neutral.point(below, point).y,
+                face.point(below + 1, point).y - face.point(below, point).y,
+            );
+            if was > 0.0 && is <= 0.0 {
+                return Err(ExprError::Crossing { curve: below + 1, below, point });
+            }
+        }
+    }
+    Ok(face)
 }
 
 impl fmt::Display for Expression {
@@ -247,7 +271,7 @@ pub(crate) mod tests {
     use glam::DVec3;
 
     use super::*;
-    use crate::face::{self, ModelMeta, CURVES, POINTS};
+    use crate::face::{self, ModelMeta};
     use crate::pde::{MeshOptions, SolverOptions};
 
     /// A face of straight lines: point i of curve j at `((i − 12) + 0.1 j, j, 10)`.
@@ -408,10 +432,18 @@ pub(crate) mod tests {
     }
 
     #[test]
-    fn names_that_share_controls_add_up() {
-        let w = Expression::parse("smile, au12:0.5").unwrap().weights();
-        let corner = w.iter().find(|(c, _)| c.name() == "au12-left").unwrap().1;
-        assert_eq!(corner, 1.5);
+    fn names_that_share_controls_add_up_to_full_movement() {
+        let corner = |text: &str| {
+            let w = Expression::parse(text).unwrap().weights();
+            w.iter().find(|(c, _)| c.name() == "au12-left").unwrap().1
+        };
+        assert_eq!(corner("smile:0.5, au12:0.25"), 0.75);
+        assert_eq!(corner("smile, au12:0.5"), 1.0);
+        let james = face::builtin("james").unwrap();
+        assert!(Expression::parse("eyes-closed, wink-left, anger, fear").unwrap().apply(&james).is_ok());
+        // Some controls still fight: a tightened lower lid under a closed upper one.
+        let err = Expression::parse("au7, eyes-closed").unwrap().apply(&james).unwrap_err();
+        assert!(matches!(err, ExprError::Crossing { curve: 19, below: 18, .. }), "{err}");
         let tracker = Expression::parse("mouthSmileLeft:0.3, eyeLookUpLeft:0.9, tongueOut:0.1").unwrap();
         let unsupported: Vec<_> = tracker.unsupported().map(|n| n.as_str()).collect();
         assert_eq!(unsupported, ["eyeLookUpLeft", "tongueOut"], "accepted and reported");
