@@ -180,6 +180,32 @@ mod tests {
     use crate::face;
 
     #[test]
+    fn a_bump_by_hand() {
+        // The grid face: curve j at y = j, so the span from curve 7 to 11 is 4.
+        let bump = Bump {
+            curves: &[(5, 0.8)],
+            centre: 6.0,
+            inward: 6.0,
+            outward: 5.0,
+            motion: [0.1, 0.3, -0.1],
+            unit: Span::Height { low: 7, high: 11, point: 12 },
+        };
+        let (mut right, mut left) = (zero(), zero());
+        bump.add_to(&grid_face(), false, &mut right);
+        bump.add_to(&grid_face(), true, &mut left);
+        // Point 9, 3 points in: s = cos²(π 3/12) = ½; Δ = 0.8 · ½ · 4 · (−0.1, 0.3, −0.1).
+        assert!((right[4][8] - DVec3::new(-0.16, 0.48, -0.16)).length() < 1e-12, "{}", right[4][8]);
+        // Its mirror, point 15, moves towards the face's left.
+        assert!((left[4][14] - DVec3::new(0.16, 0.48, -0.16)).length() < 1e-12, "{}", left[4][14]);
+        // Point 3, 3 points out of a reach of 5: s = cos²(0.3π).
+        let s = (0.3 * PI).cos().powi(2);
+        assert!((right[4][2].y - 0.8 * s * 4.0 * 0.3).abs() < 1e-12);
+        // Nothing at or past the reach, nothing on other curves, the centre moves fully.
+        assert_eq!((right[4][11], right[4][0], right[5][5]), (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO));
+        assert!((right[4][5].y - 0.8 * 4.0 * 0.3).abs() < 1e-12);
+    }
+
+    #[test]
     fn the_upper_lid_comes_down_onto_the_lower_mid_eye() {
         // The grid face: curve j at y = j, so c20 − c18 = 2.
         let d = eye_close(&grid_face(), false);
