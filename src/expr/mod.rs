@@ -168,11 +168,7 @@ impl Expression {
     pub fn displacement(&self, neutral: &FaceModel) -> Displacement {
         let mut total = zero();
         for (control, t) in self.weights() {
-            for (row, d) in total.iter_mut().zip(control.displacement(neutral)) {
-                for (p, q) in row.iter_mut().zip(d) {
-                    *p += q * t;
-                }
-            }
+            add_scaled(&mut total, t, &control.displacement(neutral));
         }
         total
     }
@@ -197,6 +193,15 @@ impl Expression {
             }
         }
         out
+    }
+}
+
+/// `total += t · d`.
+pub(crate) fn add_scaled(total: &mut Displacement, t: f64, d: &Displacement) {
+    for (row, d) in total.iter_mut().zip(d) {
+        for (p, q) in row.iter_mut().zip(d) {
+            *p += *q * t;
+        }
     }
 }
 

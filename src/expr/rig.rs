@@ -1,7 +1,7 @@
 //! A face rigged for expressions: its neutral fit and every control's fit
 //! delta, solved once, so that an expression costs a blend, not a solve.
 
-use crate::expr::{moved, Control, Displacement, ExprError, Expression};
+use crate::expr::{add_scaled, moved, zero, Control, Displacement, ExprError, Expression};
 use crate::face::{FaceModel, CURVES, SAMPLES};
 use crate::pde::{CurveFit, Mesh, MeshOptions, Mesher, SolveError, SolverOptions};
 
@@ -52,13 +52,9 @@ impl Rig {
     /// The neutral face in `state`, checked (as [`Expression::apply`], from
     /// the stored displacements).
     pub fn face(&self, state: &Expression) -> Result<FaceModel, ExprError> {
-        let mut total = crate::expr::zero();
+        let mut total = zero();
         for (control, w) in state.weights() {
-            for (row, d) in total.iter_mut().zip(&self.displacements[control.index()]) {
-                for (p, q) in row.iter_mut().zip(d) {
-                    *p += *q * w;
-                }
-            }
+            add_scaled(&mut total, w, &self.displacements[control.index()]);
         }
         moved(&self.neutral, &total)
     }

@@ -38,4 +38,7 @@ pub enum SolveError {
     /// The solver was planned for other curves than those it was given.
     #[error("this mesher was planned for {expected_curves} curves of {expected_samples} samples, but got {curves} curves of {samples} samples")]
     PlanMismatch { expected_curves: usize, expected_samples: usize, curves: usize, samples: usize },
+    /// A fit was made with another number of Fourier modes than the mesher's.
+    #[error("this mesher was planned for {expected} Fourier modes, but the fit has {modes}")]
+    ModesMismatch { expected: usize, modes: usize },
 }

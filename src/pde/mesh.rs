@@ -306,13 +306,11 @@ impl Mesher {
     /// # Panics
     /// If `mesh` was not made by a mesher of the same plan.
     pub fn update_fitted(&mut self, fit: &CurveFit, mesh: &mut Mesh) -> Result<(), SolveError> {
-        if (fit.curves(), fit.samples(), fit.modes()) != (self.curves, self.plan.samples(), self.options.modes) {
-            return Err(SolveError::PlanMismatch {
-                expected_curves: self.curves,
-                expected_samples: self.plan.samples(),
-                curves: fit.curves(),
-                samples: fit.samples(),
-            });
+        if let Some(err) = self.mismatch(fit.curves(), fit.samples()) {
+            return Err(err);
+        }
+        if fit.modes() != self.options.modes {
+            return Err(SolveError::ModesMismatch { expected: self.options.modes, modes: fit.modes() });
         }
         self.fit.assign(fit);
         self.draw(mesh);
@@ -321,15 +319,17 @@ impl Mesher {
 
     fn check(&self, curves: &[BoundaryCurve]) -> Result<(), SolveError> {
         let samples = validate_curves(curves)?;
-        if curves.len() != self.curves || samples != self.plan.samples() {
-            return Err(SolveError::PlanMismatch {
-                expected_curves: self.curves,
-                expected_samples: self.plan.samples(),
-                curves: curves.len(),
-                samples,
-            });
-        }
-        Ok(())
+        self.mismatch(curves.len(), samples).map_or(Ok(()), Err)
+    }
+
+    /// The error for a chain of another shape than planned, if it is one.
+    fn mismatch(&self, curves: usize, samples: usize) -> Option<SolveError> {
+        ((curves, samples) != (self.curves, self.plan.samples())).then_some(SolveError::PlanMismatch {
+            expected_curves: self.curves,
+            expected_samples: self.plan.samples(),
+            curves,
+            samples,
+        })
     }
 
     /// Meshes `self.fit` into `mesh`.
@@ -569,5 +569,22 @@ mod tests {
         assert!(matches!(mesher.update(&bad, &mut mesh), Err(SolveError::NonFiniteSample { curve: 6, sample: 1, .. })));
         assert!(matches!(mesher.update(&curves[..10], &mut mesh), Err(SolveError::PlanMismatch { .. })));
         assert_eq!(mesh, before);
+    }
+
+    #[test]
+    fn meshing_a_fit_is_meshing_its_curves_and_other_fits_are_refused() {
+        let curves = smooth_chain(28, 46, CurveShape::Wavy);
+        let mut mesher = Mesher::new(28, 46, &SolverOptions::default(), &MeshOptions::default()).unwrap();
+        let direct = mesher.mesh(&curves).unwrap();
+        let mut mesh = mesher.new_mesh();
+        mesher.update_fitted(&mesher.fit(&curves).unwrap(), &mut mesh).unwrap();
+        assert_eq!(mesh, direct);
+        let other = Mesher::new(28, 46, &SolverOptions::default().with_modes(5), &MeshOptions::default()).unwrap();
+        let err = mesher.update_fitted(&other.fit(&curves).unwrap(), &mut mesh).unwrap_err();
+        assert_eq!(err, SolveError::ModesMismatch { expected: 3, modes: 5 });
+        let short = Mesher::new(10, 46, &SolverOptions::default(), &MeshOptions::default()).unwrap();
+        let err = mesher.update_fitted(&short.fit(&curves[..10]).unwrap(), &mut mesh).unwrap_err();
+        assert!(matches!(err, SolveError::PlanMismatch { curves: 10, .. }));
+        assert_eq!(mesh, direct);
     }
 }
