@@ -193,31 +193,27 @@ fn table() -> &'static Table {
                 _ => control(&format!("au{n}-{}", side.name())),
             };
             let both = || vec![(sided(Side::Right), 1.0), (sided(Side::Left), 1.0)];
+            // Both sides' (or the middle's) meaning, added as `au<n>` where it
+            // is not a control's own name; a wink has one side only.
             let own = match (unit.sides, unit.design) {
-                (Sides::Middle, Design::Same(m)) => {
-                    let both = vec![(control(&format!("au{m}-right")), 1.0), (control(&format!("au{m}-left")), 1.0)];
-                    t.add(format!("au{n}"), Source::Facs, both.clone(), "");
-                    both
-                }
-                (Sides::Middle, Design::Paper(p)) => {
-                    t.add(format!("au{n}"), Source::Facs, vec![(control(p), 1.0)], "");
-                    vec![(control(p), 1.0)]
-                }
-                (Sides::Middle, _) => vec![(control(&format!("au{n}")), 1.0)],
-                (Sides::Each, _) => {
-                    if let Design::Same(_) = unit.design {
-                        for side in [Side::Right, Side::Left] {
-                            t.add(format!("au{n}-{}", side.name()), Source::Facs, vec![(sided(side), 1.0)], "");
-                        }
-                    } else {
-                        t.add(format!("au{n}"), Source::Facs, both(), "both sides");
-                    }
-                    both()
-                }
+                (Sides::Middle, Design::Paper(p)) => vec![(control(p), 1.0)],
+                (Sides::Middle, Design::Bumps(_) | Design::EyeClose) => vec![(control(&format!("au{n}")), 1.0)],
+                (Sides::Middle, Design::Same(_)) | (Sides::Each, _) => both(),
                 (Sides::Towards, _) => Vec::new(),
             };
-            // The FACS name: both sides (not for a wink, which has one), and each side.
             let one_sided_only = matches!(unit.design, Design::Same(_)) && unit.sides == Sides::Each;
+            // A middle unit with its own control already has `au<n>` as the control's name.
+            let named_by_control =
+                unit.sides == Sides::Middle && matches!(unit.design, Design::Bumps(_) | Design::EyeClose);
+            if one_sided_only {
+                for side in [Side::Right, Side::Left] {
+                    t.add(format!("au{n}-{}", side.name()), Source::Facs, vec![(sided(side), 1.0)], "");
+                }
+            } else if !own.is_empty() && !named_by_control {
+                let note = if unit.sides == Sides::Each { "both sides" } else { "" };
+                t.add(format!("au{n}"), Source::Facs, own.clone(), note);
+            }
+            // The FACS name: both sides (not for a wink), and each side.
             if !own.is_empty() && !one_sided_only {
                 t.add(title.clone(), Source::Facs, own, "");
             }

@@ -52,8 +52,12 @@ impl Rig {
     /// The neutral face in `state`, checked (as [`Expression::apply`], from
     /// the stored displacements).
     pub fn face(&self, state: &Expression) -> Result<FaceModel, ExprError> {
+        self.face_of(&state.weights())
+    }
+
+    fn face_of(&self, weights: &[(Control, f64)]) -> Result<FaceModel, ExprError> {
         let mut total = zero();
-        for (control, w) in state.weights() {
+        for &(control, w) in weights {
             add_scaled(&mut total, w, &self.displacements[control.index()]);
         }
         moved(&self.neutral, &total)
@@ -69,9 +73,10 @@ impl Rig {
     /// Rewrites `mesh` (made by [`Rig::mesher`]) with the face in `state`,
     /// by blending fits. On error, `mesh` is left as it was.
     pub fn update(&mut self, state: &Expression, mesh: &mut Mesh) -> Result<(), ExprError> {
-        self.face(state)?;
+        let weights = state.weights();
+        self.face_of(&weights)?;
         self.blend.assign(&self.neutral_fit);
-        for (control, w) in state.weights() {
+        for &(control, w) in &weights {
             self.blend.add_scaled(w, &self.deltas[control.index()]);
         }
         self.mesher.update_fitted(&self.blend, mesh).expect("the rig's fits match its mesher");

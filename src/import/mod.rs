@@ -179,21 +179,17 @@ pub fn layout_check(model: &FaceModel, lm: &FaceLandmarks) -> Vec<String> {
         on_point(j, 6, lm.mouth_corners[0].x, "the right mouth corner");
         on_point(j, 18, lm.mouth_corners[1].x, "the left mouth corner");
     }
-    for (i, x, what) in [
-        (5, lm.eye_outer[0].x, "the right eye's outer corner"),
-        (10, lm.eye_inner[0].x, "the right eye's inner corner"),
-        (14, lm.eye_inner[1].x, "the left eye's inner corner"),
-        (19, lm.eye_outer[1].x, "the left eye's outer corner"),
+    for (j, i, x, what) in [
+        (19, 5, lm.eye_outer[0].x, "the right eye's outer corner"),
+        (19, 10, lm.eye_inner[0].x, "the right eye's inner corner"),
+        (19, 14, lm.eye_inner[1].x, "the left eye's inner corner"),
+        (19, 19, lm.eye_outer[1].x, "the left eye's outer corner"),
+        (23, 5, lm.brow_outer[0].x, "the right brow's outer end"),
+        (23, 10, lm.brow_inner[0].x, "the right brow's inner end"),
+        (23, 14, lm.brow_inner[1].x, "the left brow's inner end"),
+        (23, 19, lm.brow_outer[1].x, "the left brow's outer end"),
     ] {
-        on_point(19, i, x, what);
-    }
-    for (i, x, what) in [
-        (5, lm.brow_outer[0].x, "the right brow's outer end"),
-        (10, lm.brow_inner[0].x, "the right brow's inner end"),
-        (14, lm.brow_inner[1].x, "the left brow's inner end"),
-        (19, lm.brow_outer[1].x, "the left brow's outer end"),
-    ] {
-        on_point(23, i, x, what);
+        on_point(j, i, x, what);
     }
     found
 }
