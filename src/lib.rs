@@ -27,3 +27,7 @@ pub mod face;
 #[cfg(feature = "import")]
 pub mod import;
 pub mod pde;
+#[cfg(feature = "render")]
+pub mod render;
+#[cfg(all(feature = "web", target_arch = "wasm32"))]
+pub mod web;

@@ -115,3 +115,39 @@ fn the_mesh_grid_is_the_surface_on_its_grid() {
         }
     }
 }
+
+/// The rig's mesh of james in a mixed state, sampled every 101st vertex:
+/// the same numbers natively and in wasm (the fixture is written natively,
+/// with `PDE_FACE_BLESS=1`), to 1e-6 of the face's size for positions and
+/// 1e-5 for normals (f32 output of f64 sums in another order).
+#[test]
+fn the_mesh_is_the_same_on_every_target() {
+    use pde_face::expr::{Expression, Rig};
+    const STATE: &str = "smile:0.7, au2-left:0.5, jaw-drop:0.3";
+    let neutral = face::builtin("james").unwrap();
+    let mut rig = Rig::new(&neutral, &SolverOptions::default(), &MeshOptions::default()).unwrap();
+    let mesh = rig.mesh(&Expression::parse(STATE).unwrap()).unwrap();
+    let picked: Vec<usize> = (0..mesh.positions().len()).step_by(101).collect();
+    let sample = |a: &[[f32; 3]]| picked.iter().map(|&i| a[i].to_vec()).collect::<Vec<_>>();
+    let (positions, normals) = (sample(mesh.positions()), sample(mesh.normals()));
+    #[cfg(not(target_arch = "wasm32"))]
+    if std::env::var_os("PDE_FACE_BLESS").is_some() {
+        let doc = serde_json::json!({ "state": STATE, "every": 101, "positions": positions, "normals": normals });
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/james-mesh-samples.json");
+        std::fs::write(path, serde_json::to_string(&doc).unwrap() + "\n").unwrap();
+    }
+    let fixture: serde_json::Value =
+        serde_json::from_str(include_str!("fixtures/james-mesh-samples.json")).expect("the fixture is JSON");
+    assert_eq!(fixture["state"], STATE);
+    let size = neutral.size() as f32;
+    for (key, got, tolerance) in [("positions", &positions, 1e-6 * size), ("normals", &normals, 1e-5)] {
+        let want = fixture[key].as_array().unwrap();
+        assert_eq!(want.len(), got.len(), "{key}: sample count");
+        for (k, (w, g)) in want.iter().zip(got).enumerate() {
+            for c in 0..3 {
+                let w = w[c].as_f64().unwrap() as f32;
+                assert!((w - g[c]).abs() <= tolerance, "{key} of vertex {}: {} here, {w} in the fixture", k * 101, g[c]);
+            }
+        }
+    }
+}

@@ -62,3 +62,29 @@ compare_rebuilt() {
   fi
   return $status
 }
+
+# The npm tools of package.json (binaryen's wasm-opt, playwright-core), as
+# package-lock.json pins them; again when the lock changes.
+ensure_npm_deps() {
+  local stamp="$root/node_modules/.package-lock.json"
+  if [ ! -f "$stamp" ] || [ "$root/package-lock.json" -nt "$stamp" ]; then
+    echo "setup: installing the npm tools (npm ci)"
+    (cd "$root" && npm ci --no-audit --no-fund --loglevel=error)
+  fi
+}
+
+# Debian's Chromium for the browser tests (never a downloaded browser), and
+# Mesa's software Vulkan and GL for offscreen rendering with no GPU.
+ensure_browser_and_gpu() {
+  local missing=()
+  [ -x /usr/bin/chromium ] || missing+=(chromium)
+  compgen -G "/usr/share/vulkan/icd.d/lvp_icd.*.json" >/dev/null || missing+=(mesa-vulkan-drivers)
+  ldconfig -p | grep -q libvulkan.so.1 || missing+=(libvulkan1)
+  ldconfig -p | grep -q libEGL_mesa.so.0 || missing+=(libegl1 libegl-mesa0 libgl1-mesa-dri)
+  if [ ${#missing[@]} -gt 0 ]; then
+    echo "setup: installing from Debian: ${missing[*]}"
+    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null
+  fi
+  # Mesa warns on every start without it.
+  export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp}"
+}

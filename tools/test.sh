@@ -6,11 +6,15 @@ cd "$root"
 ensure_wasm_target
 ensure_node
 ensure_wasm_bindgen
+ensure_npm_deps
+ensure_browser_and_gpu
 
 echo "== format and lints"
 cargo fmt --check
 cargo clippy --all-targets --quiet -- -D warnings
-cargo clippy --lib --target wasm32-unknown-unknown --no-default-features --quiet -- -D warnings
+for features in "" web webgpu webgl; do
+  cargo clippy --lib --target wasm32-unknown-unknown --no-default-features --features "$features" --quiet -- -D warnings
+done
 
 echo "== the benchmarks build"
 cargo bench --no-run --quiet
@@ -21,5 +25,11 @@ echo "== wasm tests under Node (variant: solver)"
 features="$(python3 tools/variant.py solver features)"
 cargo test --target wasm32-unknown-unknown --no-default-features --features "$features" --lib --test face_surface
 
-echo "== native tests (unit, integration, CLI, properties, doc)"
+echo "== the wasm variants and the npm package (sizes against wasm-pack.toml's budgets)"
+python3 tools/build.py
+
+echo "== browser tests in headless Chromium (WebGPU and WebGL2), the packed tarball, wasm benchmarks"
+node --test --test-concurrency=1 tests/browser/
+
+echo "== native tests (unit, integration, CLI, properties, reference images, doc)"
 cargo test --quiet

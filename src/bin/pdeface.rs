@@ -62,6 +62,49 @@ enum Command {
         #[command(flatten)]
         output: OutputArg,
     },
+    /// Draw the face to a PNG with the renderer, offscreen (Vulkan or GL; no window needed).
+    Render(RenderArgs),
+}
+
+#[derive(Args)]
+struct RenderArgs {
+    #[command(flatten)]
+    model: ModelArg,
+    /// Width and height of the picture, in pixels.
+    #[arg(long, default_value_t = 512)]
+    size: u32,
+    /// Turn the camera this many degrees about the vertical, towards the face's left (+) or right (-).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    yaw: f32,
+    /// Raise the camera this many degrees above level (negative: below).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pitch: f32,
+    /// Move the camera closer (> 1) or further (< 1) than the framing distance.
+    #[arg(long, default_value_t = 1.0)]
+    zoom: f32,
+    /// The background: "transparent" or an sRGB colour as #rrggbb.
+    #[arg(long, default_value = "transparent")]
+    background: String,
+    /// The texture image (PNG or JPEG) baked in the (U, V) domain. Default: the model's own.
+    #[arg(long, value_name = "FILE")]
+    texture: Option<PathBuf>,
+    /// Plain skin, no texture.
+    #[arg(long, conflicts_with = "texture")]
+    plain: bool,
+    /// Mesh points per patch along u and v.
+    #[arg(long, default_value_t = DEFAULT_NU)]
+    nu: usize,
+    #[arg(long, default_value_t = DEFAULT_NV)]
+    nv: usize,
+    /// Fourier modes N of eq. 2.
+    #[arg(long, default_value_t = DEFAULT_MODES)]
+    modes: usize,
+    /// The PDE parameter a of eq. 1.
+    #[arg(long, default_value_t = DEFAULT_A, allow_negative_numbers = true)]
+    a: f64,
+    /// The PNG to write.
+    #[arg(short, long, value_name = "FILE")]
+    output: PathBuf,
 }
 
 #[derive(Args)]
@@ -307,8 +350,65 @@ fn list_expressions(json: bool) -> Result<()> {
     Ok(())
 }
 
+/// `#rrggbb` or `transparent` as straight-alpha sRGB.
+fn parse_background(text: &str) -> Result<[f32; 4]> {
+    if text.eq_ignore_ascii_case("transparent") {
+        return Ok([0.0; 4]);
+    }
+    let hex = text.strip_prefix('#').filter(|h| h.len() == 6 && h.bytes().all(|b| b.is_ascii_hexdigit()));
+    let hex = hex.with_context(|| format!("the background {text:?} is neither \"transparent\" nor #rrggbb"))?;
+    let channel = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).expect("checked hex") as f32 / 255.0;
+    Ok([channel(0), channel(2), channel(4), 1.0])
+}
+
+/// The texture to draw: the file given, else the built-in model's own.
+fn load_texture(args: &RenderArgs) -> Result<Option<image::RgbaImage>> {
+    if args.plain {
+        return Ok(None);
+    }
+    let decoded = match &args.texture {
+        Some(path) => image::open(path).with_context(|| format!("cannot read the texture {}", path.display()))?,
+        None => {
+            let name = args.model.model.as_deref().unwrap_or(face::BUILTIN_MODELS[0]);
+            match face::builtin_texture(name) {
+                Some(bytes) => image::load_from_memory(bytes).context("the built-in texture")?,
+                None => return Ok(None),
+            }
+        }
+    };
+    Ok(Some(decoded.to_rgba8()))
+}
+
+fn render_png(args: &RenderArgs) -> Result<()> {
+    use pde_face::render::{offscreen::Offscreen, Bounds, Camera, MeshData, Style};
+    let face = args.model.load()?;
+    let background = parse_background(&args.background)?;
+    let texture = load_texture(args)?;
+    let options = SolverOptions::default().with_modes(args.modes).with_a(args.a);
+    let mesh = FaceMesher::new(&options, &MeshOptions::default().with_grid(args.nu, args.nv))
+        .and_then(|mut m| m.mesh(&face))
+        .context("invalid solver or mesh option")?;
+    let mut offscreen = Offscreen::new().context("cannot render")?;
+    if let Some(tex) = &texture {
+        offscreen.renderer().set_texture(tex.width(), tex.height(), tex.as_raw()).context("the texture")?;
+    }
+    let data =
+        MeshData { positions: mesh.positions(), normals: mesh.normals(), uvs: mesh.uvs(), indices: mesh.indices() };
+    let bounds = Bounds::of(mesh.positions()).context("the mesh has no finite points")?;
+    let mut camera = Camera::framing(bounds);
+    camera.set_angles_deg(args.yaw, args.pitch);
+    camera.zoom(1.0 / args.zoom);
+    let style = Style { background, textured: texture.is_some(), ..Style::default() };
+    let pixels = offscreen.render(data, args.size, args.size, &camera, &style).context("cannot render")?;
+    let img = image::RgbaImage::from_raw(args.size, args.size, pixels).expect("the renderer returns size² pixels");
+    img.save(&args.output).with_context(|| format!("cannot write {}", args.output.display()))?;
+    eprintln!("wrote {} ({}×{} on {})", args.output.display(), args.size, args.size, offscreen.adapter());
+    Ok(())
+}
+
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
+        Command::Render(args) => render_png(&args)?,
         Command::Import(args) => import_scan(&args)?,
         Command::Expressions { json } => list_expressions(json)?,
         Command::Models => {

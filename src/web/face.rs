@@ -1,0 +1,273 @@
+//! `Face`: a face model, its expression state and its animation, with the
+//! mesh kept in wasm memory. JS reads the mesh as typed arrays, never one
+//! vertex at a time.
+
+use js_sys::{Float32Array, Object, Reflect, Uint32Array};
+use wasm_bindgen::prelude::*;
+
+use crate::expr::{Blinker, Easing, ExprError, Expression, Rig, Timeline};
+use crate::face::{self, FaceModel};
+use crate::pde::{write_obj, Mesh, MeshOptions, SolverOptions};
+
+/// A distinct number for each face made, so that a view can tell faces apart.
+fn next_id() -> u64 {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static NEXT: AtomicU64 = AtomicU64::new(1);
+    NEXT.fetch_add(1, Ordering::Relaxed)
+}
+
+/// A morph under way: the timeline and the time (s) it started.
+struct Morph {
+    timeline: Timeline,
+    start: f64,
+}
+
+/// A face: the neutral model, the expression asked for, what is shown now
+/// (the same, or a frame of a morph, with a blink on top), and its mesh.
+#[wasm_bindgen]
+pub struct Face {
+    id: u64,
+    rig: Rig,
+    mesh: Mesh,
+    /// The expression asked for: what `expression()` returns.
+    target: Expression,
+    /// The expression on the mesh now.
+    shown: Expression,
+    morph: Option<Morph>,
+    blinker: Option<Blinker>,
+    /// Bumped whenever the mesh's positions change.
+    generation: u64,
+    /// Bumped whenever the mesh's shape (vertex count, triangles) changes.
+    topology: u64,
+}
+
+fn js_error(e: impl std::fmt::Display) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+/// The expression in `spec`, with where it went wrong.
+fn parse(spec: &str) -> Result<Expression, JsError> {
+    Expression::parse(spec).map_err(|e| JsError::new(&format!("the expression {spec:?}: {e}")))
+}
+
+#[wasm_bindgen]
+impl Face {
+    /// The built-in model `name` ("james" when absent), neutral.
+    #[wasm_bindgen(constructor)]
+    pub fn new(name: Option<String>) -> Result<Face, JsError> {
+        let name = name.unwrap_or_else(|| face::BUILTIN_MODELS[0].to_string());
+        let model = face::builtin(&name).ok_or_else(|| {
+            JsError::new(&format!("no built-in model {name:?} (built-in: {})", face::BUILTIN_MODELS.join(", ")))
+        })?;
+        Face::of(model)
+    }
+
+    /// A face from a model file's text (the JSON of `src/face/FORMAT.md`).
+    #[wasm_bindgen(js_name = fromJson)]
+    pub fn from_json(text: &str) -> Result<Face, JsError> {
+        let model = FaceModel::from_json(text).map_err(|e| JsError::new(&format!("the model is invalid: {e}")))?;
+        Face::of(model)
+    }
+
+    /// The names of the built-in models, the default first.
+    #[wasm_bindgen(js_name = builtinModels)]
+    pub fn builtin_models() -> Vec<String> {
+        face::BUILTIN_MODELS.iter().map(|s| s.to_string()).collect()
+    }
+
+    /// The model's name.
+    #[wasm_bindgen(getter)]
+    pub fn name(&self) -> String {
+        self.rig.neutral().meta().name.clone()
+    }
+
+    /// The model's texture, as its file names it (relative to the model
+    /// file, or a URL), or undefined.
+    #[wasm_bindgen(getter)]
+    pub fn texture(&self) -> Option<String> {
+        self.rig.neutral().meta().texture.clone()
+    }
+
+    /// The expression asked for, written out in full (`smile:0.8, au2-left:0.5`).
+    #[wasm_bindgen(getter)]
+    pub fn expression(&self) -> String {
+        self.target.to_string()
+    }
+
+    /// Sets the expression at once (stopping a morph). On an error (a bad
+    /// string, or a state whose curves would cross) nothing changes.
+    #[wasm_bindgen(js_name = setExpression)]
+    pub fn set_expression(&mut self, spec: &str) -> Result<(), JsError> {
+        let state = parse(spec)?;
+        self.show(&state).map_err(|e| JsError::new(&format!("the expression {spec:?}: {e}")))?;
+        self.target = state;
+        self.morph = None;
+        Ok(())
+    }
+
+    /// Starts a morph from what is shown now to `spec`, over `duration`
+    /// seconds with a CSS easing ("ease", "linear", "cubic-bezier(…)"),
+    /// starting at `now` (seconds, the clock later given to `tick`). The
+    /// target is checked first; on an error nothing changes.
+    #[wasm_bindgen(js_name = animateTo)]
+    pub fn animate_to(&mut self, spec: &str, duration: f64, easing: &str, now: f64) -> Result<(), JsError> {
+        let to = parse(spec)?;
+        let easing: Easing = easing.parse().map_err(js_error)?;
+        self.rig.face(&to).map_err(|e| JsError::new(&format!("the expression {spec:?}: {e}")))?;
+        let from = self.current(now);
+        let timeline = Timeline::morph(from, to.clone(), duration, easing).map_err(js_error)?;
+        self.target = to;
+        self.morph = Some(Morph { timeline, start: now });
+        Ok(())
+    }
+
+    /// Idle blinking on or off (seeded, so a page reloads the same blinks).
+    #[wasm_bindgen(js_name = setBlinking)]
+    pub fn set_blinking(&mut self, on: bool, seed: u32) {
+        self.blinker = on.then(|| Blinker::new(seed as u64));
+    }
+
+    /// Whether a morph is under way.
+    #[wasm_bindgen(getter)]
+    pub fn animating(&self) -> bool {
+        self.morph.is_some()
+    }
+
+    /// Moves the animation to time `now` (seconds): the morph's frame and
+    /// any blink. Returns whether the mesh changed. On an error (a frame
+    /// that cannot be shown) the morph stops at the last good frame.
+    pub fn tick(&mut self, now: f64) -> Result<bool, JsError> {
+        let mut state = self.current(now);
+        if self.morph.as_ref().is_some_and(|m| now - m.start >= m.timeline.duration()) {
+            self.morph = None;
+        }
+        if let Some(blinker) = &mut self.blinker {
+            state = blinker.apply(&state, now);
+        }
+        if state == self.shown {
+            return Ok(false);
+        }
+        if let Err(e) = self.show(&state) {
+            self.morph = None;
+            return Err(js_error(e));
+        }
+        Ok(true)
+    }
+
+    /// Re-rigs the face for other solver and mesh parameters (Fourier modes
+    /// N, the PDE's a, points per patch nu × nv), keeping the expression.
+    /// On an error nothing changes.
+    #[wasm_bindgen(js_name = setParameters)]
+    pub fn set_parameters(&mut self, modes: usize, a: f64, nu: usize, nv: usize) -> Result<(), JsError> {
+        let options = SolverOptions::default().with_modes(modes).with_a(a);
+        let mesh_options = MeshOptions::default().with_grid(nu, nv);
+        let mut rig = Rig::new(self.rig.neutral(), &options, &mesh_options).map_err(js_error)?;
+        let mesh = rig.mesh(&self.shown).map_err(js_error)?;
+        self.rig = rig;
+        self.mesh = mesh;
+        self.generation += 1;
+        self.topology += 1;
+        Ok(())
+    }
+
+    /// Vertices of the mesh.
+    #[wasm_bindgen(getter, js_name = vertexCount)]
+    pub fn vertex_count(&self) -> usize {
+        self.mesh.positions().len()
+    }
+
+    /// The mesh's positions, x y z per vertex (a copy).
+    pub fn positions(&self) -> Float32Array {
+        Float32Array::from(self.mesh.positions().as_flattened())
+    }
+
+    /// The mesh's unit normals, x y z per vertex (a copy).
+    pub fn normals(&self) -> Float32Array {
+        Float32Array::from(self.mesh.normals().as_flattened())
+    }
+
+    /// The surface's (U, V) per vertex (conventions §3; a copy).
+    pub fn uvs(&self) -> Float32Array {
+        Float32Array::from(self.mesh.uvs().as_flattened())
+    }
+
+    /// Triangles, three vertex indices each, counter-clockwise seen from
+    /// the side the normals point to (a copy).
+    pub fn indices(&self) -> Uint32Array {
+        Uint32Array::from(self.mesh.indices())
+    }
+
+    /// `{positions, normals, uvs, indices}` in one object.
+    pub fn mesh(&self) -> Result<Object, JsError> {
+        let out = Object::new();
+        let set = |key: &str, value: JsValue| Reflect::set(&out, &key.into(), &value).map(|_| ());
+        set("positions", self.positions().into())
+            .and_then(|_| set("normals", self.normals().into()))
+            .and_then(|_| set("uvs", self.uvs().into()))
+            .and_then(|_| set("indices", self.indices().into()))
+            .map_err(|_| JsError::new("could not build the mesh object"))?;
+        Ok(out)
+    }
+
+    /// The mesh as Wavefront OBJ (welded, with normals and texture
+    /// coordinates; material `face` of `face.mtl`).
+    #[wasm_bindgen(js_name = toObj)]
+    pub fn to_obj(&self) -> String {
+        let header = format!("pde-face mesh of model {:?}, expression {:?}", self.name(), self.expression());
+        let mut out = Vec::new();
+        write_obj(&self.mesh, &header, &mut out).expect("writing to memory cannot fail");
+        String::from_utf8(out).expect("OBJ text is UTF-8")
+    }
+
+    /// The names in the expression that move nothing on this face (tracker
+    /// names with no counterpart), to report rather than drop.
+    #[wasm_bindgen(js_name = unsupportedNames)]
+    pub fn unsupported_names(&self) -> Vec<String> {
+        self.target.unsupported().map(|n| n.as_str().to_string()).collect()
+    }
+}
+
+/// Rust-side helpers, for the view and the tests.
+impl Face {
+    fn of(model: FaceModel) -> Result<Face, JsError> {
+        let mut rig = Rig::new(&model, &SolverOptions::default(), &MeshOptions::default()).map_err(js_error)?;
+        let mesh = rig.mesh(&Expression::neutral()).map_err(js_error)?;
+        Ok(Face {
+            id: next_id(),
+            rig,
+            mesh,
+            target: Expression::neutral(),
+            shown: Expression::neutral(),
+            morph: None,
+            blinker: None,
+            generation: 1,
+            topology: 1,
+        })
+    }
+
+    /// The morph's frame at `now`, or the target when none runs (no blink).
+    fn current(&self, now: f64) -> Expression {
+        match &self.morph {
+            Some(m) => m.timeline.sample(now - m.start),
+            None => self.target.clone(),
+        }
+    }
+
+    /// Puts `state` on the mesh; on an error the mesh stays.
+    fn show(&mut self, state: &Expression) -> Result<(), ExprError> {
+        self.rig.update(state, &mut self.mesh)?;
+        self.shown = state.clone();
+        self.generation += 1;
+        Ok(())
+    }
+
+    /// The mesh, for the renderer.
+    pub fn mesh_ref(&self) -> &Mesh {
+        &self.mesh
+    }
+
+    /// (face, shape, positions) versions: a view re-uploads what changed.
+    pub fn versions(&self) -> (u64, u64, u64) {
+        (self.id, self.topology, self.generation)
+    }
+}

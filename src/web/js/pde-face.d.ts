@@ -1,0 +1,140 @@
+// Types of the pde-face package: the <pde-face> element, and the API of
+// its wasm (the same `Face` in the browser, in `pde-face/solver` and in Node).
+
+/** A face model with its expression state and animation; the mesh lives in wasm memory. */
+export declare class Face {
+  /** A built-in model ("james" when absent; see `Face.builtinModels()`), neutral. Throws for an unknown name. */
+  constructor(name?: string | null);
+  /** A face from a model file's JSON text. Throws an Error saying what is wrong and where. */
+  static fromJson(text: string): Face;
+  /** The built-in models' names, the default first. */
+  static builtinModels(): string[];
+  readonly name: string;
+  /** The texture file the model names (relative to the model file, or a URL). */
+  readonly texture: string | undefined;
+  /** The expression asked for, in full: "smile:0.8, au2-left:0.5". */
+  readonly expression: string;
+  /** Whether a morph is under way. */
+  readonly animating: boolean;
+  readonly vertexCount: number;
+  /** Sets the expression at once; throws (and changes nothing) for a bad string or a state whose curves would cross. */
+  setExpression(spec: string): void;
+  /** Morphs to `spec` over `duration` seconds with a CSS easing, from time `now` (s, the clock given to `tick`). */
+  animateTo(spec: string, duration: number, easing: string, now: number): void;
+  /** Idle blinking on or off, seeded. */
+  setBlinking(on: boolean, seed: number): void;
+  /** Advances the animation to `now` (s); true when the mesh changed. */
+  tick(now: number): boolean;
+  /** Re-rigs for Fourier modes N, the PDE's a and nu × nv points per patch, keeping the expression. */
+  setParameters(modes: number, a: number, nu: number, nv: number): void;
+  positions(): Float32Array;
+  normals(): Float32Array;
+  /** The surface's (U, V) per vertex: U chin 0 → forehead 1, V face's right 0 → left 1. */
+  uvs(): Float32Array;
+  indices(): Uint32Array;
+  mesh(): { positions: Float32Array; normals: Float32Array; uvs: Float32Array; indices: Uint32Array };
+  /** The mesh as Wavefront OBJ text. */
+  toObj(): string;
+  /** Names in the expression that move nothing on this face (tracker names with no counterpart). */
+  unsupportedNames(): string[];
+  /** Frees the wasm memory now (otherwise when garbage-collected). */
+  free(): void;
+}
+
+/** A canvas with the renderer on it (widget builds only). */
+export declare class View {
+  /** Opens the GPU on `canvas`; rejects with "webgl-unsupported: …" when there is no adapter. */
+  static create(canvas: HTMLCanvasElement): Promise<View>;
+  /** "webgpu" or "webgl2". */
+  readonly backend: 'webgpu' | 'webgl2';
+  readonly adapter: string;
+  /** Samples per pixel: 4 with multisampling. */
+  readonly samples: number;
+  resize(width: number, height: number): void;
+  setTexture(width: number, height: number, rgba: Uint8Array): void;
+  setBackground(r: number, g: number, b: number, a: number): void;
+  setTextured(on: boolean): void;
+  orbit(yaw: number, pitch: number): void;
+  zoom(factor: number): void;
+  setCamera(yawDeg: number, pitchDeg: number, zoom: number): void;
+  cameraState(): Float32Array;
+  setBreath(lift: number): void;
+  draw(face: Face): void;
+  free(): void;
+}
+
+export declare function buildInfo(): string;
+export declare function enablePanicMessages(): void;
+
+/** The solver-only API in a browser (`pde-face/solver`). */
+export declare function loadSolver(): Promise<{ Face: typeof Face; buildInfo: typeof buildInfo }>;
+
+/** Loads a renderer's wasm ("auto": WebGPU where it has an adapter, else WebGL2). */
+export declare function loadBackend(
+  preference?: 'auto' | 'webgpu' | 'webgl2',
+): Promise<{ backend: 'webgpu' | 'webgl2'; api: { Face: typeof Face; View: typeof View } }>;
+
+export type PdeFaceErrorType =
+  | 'webgl-unsupported'
+  | 'model-load'
+  | 'texture-load'
+  | 'context-lost'
+  | 'expression'
+  | 'attribute'
+  | 'render';
+
+export interface PdeFaceErrorDetail {
+  type: PdeFaceErrorType;
+  message: string;
+  error?: unknown;
+}
+
+export interface AnimateOptions {
+  /** Milliseconds (default 400). */
+  duration?: number;
+  /** A CSS easing: "linear", "ease" (default), "ease-in", "ease-out", "ease-in-out", "cubic-bezier(a, b, c, d)". */
+  easing?: string;
+}
+
+/** `<pde-face>`. */
+export declare class PdeFaceElement extends HTMLElement {
+  /** A model file's URL; the built-in `model` when absent. */
+  src: string | null;
+  /** A built-in model's name (default "james"). */
+  model: string | null;
+  /** The expression string, e.g. "smile:0.6, au2:B". */
+  expression: string | null;
+  /** The accessible name (the element has role="img"). */
+  alt: string | null;
+  cameraControls: boolean;
+  /** A slow sway from side to side. */
+  autoRotate: boolean;
+  /** Idle life: blinking and a slight breath (off under prefers-reduced-motion). */
+  animate: boolean;
+  loading: 'lazy' | 'eager' | null;
+  poster: string | null;
+  /** "auto" (default), "webgpu" or "webgl2". */
+  backend: string | null;
+  /** "transparent" (default) or #rgb / #rrggbb / #rrggbbaa. */
+  background: string | null;
+  /** The renderer in use once loaded. */
+  readonly renderer: 'webgpu' | 'webgl2' | null;
+  readonly loaded: boolean;
+  /** Median milliseconds per drawn frame over the last 60. */
+  readonly frameTime: number;
+  readonly face: Face | null;
+  readonly view: View | null;
+  setExpression(spec: string): void;
+  animateTo(spec: string, options?: AnimateOptions): Promise<void>;
+  toBlob(type?: string, quality?: number): Promise<Blob>;
+  addEventListener(type: 'error', listener: (e: CustomEvent<PdeFaceErrorDetail>) => void, options?: boolean | AddEventListenerOptions): void;
+  addEventListener(type: 'load', listener: (e: CustomEvent<{ renderer: 'webgpu' | 'webgl2'; adapter: string }>) => void, options?: boolean | AddEventListenerOptions): void;
+  addEventListener(type: 'expression-change', listener: (e: CustomEvent<{ expression: string }>) => void, options?: boolean | AddEventListenerOptions): void;
+  addEventListener(type: string, listener: EventListenerOrEventListenerObject, options?: boolean | AddEventListenerOptions): void;
+}
+
+declare global {
+  interface HTMLElementTagNameMap {
+    'pde-face': PdeFaceElement;
+  }
+}

@@ -1,0 +1,574 @@
+// <pde-face>: a face built from PDE surfaces, as a custom element.
+//
+//   <script type="module" src="node_modules/pde-face/pde-face.js"></script>
+//   <pde-face expression="smile:0.6" camera-controls animate alt="A smiling face"></pde-face>
+//
+// Attributes follow @google/model-viewer's conventions (kebab-case
+// attributes, camelCase properties). The renderer is WebGPU where the
+// browser has an adapter, else WebGL2 (a larger wasm, fetched only then);
+// `backend="webgl2"` or `"webgpu"` forces one. See pde-face.d.ts.
+
+const BACKENDS = {
+  // Literal paths, so that bundlers see and copy them.
+  webgpu: () => import('./wasm/webgpu/pde_face.js'),
+  webgl2: () => import('./wasm/webgl2/pde_face.js'),
+};
+const WASM_URLS = {
+  webgpu: () => new URL('./wasm/webgpu/pde_face_bg.wasm', import.meta.url),
+  webgl2: () => new URL('./wasm/webgl2/pde_face_bg.wasm', import.meta.url),
+};
+const TEXTURES = {
+  james: () => new URL('./assets/james.jpg', import.meta.url),
+  'mediapipe-canonical': () => new URL('./assets/mediapipe-canonical.jpg', import.meta.url),
+};
+
+const loaded = new Map();
+
+/** Whether this browser gives a WebGPU adapter. */
+async function hasWebGPU() {
+  try {
+    return !!(globalThis.navigator?.gpu && (await navigator.gpu.requestAdapter()));
+  } catch {
+    return false;
+  }
+}
+
+/**
+ * Loads a renderer's wasm once per page: "webgpu", "webgl2", or "auto"
+ * (WebGPU where it has an adapter). Resolves to `{ backend, api }`.
+ */
+export async function loadBackend(preference = 'auto') {
+  let name = preference;
+  if (name === 'auto' || !BACKENDS[name]) name = (await hasWebGPU()) ? 'webgpu' : 'webgl2';
+  if (!loaded.has(name)) {
+    loaded.set(
+      name,
+      BACKENDS[name]().then(async (api) => {
+        await api.default({ module_or_path: WASM_URLS[name]() });
+        return { backend: name, api };
+      }),
+    );
+  }
+  return loaded.get(name);
+}
+
+/** An error with the element's `detail.type`. */
+class FaceError extends Error {
+  constructor(type, message, cause) {
+    super(message, cause ? { cause } : undefined);
+    this.type = type;
+  }
+}
+
+/** The type an error from the wasm carries in its message ("webgl-unsupported: …"). */
+function typeOf(error, fallback) {
+  const m = /^(webgl-unsupported|webgpu-unsupported|context-lost):/.exec(error?.message ?? '');
+  return m ? (m[1] === 'webgpu-unsupported' ? 'webgl-unsupported' : m[1]) : fallback;
+}
+
+/** RGBA pixels of an image URL, decoded by the browser. */
+async function decodeImage(url) {
+  const response = await fetch(url);
+  if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
+  const bitmap = await createImageBitmap(await response.blob());
+  const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+  const ctx = canvas.getContext('2d');
+  ctx.drawImage(bitmap, 0, 0);
+  const { data } = ctx.getImageData(0, 0, bitmap.width, bitmap.height);
+  return { width: bitmap.width, height: bitmap.height, rgba: new Uint8Array(data.buffer) };
+}
+
+/** `#rgb`, `#rrggbb`, `#rrggbbaa` or `transparent` as straight-alpha sRGB in [0, 1]. */
+function parseColor(text) {
+  const t = (text ?? '').trim().toLowerCase();
+  if (t === '' || t === 'transparent') return [0, 0, 0, 0];
+  let m = /^#([0-9a-f])([0-9a-f])([0-9a-f])$/.exec(t);
+  if (m) return [...m.slice(1).map((h) => parseInt(h + h, 16) / 255), 1];
+  m = /^#([0-9a-f]{2})([0-9a-f]{2})([0-9a-f]{2})([0-9a-f]{2})?$/.exec(t);
+  if (m) return [...m.slice(1, 4).map((h) => parseInt(h, 16) / 255), m[4] ? parseInt(m[4], 16) / 255 : 1];
+  return null;
+}
+
+const STYLE = `
+:host { display: inline-block; position: relative; width: 300px; height: 300px; contain: strict; outline: none; }
+:host([hidden]) { display: none; }
+:host(:focus-visible) { box-shadow: 0 0 0 3px #3b82f6; border-radius: 4px; }
+canvas, img, .message { position: absolute; inset: 0; width: 100%; height: 100%; }
+canvas { touch-action: none; }
+:host([camera-controls]) canvas { cursor: grab; }
+img { object-fit: contain; transition: opacity 0.3s; }
+img.gone { opacity: 0; pointer-events: none; }
+.message { display: flex; align-items: center; justify-content: center; text-align: center; padding: 1em;
+  box-sizing: border-box; font: 14px system-ui, sans-serif; color: #555; }
+.message:empty { display: none; }
+`;
+
+let sheet = null;
+function styleSheet() {
+  // A constructed sheet: allowed under a strict `style-src 'self'`.
+  if (!sheet) {
+    sheet = new CSSStyleSheet();
+    sheet.replaceSync(STYLE);
+  }
+  return sheet;
+}
+
+const ATTRIBUTES = [
+  'src', 'model', 'expression', 'alt', 'camera-controls', 'auto-rotate', 'animate', 'loading', 'poster',
+  'backend', 'background',
+];
+const BOOLEAN = new Set(['camera-controls', 'auto-rotate', 'animate']);
+const camel = (a) => a.replace(/-([a-z])/g, (_, c) => c.toUpperCase());
+
+export class PdeFaceElement extends HTMLElement {
+  static get observedAttributes() {
+    return ATTRIBUTES;
+  }
+
+  #root;
+  #canvas;
+  #poster;
+  #message;
+  #backend = null; // { backend, api }
+  #face = null;
+  #view = null;
+  #started = null;
+  #frame = 0;
+  #dirty = true;
+  #observer = null;
+  #resize = null;
+  #pointers = new Map();
+  #morph = null; // { resolve, reject }
+  #loadedOnce = false;
+  #clock0 = performance.now();
+  #frameTimes = [];
+
+  constructor() {
+    super();
+    this.#root = this.attachShadow({ mode: 'open' });
+    this.#root.adoptedStyleSheets = [styleSheet()];
+    this.#poster = document.createElement('img');
+    this.#poster.alt = '';
+    this.#poster.setAttribute('aria-hidden', 'true');
+    this.#canvas = document.createElement('canvas');
+    this.#message = document.createElement('div');
+    this.#message.className = 'message';
+    this.#message.setAttribute('role', 'status');
+    this.#root.append(this.#poster, this.#canvas, this.#message);
+    this.#bindControls();
+  }
+
+  // ---- attributes as properties -------------------------------------------------------------
+  static {
+    for (const a of ATTRIBUTES) {
+      Object.defineProperty(this.prototype, camel(a), {
+        get() {
+          return BOOLEAN.has(a) ? this.hasAttribute(a) : this.getAttribute(a);
+        },
+        set(v) {
+          if (BOOLEAN.has(a)) this.toggleAttribute(a, !!v);
+          else if (v === null || v === undefined) this.removeAttribute(a);
+          else this.setAttribute(a, String(v));
+        },
+        configurable: true,
+        enumerable: true,
+      });
+    }
+  }
+
+  /** "webgpu" or "webgl2" once loaded, else null. */
+  get renderer() {
+    return this.#backend?.backend ?? null;
+  }
+
+  /** Whether the face has drawn its first frame. */
+  get loaded() {
+    return this.#loadedOnce;
+  }
+
+  /** Milliseconds per drawn frame (median of the last 60; 0 before any). */
+  get frameTime() {
+    const t = [...this.#frameTimes].sort((a, b) => a - b);
+    return t.length ? t[t.length >> 1] : 0;
+  }
+
+  connectedCallback() {
+    if (!this.hasAttribute('role')) this.setAttribute('role', 'img');
+    this.#label();
+    if (this.hasAttribute('camera-controls') && !this.hasAttribute('tabindex')) this.tabIndex = 0;
+    this.#showPoster();
+    if (this.getAttribute('loading') === 'lazy' && 'IntersectionObserver' in globalThis) {
+      this.#observer = new IntersectionObserver((entries) => {
+        if (entries.some((e) => e.isIntersecting)) {
+          this.#observer.disconnect();
+          this.#observer = null;
+          this.#start();
+        }
+      });
+      this.#observer.observe(this);
+    } else {
+      this.#start();
+    }
+    this.#resize = new ResizeObserver(() => this.#fit());
+    this.#resize.observe(this);
+  }
+
+  disconnectedCallback() {
+    this.#observer?.disconnect();
+    this.#resize?.disconnect();
+    cancelAnimationFrame(this.#frame);
+    this.#frame = 0;
+  }
+
+  attributeChangedCallback(name, old, value) {
+    if (old === value) return;
+    switch (name) {
+      case 'alt':
+        this.#label();
+        break;
+      case 'poster':
+        this.#showPoster();
+        break;
+      case 'camera-controls':
+        if (value !== null && !this.hasAttribute('tabindex')) this.tabIndex = 0;
+        break;
+      case 'expression':
+        if (this.#face) this.#applyExpression(value ?? '');
+        break;
+      case 'src':
+      case 'model':
+        if (this.#started) this.#reloadModel();
+        break;
+      case 'animate':
+        this.#face?.setBlinking(this.#idle(), 1);
+        this.#wake();
+        break;
+      case 'background':
+        this.#applyBackground();
+        break;
+      default:
+        this.#wake();
+    }
+  }
+
+  // ---- methods --------------------------------------------------------------------------------
+
+  /** Sets the expression at once. Throws an Error (and keeps the face) when `spec` is bad. */
+  setExpression(spec) {
+    this.#requireFace();
+    this.#face.setExpression(String(spec ?? ''));
+    this.#settle();
+    this.#expressionChanged();
+  }
+
+  /**
+   * Morphs to `spec` over `duration` ms with a CSS easing. Resolves when it
+   * arrives; rejects at once (keeping the face) when `spec` or the options are bad.
+   */
+  animateTo(spec, { duration = 400, easing = 'ease' } = {}) {
+    this.#requireFace();
+    this.#face.animateTo(String(spec ?? ''), Number(duration) / 1000, String(easing), this.#now());
+    this.#settle();
+    this.#expressionChanged();
+    this.#wake();
+    return new Promise((resolve, reject) => {
+      this.#morph = { resolve, reject };
+    });
+  }
+
+  /** The current frame as an image Blob (PNG by default). */
+  async toBlob(type = 'image/png', quality) {
+    this.#requireFace();
+    this.#draw();
+    // Read in the same task as the draw, before the canvas is presented.
+    return new Promise((resolve, reject) =>
+      this.#canvas.toBlob((b) => (b ? resolve(b) : reject(new Error('the canvas gave no image'))), type, quality),
+    );
+  }
+
+  /** The face's API handle (see pde-face.d.ts `Face`), once loaded. */
+  get face() {
+    return this.#face;
+  }
+
+  /** The view's API handle (see pde-face.d.ts `View`), once loaded. */
+  get view() {
+    return this.#view;
+  }
+
+  // ---- loading --------------------------------------------------------------------------------
+
+  #requireFace() {
+    if (!this.#face) throw new Error('<pde-face>: the face is not loaded yet (wait for the "load" event)');
+  }
+
+  #now() {
+    return (performance.now() - this.#clock0) / 1000;
+  }
+
+  #start() {
+    this.#started ??= this.#load().catch((e) => this.#fail(e.type ?? typeOf(e, 'model-load'), e));
+    return this.#started;
+  }
+
+  async #load() {
+    let backend;
+    try {
+      backend = await loadBackend(this.getAttribute('backend') ?? 'auto');
+    } catch (e) {
+      throw new FaceError('webgl-unsupported', `the renderer could not be loaded: ${e.message}`, e);
+    }
+    this.#backend = backend;
+    this.#fit();
+    try {
+      this.#view = await backend.api.View.create(this.#canvas);
+    } catch (e) {
+      throw new FaceError(typeOf(e, 'webgl-unsupported'), e.message, e);
+    }
+    this.#fit();
+    this.#applyBackground();
+    await this.#reloadModel();
+  }
+
+  /** Loads `src` (or the built-in `model`), keeping the current face on failure. */
+  async #reloadModel() {
+    const api = this.#backend?.api;
+    if (!api || !this.#view) return;
+    const src = this.getAttribute('src');
+    let face;
+    let textureUrl;
+    try {
+      if (src) {
+        const url = new URL(src, document.baseURI);
+        const response = await fetch(url);
+        if (!response.ok) throw new Error(`HTTP ${response.status} ${response.statusText}`);
+        face = api.Face.fromJson(await response.text());
+        textureUrl = face.texture ? new URL(face.texture, url) : null;
+      } else {
+        const name = this.getAttribute('model') ?? 'james';
+        face = new api.Face(name);
+        textureUrl = TEXTURES[name]?.() ?? null;
+      }
+    } catch (e) {
+      throw new FaceError('model-load', `the model ${src ?? this.getAttribute('model')} could not be loaded: ${e.message}`, e);
+    }
+    const expression = this.getAttribute('expression') ?? '';
+    try {
+      face.setExpression(expression);
+    } catch (e) {
+      this.#report('expression', e);
+    }
+    if (textureUrl) {
+      try {
+        const { width, height, rgba } = await decodeImage(textureUrl);
+        this.#view.setTexture(width, height, rgba);
+        this.#view.setTextured(true);
+      } catch (e) {
+        this.#view.setTextured(false);
+        this.#report('texture-load', e);
+      }
+    } else {
+      this.#view.setTextured(false);
+    }
+    this.#face?.free();
+    this.#face = face;
+    face.setBlinking(this.#idle(), 1);
+    this.#message.textContent = '';
+    this.#dirty = true;
+    this.#draw();
+    this.#poster.classList.add('gone');
+    this.#loadedOnce = true;
+    this.dispatchEvent(new CustomEvent('load', { detail: { renderer: this.#backend.backend, adapter: this.#view.adapter } }));
+    this.#wake();
+  }
+
+  #fail(type, error) {
+    this.#message.textContent = this.hasAttribute('poster') ? '' : `This face cannot be shown: ${error.message}`;
+    this.#report(type, error);
+  }
+
+  #report(type, error) {
+    this.dispatchEvent(new CustomEvent('error', { detail: { type, message: error?.message ?? String(error), error } }));
+  }
+
+  // ---- state ----------------------------------------------------------------------------------
+
+  #applyExpression(spec) {
+    try {
+      this.#face.setExpression(spec);
+      this.#settle();
+      this.#expressionChanged();
+    } catch (e) {
+      this.#report('expression', e);
+    }
+  }
+
+  #expressionChanged() {
+    this.#dirty = true;
+    this.#wake();
+    this.dispatchEvent(new CustomEvent('expression-change', { detail: { expression: this.#face.expression } }));
+  }
+
+  /** Ends a pending `animateTo` promise: it arrived, or another change took over. */
+  #settle() {
+    this.#morph?.resolve();
+    this.#morph = null;
+  }
+
+  #applyBackground() {
+    const c = parseColor(this.getAttribute('background'));
+    if (!c) {
+      this.#report('attribute', new Error(`background ${JSON.stringify(this.getAttribute('background'))} is not #rrggbb or transparent`));
+      return;
+    }
+    this.#view?.setBackground(...c);
+    this.#dirty = true;
+    this.#wake();
+  }
+
+  #idle() {
+    return this.hasAttribute('animate') && !globalThis.matchMedia?.('(prefers-reduced-motion: reduce)').matches;
+  }
+
+  #label() {
+    const alt = this.getAttribute('alt');
+    if (alt) this.setAttribute('aria-label', alt);
+    else this.removeAttribute('aria-label');
+  }
+
+  #showPoster() {
+    const poster = this.getAttribute('poster');
+    if (poster) this.#poster.src = poster;
+    else this.#poster.removeAttribute('src');
+    this.#poster.hidden = !poster;
+  }
+
+  /** Sizes the canvas to the element's box in device pixels. */
+  #fit() {
+    const dpr = globalThis.devicePixelRatio || 1;
+    const w = Math.max(1, Math.round(this.clientWidth * dpr));
+    const h = Math.max(1, Math.round(this.clientHeight * dpr));
+    if (this.#canvas.width !== w || this.#canvas.height !== h) {
+      this.#canvas.width = w;
+      this.#canvas.height = h;
+    }
+    this.#view?.resize(w, h);
+    this.#dirty = true;
+    this.#wake();
+  }
+
+  // ---- frames ---------------------------------------------------------------------------------
+
+  #wake() {
+    if (!this.#frame && this.isConnected && this.#face) this.#frame = requestAnimationFrame(() => this.#tick());
+  }
+
+  #tick() {
+    this.#frame = 0;
+    if (!this.#face || !this.isConnected) return;
+    const now = this.#now();
+    const wasAnimating = this.#face.animating;
+    try {
+      if (this.#face.tick(now)) this.#dirty = true;
+    } catch (e) {
+      this.#report('expression', e);
+      this.#settle();
+    }
+    if (wasAnimating && !this.#face.animating) this.#settle();
+    const idle = this.#idle();
+    if (idle) {
+      this.#view.setBreath(0.004 * Math.sin((2 * Math.PI * now) / 4.2));
+      this.#dirty = true;
+    }
+    if (this.hasAttribute('auto-rotate') && !this.#pointers.size) {
+      // A slow sway, not a spin: the face is open at the back.
+      const yaw = 25 * Math.sin(now * 0.35);
+      const [, pitch, zoom] = this.#view.cameraState();
+      this.#view.setCamera(yaw, pitch, zoom);
+      this.#dirty = true;
+    }
+    if (this.#dirty) this.#draw();
+    if (idle || this.#face.animating || this.hasAttribute('auto-rotate')) this.#wake();
+  }
+
+  #draw() {
+    const t0 = performance.now();
+    try {
+      this.#view.draw(this.#face);
+    } catch (e) {
+      this.#report(typeOf(e, 'render'), e);
+      return;
+    }
+    this.#dirty = false;
+    this.#frameTimes.push(performance.now() - t0);
+    if (this.#frameTimes.length > 60) this.#frameTimes.shift();
+  }
+
+  // ---- camera controls ------------------------------------------------------------------------
+
+  #bindControls() {
+    const c = this.#canvas;
+    const on = () => this.hasAttribute('camera-controls') && this.#view;
+    c.addEventListener('pointerdown', (e) => {
+      if (!on()) return;
+      c.setPointerCapture(e.pointerId);
+      this.#pointers.set(e.pointerId, { x: e.clientX, y: e.clientY });
+    });
+    const up = (e) => this.#pointers.delete(e.pointerId);
+    c.addEventListener('pointerup', up);
+    c.addEventListener('pointercancel', up);
+    c.addEventListener('pointermove', (e) => {
+      const p = this.#pointers.get(e.pointerId);
+      if (!p || !on()) return;
+      if (this.#pointers.size === 1) {
+        this.#view.orbit(-(e.clientX - p.x) * 0.01, (e.clientY - p.y) * 0.01);
+      } else {
+        // Pinch: the change in distance between the two pointers.
+        const [a, b] = [...this.#pointers.values()];
+        const before = Math.hypot(a.x - b.x, a.y - b.y);
+        p.x = e.clientX;
+        p.y = e.clientY;
+        const after = Math.hypot(a.x - b.x, a.y - b.y);
+        if (before > 0 && after > 0) this.#view.zoom(before / after);
+      }
+      p.x = e.clientX;
+      p.y = e.clientY;
+      this.#dirty = true;
+      this.#wake();
+    });
+    c.addEventListener(
+      'wheel',
+      (e) => {
+        if (!on()) return;
+        e.preventDefault();
+        this.#view.zoom(Math.exp(e.deltaY * 0.001));
+        this.#dirty = true;
+        this.#wake();
+      },
+      { passive: false },
+    );
+    this.addEventListener('keydown', (e) => {
+      if (!on()) return;
+      const step = (5 * Math.PI) / 180;
+      const keys = {
+        ArrowLeft: () => this.#view.orbit(step, 0),
+        ArrowRight: () => this.#view.orbit(-step, 0),
+        ArrowUp: () => this.#view.orbit(0, step),
+        ArrowDown: () => this.#view.orbit(0, -step),
+        '+': () => this.#view.zoom(0.9),
+        '=': () => this.#view.zoom(0.9),
+        '-': () => this.#view.zoom(1 / 0.9),
+        Home: () => this.#view.setCamera(0, 0, 1),
+      };
+      if (!keys[e.key]) return;
+      e.preventDefault();
+      keys[e.key]();
+      this.#dirty = true;
+      this.#wake();
+    });
+  }
+}
+
+if (globalThis.customElements && !customElements.get('pde-face')) {
+  customElements.define('pde-face', PdeFaceElement);
+}

@@ -1,0 +1,93 @@
+// <pde-face> in headless Chromium, on WebGPU and on WebGL2 (each forced with
+// the element's `backend` attribute). Needs the package built (tools/build.py).
+import { after, before, describe, test } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdirSync } from 'node:fs';
+import { ARTIFACTS, browser, serve } from './harness.mjs';
+
+let server, chrome;
+before(async () => {
+  server = await serve();
+  chrome = await browser();
+});
+after(async () => {
+  await chrome?.close();
+  await server?.close();
+});
+
+async function open() {
+  const page = await chrome.page();
+  await page.goto(`${server.url}/tests/browser/pages/element.html`);
+  await page.waitForFunction(() => typeof window.makeFace === 'function');
+  return page;
+}
+
+for (const backend of ['webgpu', 'webgl2']) {
+  describe(`<pde-face> on ${backend}`, () => {
+    test('draws the face, smiles at the mouth only, reports bad models, no console errors', async (t) => {
+      const page = await open();
+      const first = await page.evaluate((b) => makeFace({ backend: b, background: '#ffffff' }), backend);
+      if (backend === 'webgpu' && first.event === 'error' && first.detail.type === 'webgl-unsupported') {
+        // Never a silent pass: say so, and count it as skipped.
+        t.skip(`WebGPU is not available in this Chromium (${first.detail.message}); the WebGL2 test covers the element`);
+        return;
+      }
+      assert.equal(first.event, 'load', `the element failed: ${JSON.stringify(first.detail)}`);
+      assert.equal(first.detail.renderer, backend, 'the element ran on the backend asked for');
+      t.diagnostic(`renderer ${first.detail.renderer}, adapter "${first.detail.adapter}"`);
+
+      mkdirSync(ARTIFACTS, { recursive: true });
+      await page.locator('pde-face').first().screenshot({ path: `${ARTIFACTS}/element-${backend}-neutral.png` });
+      const shape = await page.evaluate(() => shape());
+      t.diagnostic(`coverage ${shape.coverage.toFixed(3)}, mirror IoU ${shape.mirrorIoU.toFixed(3)}, box ${shape.box}`);
+      assert.ok(shape.coverage > 0.2 && shape.coverage < 0.8, `the face covers ${shape.coverage} of the canvas`);
+      assert.ok(shape.mirrorIoU > 0.9, `the silhouette's halves mirror with IoU ${shape.mirrorIoU}`);
+
+      // A smile changes the mouth, not the forehead.
+      const diffs = await page.evaluate(async (box) => {
+        const before = await grab();
+        last.expression = 'smile';
+        const smiled = await grab();
+        return {
+          mouth: regionDiff(before, smiled, box, [0.25, 0.62, 0.75, 0.85]),
+          forehead: regionDiff(before, smiled, box, [0.25, 0.05, 0.75, 0.2]),
+          expression: last.face.expression,
+        };
+      }, shape.box);
+      await page.locator('pde-face').first().screenshot({ path: `${ARTIFACTS}/element-${backend}-smile.png` });
+      t.diagnostic(`smile: mouth changed by ${diffs.mouth.toFixed(2)}, forehead by ${diffs.forehead.toFixed(2)} (mean |Δ| of 255)`);
+      assert.equal(diffs.expression, 'smile');
+      assert.ok(diffs.mouth > 2, `the mouth changed by only ${diffs.mouth}`);
+      assert.ok(diffs.forehead < diffs.mouth / 5, `the forehead changed by ${diffs.forehead} (mouth ${diffs.mouth})`);
+
+      // A bad expression is an error event, and the face stays as it was.
+      const bad = await page.evaluate(
+        () =>
+          new Promise((resolve) => {
+            last.addEventListener('error', (e) => resolve({ type: e.detail.type, message: e.detail.message, kept: last.face.expression }), { once: true });
+            last.expression = 'smiel:2';
+          }),
+      );
+      assert.equal(bad.type, 'expression');
+      assert.match(bad.message, /smiel/);
+      assert.equal(bad.kept, 'smile');
+
+      const timing = await page.evaluate(() => timeFrames(60));
+      t.diagnostic(`frame time on ${backend}: update + draw ${timing.update_and_draw_ms.toFixed(2)} ms, rAF interval ${timing.frame_ms.toFixed(2)} ms (medians of 60)`);
+
+      // A model that is not one, and one that is not there.
+      const invalid = await page.evaluate(() => makeFace({ src: './not-a-model.json', backend: 'auto' }, 100));
+      assert.equal(invalid.event, 'error');
+      assert.equal(invalid.detail.type, 'model-load', invalid.detail.message);
+      const missing = await page.evaluate(() => makeFace({ src: './no-such-model.json' }, 100));
+      assert.equal(missing.event, 'error');
+      assert.equal(missing.detail.type, 'model-load');
+      assert.match(missing.detail.message, /404/);
+
+      // The only console error allowed is the browser's own line for the 404 asked for.
+      const problems = page.problems.filter((p) => !/Failed to load resource.*404/.test(p));
+      assert.deepEqual(problems, []);
+      await page.close();
+    });
+  });
+}

@@ -1,0 +1,93 @@
+// Helpers the browser tests call with page.evaluate: make an element and
+// wait for its first event, and measure its pixels.
+import '../../../pkg/pde-face.js';
+
+/** Appends a <pde-face> with `attrs`; resolves to its first load or error event. */
+window.makeFace = (attrs, size = 320) =>
+  new Promise((resolve) => {
+    const el = document.createElement('pde-face');
+    for (const [k, v] of Object.entries(attrs)) el.setAttribute(k, v);
+    el.style.width = el.style.height = `${size}px`;
+    el.addEventListener('load', (e) => resolve({ event: 'load', detail: { renderer: e.detail.renderer, adapter: e.detail.adapter } }), { once: true });
+    el.addEventListener('error', (e) => resolve({ event: 'error', detail: { type: e.detail.type, message: e.detail.message } }), { once: true });
+    document.body.append(el);
+    window.last = el;
+  });
+
+/** The element's current frame as RGBA (via toBlob, the element's own API). */
+window.grab = async (el = window.last) => {
+  const bitmap = await createImageBitmap(await el.toBlob());
+  const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+  const ctx = canvas.getContext('2d');
+  ctx.drawImage(bitmap, 0, 0);
+  return { width: bitmap.width, height: bitmap.height, data: ctx.getImageData(0, 0, bitmap.width, bitmap.height).data };
+};
+
+/** Which pixels are face: not the white background. */
+function mask({ width, height, data }) {
+  const m = new Uint8Array(width * height);
+  for (let i = 0; i < width * height; i++) {
+    const d = Math.abs(255 - data[4 * i]) + Math.abs(255 - data[4 * i + 1]) + Math.abs(255 - data[4 * i + 2]);
+    m[i] = d > 30 ? 1 : 0;
+  }
+  return m;
+}
+
+/** Coverage, the box of the face, and how well its silhouette mirrors left to right (IoU). */
+window.shape = async () => {
+  const img = await grab();
+  const { width, height } = img;
+  const m = mask(img);
+  let n = 0, x0 = width, x1 = 0, y0 = height, y1 = 0, both = 0, either = 0;
+  for (let y = 0; y < height; y++) {
+    for (let x = 0; x < width; x++) {
+      if (m[y * width + x]) {
+        n++;
+        x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y);
+      }
+    }
+  }
+  const cx = (x0 + x1) / 2;
+  for (let y = y0; y <= y1; y++) {
+    for (let x = x0; x <= x1; x++) {
+      const mx = Math.round(2 * cx - x);
+      if (mx < 0 || mx >= width) continue;
+      const a = m[y * width + x], b = m[y * width + mx];
+      both += a & b; either += a | b;
+    }
+  }
+  return { coverage: n / (width * height), box: [x0, y0, x1, y1], mirrorIoU: either ? both / either : 0 };
+};
+
+/** Mean absolute difference (0–255) of two frames over a box given in fractions of the face's box. */
+window.regionDiff = (a, b, box, [fx0, fy0, fx1, fy1]) => {
+  const [x0, y0, x1, y1] = box;
+  const w = x1 - x0, h = y1 - y0;
+  let sum = 0, n = 0;
+  for (let y = Math.round(y0 + fy0 * h); y < Math.round(y0 + fy1 * h); y++) {
+    for (let x = Math.round(x0 + fx0 * w); x < Math.round(x0 + fx1 * w); x++) {
+      const i = 4 * (y * a.width + x);
+      for (let c = 0; c < 3; c++) sum += Math.abs(a.data[i + c] - b.data[i + c]);
+      n += 3;
+    }
+  }
+  return sum / n;
+};
+
+/** Median milliseconds of an expression update plus a draw, and of a frame (rAF to rAF). */
+window.timeFrames = async (frames = 60) => {
+  const el = window.last;
+  const work = [], gaps = [];
+  let prev = performance.now();
+  for (let k = 0; k < frames; k++) {
+    await new Promise((r) => requestAnimationFrame(r));
+    const t0 = performance.now();
+    gaps.push(t0 - prev);
+    prev = t0;
+    el.face.setExpression(k % 2 ? 'smile:0.8' : 'frown:0.5, au2:0.4');
+    el.view.draw(el.face);
+    work.push(performance.now() - t0);
+  }
+  const median = (v) => [...v].sort((a, b) => a - b)[v.length >> 1];
+  return { update_and_draw_ms: median(work), frame_ms: median(gaps.slice(1)) };
+};

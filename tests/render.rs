@@ -1,0 +1,97 @@
+//! Native reference images: the renderer offscreen (Mesa's lavapipe or
+//! llvmpipe on a machine with no GPU; `tools/test.sh` installs them) against
+//! committed PNGs, within a tolerance that absorbs rasteriser differences.
+//!
+//! To re-bless after a deliberate change of the look: `PDE_FACE_BLESS=1
+//! cargo test --test render`, then look at the new files in
+//! `tests/reference/` before committing them.
+#![cfg(not(target_arch = "wasm32"))]
+
+use std::path::PathBuf;
+
+use pde_face::expr::Expression;
+use pde_face::face::{self, FaceMesher};
+use pde_face::pde::{MeshOptions, SolverOptions};
+use pde_face::render::offscreen::Offscreen;
+use pde_face::render::{Bounds, Camera, MeshData, Style};
+
+const SIZE: u32 = 256;
+
+fn render(expression: &str, yaw: f32) -> image::RgbaImage {
+    let neutral = face::builtin("james").unwrap();
+    let model = Expression::parse(expression).unwrap().apply(&neutral).unwrap();
+    let mut mesher = FaceMesher::new(&SolverOptions::default(), &MeshOptions::default()).unwrap();
+    let mesh = mesher.mesh(&model).unwrap();
+    let mut offscreen = Offscreen::new().expect("an adapter: install mesa-vulkan-drivers (tools/test.sh does)");
+    let texture = image::load_from_memory(face::builtin_texture("james").unwrap()).unwrap().to_rgba8();
+    offscreen.renderer().set_texture(texture.width(), texture.height(), texture.as_raw()).unwrap();
+    let data =
+        MeshData { positions: mesh.positions(), normals: mesh.normals(), uvs: mesh.uvs(), indices: mesh.indices() };
+    let mut camera = Camera::framing(Bounds::of(mesh.positions()).unwrap());
+    camera.set_angles_deg(yaw, 0.0);
+    let style = Style { background: [1.0, 1.0, 1.0, 1.0], ..Style::default() };
+    let pixels = offscreen.render(data, SIZE, SIZE, &camera, &style).unwrap();
+    image::RgbaImage::from_raw(SIZE, SIZE, pixels).unwrap()
+}
+
+fn reference(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/reference").join(name)
+}
+
+/// Mean absolute difference per channel (0–255) and the share of pixels
+/// with any channel off by more than 16.
+fn compare(a: &image::RgbaImage, b: &image::RgbaImage) -> (f64, f64) {
+    assert_eq!(a.dimensions(), b.dimensions());
+    let (mut sum, mut off) = (0u64, 0usize);
+    for (p, q) in a.pixels().zip(b.pixels()) {
+        let d: Vec<u8> = (0..3).map(|c| p[c].abs_diff(q[c])).collect();
+        sum += d.iter().map(|&x| x as u64).sum::<u64>();
+        off += usize::from(d.iter().any(|&x| x > 16));
+    }
+    let n = a.pixels().len();
+    (sum as f64 / (3 * n) as f64, off as f64 / n as f64)
+}
+
+fn check(name: &str, image: &image::RgbaImage) {
+    let path = reference(name);
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    image.save(&out).unwrap();
+    if std::env::var_os("PDE_FACE_BLESS").is_some() {
+        image.save(&path).unwrap();
+        return;
+    }
+    let expected = image::open(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).to_rgba8();
+    let (mean, off) = compare(image, &expected);
+    assert!(
+        mean < 1.5 && off < 0.01,
+        "{name}: mean difference {mean:.2}, {:.2} % of pixels off by > 16; this render is {}",
+        off * 100.0,
+        out.display()
+    );
+}
+
+#[test]
+fn the_default_face_matches_its_reference_front_and_turned() {
+    check("james-neutral.png", &render("", 0.0));
+    check("james-smile-yaw30.png", &render("smile", 30.0));
+}
+
+#[test]
+fn a_smile_changes_the_mouth_and_not_the_forehead() {
+    let (neutral, smile) = (render("", 0.0), render("smile", 0.0));
+    let region = |img: &image::RgbaImage, other: &image::RgbaImage, y0: u32, y1: u32| {
+        let (mut sum, mut n) = (0u64, 0u64);
+        for y in y0..y1 {
+            for x in SIZE / 4..3 * SIZE / 4 {
+                let (p, q) = (img.get_pixel(x, y), other.get_pixel(x, y));
+                sum += (0..3).map(|c| p[c].abs_diff(q[c]) as u64).sum::<u64>();
+                n += 3;
+            }
+        }
+        sum as f64 / n as f64
+    };
+    // The face fills rows ~30..225 of 256: forehead ~35..70, mouth ~165..200.
+    let mouth = region(&neutral, &smile, 165, 200);
+    let forehead = region(&neutral, &smile, 35, 70);
+    assert!(mouth > 3.0 && forehead < mouth / 10.0, "mouth {mouth:.2}, forehead {forehead:.2}");
+}

@@ -1,0 +1,137 @@
+#!/usr/bin/env python3
+"""Builds the wasm variants of wasm-pack.toml and assembles the npm package.
+
+    tools/build.py [--variants solver,webgpu,webgl2] [--out DIR]
+
+For each variant: `cargo rustc --lib --crate-type cdylib` (a cdylib-only
+build, so LTO applies) with the variant's features and opt-level, then
+wasm-bindgen (--target web) and wasm-opt (the npm package binaryen, from
+node_modules/.bin). Then the package: the element and API modules of
+src/web/js/, the built-in textures, package.json. Last, every file's size,
+raw and gzip -9, against the budgets of wasm-pack.toml; the build fails over
+a budget. The sizes are written to OUT/sizes.json too.
+"""
+import argparse
+import gzip
+import json
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+import tomllib
+
+root = pathlib.Path(__file__).resolve().parent.parent
+config = tomllib.loads((root / "wasm-pack.toml").read_text())
+build = config["build"]
+variants = config["variants"]
+TARGET = "wasm32-unknown-unknown"
+
+
+def run(cmd, **kw):
+    print("+", " ".join(str(c) for c in cmd), flush=True)
+    subprocess.run(cmd, check=True, cwd=root, **kw)
+
+
+def gz(path):
+    return len(gzip.compress(path.read_bytes(), compresslevel=9, mtime=0))
+
+
+def tool(name):
+    found = shutil.which(name, path=f"{root / 'node_modules/.bin'}{os.pathsep}{os.environ.get('PATH', '')}")
+    if not found:
+        sys.exit(f"build: {name} not found; run `npm ci` in {root} (tools/setup.sh does)")
+    return found
+
+
+def crate_version():
+    return tomllib.loads((root / "Cargo.toml").read_text())["package"]["version"]
+
+
+def build_variant(name, out):
+    v = variants[name]
+    profile = build["profile"]
+    level = v["opt-level"]  # cargo wants 3 as a number, "s" as a string
+    level = level if level.isdigit() else json.dumps(level)
+    run([
+        "cargo", "rustc", "--lib", "--crate-type", "cdylib", "--quiet",
+        "--target", TARGET, "--profile", profile,
+        "--no-default-features", "--features", ",".join(v["features"]),
+        "--config", f"profile.{profile}.opt-level={level}",
+    ])
+    wasm = root / "target" / TARGET / profile / "pde_face.wasm"
+    dest = out / "wasm" / name
+    if dest.exists():
+        shutil.rmtree(dest)
+    run([tool("wasm-bindgen"), "--target", "web", "--out-dir", dest, "--out-name", "pde_face", wasm])
+    bg = dest / "pde_face_bg.wasm"
+    run([tool("wasm-opt"), *v["wasm-opt"], *build["wasm-opt-features"], bg, "-o", bg])
+    # wasm-bindgen writes a package.json-less folder; nothing else to strip.
+    (dest / ".gitignore").unlink(missing_ok=True)
+
+
+def assemble(out):
+    js = root / "src" / "web" / "js"
+    for f in sorted(js.iterdir()):
+        if f.is_file() and f.name != "package.json":
+            shutil.copy2(f, out / f.name)
+    meta = json.loads((js / "package.json").read_text())
+    meta["version"] = crate_version()
+    (out / "package.json").write_text(json.dumps(meta, indent=2) + "\n")
+    assets = out / "assets"
+    assets.mkdir(exist_ok=True)
+    for model in ["james", "mediapipe-canonical"]:
+        shutil.copy2(root / "src" / "face" / "models" / model / f"{model}.jpg", assets / f"{model}.jpg")
+    for f in ["LICENSE"]:
+        if (root / f).exists():
+            shutil.copy2(root / f, out / f)
+
+
+def report(out, built):
+    rows, failed, notes = [], [], []
+    for name in built:
+        files = [out / "wasm" / name / "pde_face_bg.wasm", out / "wasm" / name / "pde_face.js"]
+        raw, zipped = sum(f.stat().st_size for f in files), sum(gz(f) for f in files)
+        budget = variants[name]["budget-gzip"]
+        rows.append({"variant": name, "raw": raw, "gzip": zipped, "budget_gzip": budget})
+        if zipped > budget:
+            failed.append(f"variant {name}: {zipped} bytes gzipped, over its budget of {budget}")
+    first = config["first-load"]
+    if "webgpu" in built:
+        files = [out / f for f in first["files"]]
+        raw, zipped = sum(f.stat().st_size for f in files), sum(gz(f) for f in files)
+        rows.append({"variant": "first load (WebGPU)", "raw": raw, "gzip": zipped, "budget_gzip": first["budget-gzip"]})
+        if zipped > first["budget-gzip"]:
+            failed.append(f"the WebGPU first load: {zipped} bytes gzipped, over its budget of {first['budget-gzip']}")
+        target = first.get("target-gzip")
+        if target and zipped > target:
+            notes.append(f"build: note: the WebGPU first load is {zipped:,} bytes gzipped, {zipped - target:,} over the target of {target:,}")
+    print(f"\n{'variant':<22}{'raw':>12}{'gzip -9':>12}{'budget':>12}")
+    for r in rows:
+        print(f"{r['variant']:<22}{r['raw']:>12,}{r['gzip']:>12,}{r['budget_gzip']:>12,}")
+    for n in notes:
+        print(n)
+    (out / "sizes.json").write_text(json.dumps(rows, indent=2) + "\n")
+    if failed:
+        sys.exit("build: " + "; ".join(failed))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--variants", default=",".join(variants), help="comma-separated (default: all)")
+    parser.add_argument("--out", default=build["out"], help="the package folder (default: %(default)s)")
+    args = parser.parse_args()
+    chosen = [v for v in args.variants.split(",") if v]
+    for v in chosen:
+        if v not in variants:
+            sys.exit(f"build: wasm-pack.toml has no variant {v!r}; it has {', '.join(variants)}")
+    out = (root / args.out).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    for v in chosen:
+        build_variant(v, out)
+    assemble(out)
+    report(out, chosen)
+
+
+if __name__ == "__main__":
+    main()
