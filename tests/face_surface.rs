@@ -146,7 +146,12 @@ fn the_mesh_is_the_same_on_every_target() {
         for (k, (w, g)) in want.iter().zip(got).enumerate() {
             for c in 0..3 {
                 let w = w[c].as_f64().unwrap() as f32;
-                assert!((w - g[c]).abs() <= tolerance, "{key} of vertex {}: {} here, {w} in the fixture", k * 101, g[c]);
+                assert!(
+                    (w - g[c]).abs() <= tolerance,
+                    "{key} of vertex {}: {} here, {w} in the fixture",
+                    k * 101,
+                    g[c]
+                );
             }
         }
     }

@@ -81,7 +81,11 @@ impl View {
         let srgb = format.add_srgb_suffix();
         let usage = if srgb == format {
             wgpu::TextureUsages::RENDER_ATTACHMENT
-        } else if caps.usages.contains(wgpu::TextureUsages::COPY_DST) {
+        } else if caps.usages.contains(wgpu::TextureUsages::COPY_DST)
+            // A WebGPU canvas takes any copy usage (GPUCanvasConfiguration),
+            // though wgpu 30 reports only RENDER_ATTACHMENT for it.
+            || adapter.get_info().backend == wgpu::Backend::BrowserWebGpu
+        {
             wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST
         } else {
             return Err(JsError::new("the canvas offers neither an sRGB format nor copies into it"));

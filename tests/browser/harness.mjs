@@ -45,7 +45,16 @@ export async function serve(dir = ROOT, headers = {}) {
   });
   await new Promise((ok) => server.listen(0, '127.0.0.1', ok));
   const url = `http://127.0.0.1:${server.address().port}`;
-  return { url, close: () => new Promise((ok) => server.close(ok)) };
+  // Closing drops the browser's keep-alive connections too, which would
+  // otherwise hold close() open while the browser lives on.
+  return {
+    url,
+    close: () =>
+      new Promise((ok) => {
+        server.close(ok);
+        server.closeAllConnections();
+      }),
+  };
 }
 
 /** The flags of ../../shared/notes/toolchain.md: WebGPU on SwiftShader's Vulkan, WebGL2 on SwiftShader. */

@@ -1,0 +1,125 @@
+// The npm package as a user gets it: `npm pack` of pkg/, installed from the
+// tarball into fresh folders with no network and no postinstall, then used
+// from Node (the solver-only API), from a plain static page, and from a Vite
+// app (`vite build`, served as built).
+import { after, before, test } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, readdirSync, rmSync, writeFileSync, mkdirSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { ARTIFACTS, ROOT, browser, serve } from './harness.mjs';
+
+const work = mkdtempSync(join(tmpdir(), 'pde-face-package-'));
+let tarball, chrome;
+const sh = (cmd, args, cwd) => execFileSync(cmd, args, { cwd, encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'] });
+
+/** A fresh folder with the tarball installed (offline: the package has no dependencies). */
+function install(name, extra = {}) {
+  const dir = join(work, name);
+  mkdirSync(dir, { recursive: true });
+  writeFileSync(join(dir, 'package.json'), JSON.stringify({ name, private: true, type: 'module', ...extra }));
+  sh('npm', ['install', '--offline', '--no-audit', '--no-fund', '--ignore-scripts=false', tarball], dir);
+  return dir;
+}
+
+before(async () => {
+  const out = sh('npm', ['pack', '--json', '--pack-destination', work], join(ROOT, 'pkg'));
+  tarball = join(work, JSON.parse(out)[0].filename);
+  chrome = await browser();
+});
+after(async () => {
+  await chrome?.close();
+  rmSync(work, { recursive: true, force: true });
+});
+
+test('the tarball holds the element, the three wasm variants, the textures and the types', () => {
+  const files = JSON.parse(sh('npm', ['pack', '--dry-run', '--json'], join(ROOT, 'pkg')))[0].files.map((f) => f.path);
+  for (const f of ['pde-face.js', 'pde-face.d.ts', 'node.js', 'solver.js', 'assets/james.jpg',
+    'wasm/webgpu/pde_face_bg.wasm', 'wasm/webgl2/pde_face_bg.wasm', 'wasm/solver/pde_face_bg.wasm']) {
+    assert.ok(files.includes(f), `${f} is in the tarball (it has ${files.join(', ')})`);
+  }
+  assert.ok(!files.some((f) => f.startsWith('sizes')), 'build reports stay out of the tarball');
+});
+
+test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, clear errors', () => {
+  const dir = install('node-app');
+  writeFileSync(join(dir, 'main.js'), `
+    import { Face, buildInfo } from 'pde-face';
+    const face = new Face();
+    face.setExpression('smile:0.8, blink');
+    const { positions, normals, uvs, indices } = face.mesh();
+    let error = '';
+    try { face.setExpression('smiel'); } catch (e) { error = e.message; }
+    console.log(JSON.stringify({
+      info: buildInfo(), name: face.name, expression: face.expression, vertices: face.vertexCount,
+      lengths: [positions.length, normals.length, uvs.length, indices.length],
+      kinds: [positions.constructor.name, indices.constructor.name],
+      obj: face.toObj().split('\\n').filter((l) => l.startsWith('v ')).length, error,
+    }));`);
+  const r = JSON.parse(sh('node', ['main.js'], dir));
+  assert.match(r.info, /solver$/);
+  assert.equal(r.name, 'james');
+  assert.equal(r.expression, 'smile:0.8, blink');
+  assert.deepEqual(r.lengths, [3 * r.vertices, 3 * r.vertices, 2 * r.vertices, r.lengths[3]]);
+  assert.ok(r.lengths[3] > 0 && r.lengths[3] % 3 === 0);
+  assert.deepEqual(r.kinds, ['Float32Array', 'Uint32Array']);
+  assert.equal(r.obj, r.vertices);
+  assert.match(r.error, /smiel/);
+});
+
+/** Opens `url` and waits for the page's <pde-face> to load; returns the event and a screenshot's path. */
+async function seeFace(url, name) {
+  const page = await chrome.page();
+  await page.goto(url);
+  const result = await page.evaluate(
+    () =>
+      new Promise((resolve) => {
+        const el = document.querySelector('pde-face');
+        if (el.loaded) resolve({ event: 'load', renderer: el.renderer });
+        el.addEventListener('load', (e) => resolve({ event: 'load', renderer: e.detail.renderer }));
+        el.addEventListener('error', (e) => resolve({ event: 'error', ...e.detail, error: undefined }));
+        setTimeout(() => resolve({ event: 'timeout' }), 20000);
+      }),
+  );
+  mkdirSync(ARTIFACTS, { recursive: true });
+  const shot = join(ARTIFACTS, `package-${name}.png`);
+  await page.locator('pde-face').screenshot({ path: shot });
+  const problems = page.problems;
+  await page.close();
+  return { result, shot, problems };
+}
+
+const PAGE = (script) => `<!doctype html><html lang="en"><meta charset="utf-8"><title>pde-face</title><link rel="icon" href="data:,">
+<body style="margin:0;background:#fff"><pde-face alt="A face" camera-controls style="width:300px;height:300px" background="#ffffff"></pde-face>
+${script}</body></html>`;
+
+test('a plain static page: <script type="module" src="node_modules/pde-face/pde-face.js">', async () => {
+  const dir = install('static-app');
+  writeFileSync(join(dir, 'index.html'), PAGE('<script type="module" src="node_modules/pde-face/pde-face.js"></script>'));
+  const server = await serve(dir);
+  try {
+    const { result, problems } = await seeFace(`${server.url}/index.html`, 'static');
+    assert.equal(result.event, 'load', JSON.stringify(result));
+    assert.deepEqual(problems, []);
+  } finally {
+    await server.close();
+  }
+});
+
+test('a Vite app: import "pde-face", vite build, served as built', async () => {
+  const dir = install('vite-app');
+  writeFileSync(join(dir, 'index.html'), PAGE('<script type="module" src="./main.js"></script>'));
+  writeFileSync(join(dir, 'main.js'), "import 'pde-face';\n");
+  sh(join(ROOT, 'node_modules', '.bin', 'vite'), ['build', '--logLevel', 'warn'], dir);
+  const assets = readdirSync(join(dir, 'dist', 'assets'));
+  assert.ok(assets.some((f) => f.endsWith('.wasm')), `vite copied the wasm (dist/assets: ${assets.join(', ')})`);
+  const server = await serve(join(dir, 'dist'));
+  try {
+    const { result, problems } = await seeFace(`${server.url}/index.html`, 'vite');
+    assert.equal(result.event, 'load', JSON.stringify(result));
+    assert.deepEqual(problems, []);
+  } finally {
+    await server.close();
+  }
+});
