@@ -64,3 +64,14 @@ fn only_the_web_layer_touches_javascript() {
         }
     }
 }
+
+#[test]
+fn the_renderer_draws_meshes_and_never_solves() {
+    let files = src("render");
+    assert!(files.len() >= 3, "found the renderer's files");
+    for (path, text) in files {
+        for word in ["crate::pde", "crate::face", "crate::expr", "crate::web", "Mesher", "FaceModel", "Expression"] {
+            assert!(!text.contains(word), "{path} mentions {word}");
+        }
+    }
+}

@@ -58,7 +58,7 @@ def build_variant(name, out):
         "--target", TARGET, "--profile", profile,
         "--no-default-features", "--features", ",".join(v["features"]),
         "--config", f"profile.{profile}.opt-level={level}",
-    ])
+    ], env={**os.environ, "RUSTFLAGS": " ".join(build.get("rustflags", []))})
     wasm = root / "target" / TARGET / profile / "pde_face.wasm"
     dest = out / "wasm" / name
     if dest.exists():

@@ -5,7 +5,7 @@
 //! One [`Renderer`] holds a device's pipeline, the mesh's buffers, the
 //! texture and the per-size targets (multisampled colour, depth). It draws
 //! into any colour view of its [`Renderer::format`]: a canvas's current
-//! texture in the browser ([`crate::web`]), an offscreen texture natively
+//! texture in the browser (the web layer's view), an offscreen texture natively
 //! ([`offscreen`]). The shader is `face.wgsl` beside this file.
 //!
 //! Colour: the texture is uploaded as `Rgba8UnormSrgb`, so sampling decodes

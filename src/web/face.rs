@@ -6,7 +6,7 @@ use js_sys::{Float32Array, Object, Reflect, Uint32Array};
 use wasm_bindgen::prelude::*;
 
 use crate::expr::{Blinker, Easing, ExprError, Expression, Rig, Timeline};
-use crate::face::{self, FaceModel};
+use crate::face::{self, FaceMesher, FaceModel};
 use crate::pde::{write_obj, Mesh, MeshOptions, SolverOptions};
 
 /// A distinct number for each face made, so that a view can tell faces apart.
@@ -39,6 +39,8 @@ pub struct Face {
     generation: u64,
     /// Bumped whenever the mesh's shape (vertex count, triangles) changes.
     topology: u64,
+    /// The solver route of [`Face::solve`], made on first use.
+    solver: Option<FaceMesher>,
 }
 
 fn js_error(e: impl std::fmt::Display) -> JsError {
@@ -165,8 +167,26 @@ impl Face {
         let mesh = rig.mesh(&self.shown).map_err(js_error)?;
         self.rig = rig;
         self.mesh = mesh;
+        self.solver = None;
         self.generation += 1;
         self.topology += 1;
+        Ok(())
+    }
+
+    /// Re-solves the mesh the long way, for comparison and benchmarks: the
+    /// shown expression's curves are moved, refitted (Fourier coefficients
+    /// and remainders, eqs. 2–6) and meshed, instead of blending the rig's
+    /// fits. The mesh is the same to rounding.
+    pub fn solve(&mut self) -> Result<(), JsError> {
+        let model = self.shown.apply(self.rig.neutral()).map_err(js_error)?;
+        let solver = match &mut self.solver {
+            Some(solver) => solver,
+            None => self.solver.insert(
+                FaceMesher::new(self.rig.mesher().options(), self.rig.mesher().mesh_options()).map_err(js_error)?,
+            ),
+        };
+        solver.update(&model, &mut self.mesh).map_err(js_error)?;
+        self.generation += 1;
         Ok(())
     }
 
@@ -242,6 +262,7 @@ impl Face {
             blinker: None,
             generation: 1,
             topology: 1,
+            solver: None,
         })
     }
 

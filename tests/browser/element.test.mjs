@@ -3,12 +3,12 @@
 import { after, before, describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
-import { ARTIFACTS, browser, serve } from './harness.mjs';
+import { ARTIFACTS, UNTHROTTLED, browser, serve } from './harness.mjs';
 
 let server, chrome;
 before(async () => {
   server = await serve();
-  chrome = await browser();
+  chrome = await browser(UNTHROTTLED);
 });
 after(async () => {
   await chrome?.close();

@@ -312,6 +312,9 @@ export class PdeFaceElement extends HTMLElement {
   }
 
   async #load() {
+    // One task later: attributes a page's scripts set right after adding
+    // the element (its backend, its model) count from the start.
+    await new Promise((resolve) => setTimeout(resolve));
     let backend;
     try {
       backend = await loadBackend(this.getAttribute('backend') ?? 'auto');

@@ -1,0 +1,31 @@
+// The loops of the wasm benchmark, shared by Node and the browser: the same
+// state as benches/update.rs ("expression re-solve" and "expression blend").
+export const STATE = 'smile:0.8, au2-left:0.5, blink:0.3';
+
+function median(values) {
+  const v = [...values].sort((a, b) => a - b);
+  return v[v.length >> 1];
+}
+
+/** Median µs per call of `f` over `rounds` rounds of `n` calls, after a warm-up. */
+function time(f, n = 100, rounds = 15) {
+  for (let k = 0; k < n; k++) f();
+  const per = [];
+  for (let r = 0; r < rounds; r++) {
+    const t0 = performance.now();
+    for (let k = 0; k < n; k++) f();
+    per.push(((performance.now() - t0) * 1000) / n);
+  }
+  return median(per);
+}
+
+export function measure(Face) {
+  const face = new Face();
+  face.setExpression(STATE);
+  return {
+    // Curves → Fourier coefficients → mesh (the solver route).
+    resolve_us: time(() => face.solve()),
+    // A change of weights alone: the rig blends precomputed fits (includes parsing the string).
+    blend_us: time(() => face.setExpression(STATE)),
+  };
+}

@@ -1,0 +1,48 @@
+#!/usr/bin/env node
+// The update in wasm, in Node and in headless Chromium, beside the native
+// figure from criterion on the same machine (benches/update.rs):
+//
+//   node tools/bench-wasm.mjs        (after tools/build.py)
+//
+// Prints medians in µs and the ratio wasm / native (the target: within 2×).
+import { execFileSync } from 'node:child_process';
+import { measure } from '../tests/browser/pages/bench-loops.js';
+import { UNTHROTTLED, browser, serve, ROOT } from '../tests/browser/harness.mjs';
+
+const rows = [];
+
+console.error('bench-wasm: native (criterion, benches/update.rs)…');
+const out = execFileSync('cargo', ['bench', '--quiet', '--bench', 'update', '--', '--output-format', 'bencher', 'expression (re-solve|blend)'], { cwd: ROOT, encoding: 'utf8' });
+const native = {};
+for (const line of out.split('\n')) {
+  const m = /^test expression (re-solve|blend) 31x41 \.\.\. bench:\s+([\d,]+) ns\/iter/.exec(line);
+  if (m) native[m[1] === 're-solve' ? 'resolve_us' : 'blend_us'] = Number(m[2].replace(/,/g, '')) / 1000;
+}
+rows.push({ where: 'native (criterion)', ...native });
+
+console.error('bench-wasm: Node (solver variant)…');
+const { Face } = await import('../pkg/node.js');
+rows.push({ where: `Node ${process.version} (solver)`, ...measure(Face) });
+
+const server = await serve();
+const chrome = await browser(UNTHROTTLED);
+try {
+  for (const backend of ['webgpu', 'webgl2']) {
+    console.error(`bench-wasm: Chromium (${backend} variant)…`);
+    const page = await chrome.page();
+    await page.goto(`${server.url}/tests/browser/pages/bench.html?backend=${backend}`);
+    const r = await page.evaluate(() => window.benchResult);
+    rows.push({ where: `Chromium (${r.variant})`, resolve_us: r.resolve_us, blend_us: r.blend_us });
+    await page.close();
+  }
+} finally {
+  await chrome.close();
+  await server.close();
+}
+
+const f = (x) => (x === undefined ? '—' : x.toFixed(1).padStart(8));
+const ratio = (x, n) => (x && n ? `${(x / n).toFixed(2)}×` : '—').padStart(7);
+console.log(`${'median µs, james 31×41'.padEnd(28)}${'re-solve'.padStart(8)}${'ratio'.padStart(7)}${'blend'.padStart(9)}${'ratio'.padStart(7)}`);
+for (const r of rows) {
+  console.log(`${r.where.padEnd(28)}${f(r.resolve_us)}${ratio(r.resolve_us, native.resolve_us)} ${f(r.blend_us)}${ratio(r.blend_us, native.blend_us)}`);
+}
