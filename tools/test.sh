@@ -28,7 +28,7 @@ cargo test --target wasm32-unknown-unknown --no-default-features --features "$fe
 echo "== the wasm variants and the npm package (sizes against wasm-pack.toml's budgets)"
 python3 tools/build.py
 
-echo "== browser tests in headless Chromium (WebGPU and WebGL2), the packed tarball, wasm benchmarks"
+echo "== browser tests in headless Chromium (WebGPU and WebGL2), the demo page, the packed tarball"
 node --test --test-concurrency=1 tests/browser/
 
 echo "== native tests (unit, integration, CLI, properties, reference images, doc)"

@@ -5,6 +5,8 @@
 //! JS entry loads the second only where the first has no adapter). Either
 //! way the device is asked for WebGL2's limits ([`render::required_limits`]).
 
+use std::sync::{Arc, Mutex};
+
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
@@ -27,6 +29,9 @@ pub struct View {
     breath: f32,
     /// The face versions on the GPU (see [`Face::versions`]).
     uploaded: Option<(u64, u64, u64)>,
+    /// The first GPU error or device loss since the last draw, reported by
+    /// wgpu's callbacks (whose default would panic, aborting the wasm).
+    gpu_error: Arc<Mutex<Option<String>>>,
 }
 
 fn backends() -> wgpu::Backends {
@@ -67,6 +72,17 @@ impl View {
             })
             .await
             .map_err(|e| err("the GPU device could not be created", e))?;
+        let gpu_error = Arc::new(Mutex::new(None));
+        let record = |slot: &Arc<Mutex<Option<String>>>, message: String| {
+            let mut slot = slot.lock().unwrap_or_else(|e| e.into_inner());
+            slot.get_or_insert(message);
+        };
+        let slot = gpu_error.clone();
+        device.on_uncaptured_error(Arc::new(move |e| record(&slot, format!("render: the GPU reported: {e}"))));
+        let slot = gpu_error.clone();
+        device.set_device_lost_callback(move |reason, message| {
+            record(&slot, format!("context-lost: the GPU device was lost ({reason:?}): {message}"))
+        });
         let caps = surface.get_capabilities(&adapter);
         // The renderer draws in sRGB: WebGL2 offers an sRGB canvas, a WebGPU
         // canvas only plain formats, into which the renderer copies its
@@ -122,6 +138,7 @@ impl View {
             style: Style::default(),
             breath: 0.0,
             uploaded: None,
+            gpu_error,
         })
     }
 
@@ -239,7 +256,11 @@ impl View {
         camera.target.y += self.breath * camera.framing * 0.3;
         self.renderer.draw(&frame.texture, &camera, &self.style);
         self.renderer.queue().present(frame);
-        Ok(())
+        let error = self.gpu_error.lock().unwrap_or_else(|e| e.into_inner()).take();
+        match error {
+            Some(message) => Err(JsError::new(&message)),
+            None => Ok(()),
+        }
     }
 }
 

@@ -72,6 +72,17 @@ for (const backend of ['webgpu', 'webgl2']) {
       assert.match(bad.message, /smiel/);
       assert.equal(bad.kept, 'smile');
 
+      // A bad model later: an error event, and the face shown stays.
+      const swapped = await page.evaluate(
+        () =>
+          new Promise((resolve) => {
+            const face = last.face;
+            last.addEventListener('error', (e) => resolve({ type: e.detail.type, same: last.face === face, expression: last.face.expression }), { once: true });
+            last.src = './not-a-model.json';
+          }),
+      );
+      assert.deepEqual(swapped, { type: 'model-load', same: true, expression: 'smile' });
+
       const timing = await page.evaluate(() => timeFrames(60));
       t.diagnostic(`frame time on ${backend}: update + draw ${timing.update_and_draw_ms.toFixed(2)} ms, rAF interval ${timing.frame_ms.toFixed(2)} ms (medians of 60)`);
 

@@ -62,7 +62,7 @@ class FaceError extends Error {
 
 /** The type an error from the wasm carries in its message ("webgl-unsupported: …"). */
 function typeOf(error, fallback) {
-  const m = /^(webgl-unsupported|webgpu-unsupported|context-lost):/.exec(error?.message ?? '');
+  const m = /^(webgl-unsupported|webgpu-unsupported|context-lost|render):/.exec(error?.message ?? '');
   return m ? (m[1] === 'webgpu-unsupported' ? 'webgl-unsupported' : m[1]) : fallback;
 }
 
@@ -237,7 +237,8 @@ export class PdeFaceElement extends HTMLElement {
         break;
       case 'src':
       case 'model':
-        if (this.#started) this.#reloadModel();
+        // A failed load reports an error and keeps the face shown.
+        if (this.#started) this.#reloadModel().catch((e) => this.#fail(e.type ?? 'model-load', e));
         break;
       case 'animate':
         this.#face?.setBlinking(this.#idle(), 1);
@@ -386,7 +387,10 @@ export class PdeFaceElement extends HTMLElement {
   }
 
   #fail(type, error) {
-    this.#message.textContent = this.hasAttribute('poster') ? '' : `This face cannot be shown: ${error.message}`;
+    // Text, never HTML; and a face already shown stays, with no message over it.
+    if (!this.#face) {
+      this.#message.textContent = this.hasAttribute('poster') ? '' : `This face cannot be shown: ${error.message}`;
+    }
     this.#report(type, error);
   }
 
