@@ -72,6 +72,22 @@ for (const backend of ['webgpu', 'webgl2']) {
       assert.match(bad.message, /smiel/);
       assert.equal(bad.kept, 'smile');
 
+      // The camera: a drag turns it, a key turns it back, the wheel zooms.
+      await page.evaluate(() => last.setAttribute('camera-controls', ''));
+      const box = await page.locator('pde-face').first().boundingBox();
+      await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+      await page.mouse.down();
+      await page.mouse.move(box.x + box.width / 2 - 50, box.y + box.height / 2, { steps: 5 });
+      await page.mouse.up();
+      const dragged = await page.evaluate(() => [...last.view.cameraState()]);
+      assert.ok(Math.abs(dragged[0] - 360 * Math.round(dragged[0] / 360)) > 20, `a 50 px drag turned the camera to yaw ${dragged[0]}°`);
+      await page.locator('pde-face').first().focus();
+      await page.keyboard.press('Home');
+      await page.mouse.wheel(0, -300);
+      const reset = await page.evaluate(() => [...last.view.cameraState()]);
+      assert.ok(Math.abs(reset[0]) < 1e-3 && reset[2] > 1.2, `Home reset the yaw and the wheel zoomed in: ${reset}`);
+      await page.keyboard.press('Home');
+
       // A bad model later: an error event, and the face shown stays.
       const swapped = await page.evaluate(
         () =>
@@ -82,6 +98,23 @@ for (const backend of ['webgpu', 'webgl2']) {
           }),
       );
       assert.deepEqual(swapped, { type: 'model-load', same: true, expression: 'smile' });
+
+      // A morph arrives after its duration; a bad target rejects and changes nothing.
+      const morph = await page.evaluate(async () => {
+        const t0 = performance.now();
+        await last.animateTo('frown', { duration: 300, easing: 'ease-in-out' });
+        const took = performance.now() - t0;
+        let rejected = '';
+        try {
+          await last.animateTo('nope', { duration: 300 });
+        } catch (e) {
+          rejected = e.message;
+        }
+        return { took, expression: last.face.expression, animating: last.face.animating, rejected };
+      });
+      assert.ok(morph.took >= 290 && morph.took < 3000, `the morph took ${morph.took} ms`);
+      assert.deepEqual({ ...morph, took: 0 }, { took: 0, expression: 'frown', animating: false, rejected: morph.rejected });
+      assert.match(morph.rejected, /nope/);
 
       const timing = await page.evaluate(() => timeFrames(60));
       t.diagnostic(`frame time on ${backend}: update + draw ${timing.update_and_draw_ms.toFixed(2)} ms, rAF interval ${timing.frame_ms.toFixed(2)} ms (medians of 60)`);

@@ -125,6 +125,7 @@ export declare class PdeFaceElement extends HTMLElement {
   readonly face: Face | null;
   readonly view: View | null;
   setExpression(spec: string): void;
+  /** Resolves on arrival (or when another change takes over); rejects, keeping the face, for a bad spec or options. */
   animateTo(spec: string, options?: AnimateOptions): Promise<void>;
   toBlob(type?: string, quality?: number): Promise<Blob>;
   addEventListener(type: 'error', listener: (e: CustomEvent<PdeFaceErrorDetail>) => void, options?: boolean | AddEventListenerOptions): void;

@@ -138,7 +138,7 @@ export class PdeFaceElement extends HTMLElement {
   #observer = null;
   #resize = null;
   #pointers = new Map();
-  #morph = null; // { resolve, reject }
+  #morph = null; // { resolve } of a pending animateTo
   #loadedOnce = false;
   #clock0 = performance.now();
   #frameTimes = [];
@@ -264,16 +264,21 @@ export class PdeFaceElement extends HTMLElement {
 
   /**
    * Morphs to `spec` over `duration` ms with a CSS easing. Resolves when it
-   * arrives; rejects at once (keeping the face) when `spec` or the options are bad.
+   * arrives (or when another change takes over); rejects at once, keeping
+   * the face, when `spec` or the options are bad.
    */
   animateTo(spec, { duration = 400, easing = 'ease' } = {}) {
-    this.#requireFace();
-    this.#face.animateTo(String(spec ?? ''), Number(duration) / 1000, String(easing), this.#now());
+    try {
+      this.#requireFace();
+      this.#face.animateTo(String(spec ?? ''), Number(duration) / 1000, String(easing), this.#now());
+    } catch (e) {
+      return Promise.reject(e);
+    }
     this.#settle();
     this.#expressionChanged();
     this.#wake();
-    return new Promise((resolve, reject) => {
-      this.#morph = { resolve, reject };
+    return new Promise((resolve) => {
+      this.#morph = { resolve };
     });
   }
 
