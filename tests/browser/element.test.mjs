@@ -36,6 +36,9 @@ for (const backend of ['webgpu', 'webgl2']) {
       assert.equal(first.detail.renderer, backend, 'the element ran on the backend asked for');
       t.diagnostic(`renderer ${first.detail.renderer}, adapter "${first.detail.adapter}"`);
 
+      const fresh = await page.evaluate(() => timeFrames(30));
+      t.diagnostic(`frame time on ${backend}, fresh: update + draw ${fresh.update_and_draw_ms.toFixed(2)} ms, rAF interval ${fresh.frame_ms.toFixed(2)} ms (medians of 30)`);
+      await page.evaluate(() => last.setExpression(''));
       mkdirSync(ARTIFACTS, { recursive: true });
       await page.locator('pde-face').first().screenshot({ path: `${ARTIFACTS}/element-${backend}-neutral.png` });
       const shape = await page.evaluate(() => shape());
@@ -117,7 +120,9 @@ for (const backend of ['webgpu', 'webgl2']) {
       assert.match(morph.rejected, /nope/);
 
       const timing = await page.evaluate(() => timeFrames(60));
-      t.diagnostic(`frame time on ${backend}: update + draw ${timing.update_and_draw_ms.toFixed(2)} ms, rAF interval ${timing.frame_ms.toFixed(2)} ms (medians of 60)`);
+      // Known (issue 5's note): on WebGL2 under SwiftShader, once the canvas has been read
+      // (toBlob) and the element has animated, each draw takes ~80 ms.
+      t.diagnostic(`frame time on ${backend}, after toBlob and a morph: update + draw ${timing.update_and_draw_ms.toFixed(2)} ms, rAF interval ${timing.frame_ms.toFixed(2)} ms (medians of 60)`);
 
       // A model that is not one, and one that is not there.
       const invalid = await page.evaluate(() => makeFace({ src: './not-a-model.json', backend: 'auto' }, 100));
