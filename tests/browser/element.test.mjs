@@ -133,6 +133,20 @@ for (const backend of ['webgpu', 'webgl2']) {
       assert.equal(missing.detail.type, 'model-load');
       assert.match(missing.detail.message, /404/);
 
+      // loading="lazy": nothing starts off screen; scrolled into view, it loads.
+      const lazy = await page.evaluate(async (b) => {
+        const spacer = document.createElement('div');
+        spacer.style.height = '3000px';
+        document.body.append(spacer);
+        const loaded = makeFace({ backend: b, loading: 'lazy' }, 100);
+        await new Promise((r) => setTimeout(r, 600));
+        const before = { loaded: last.loaded, renderer: last.renderer };
+        last.scrollIntoView();
+        return { before, after: await loaded };
+      }, backend);
+      assert.deepEqual(lazy.before, { loaded: false, renderer: null }, 'off screen, a lazy element has not started');
+      assert.equal(lazy.after.event, 'load', JSON.stringify(lazy.after));
+
       // The only console error allowed is the browser's own line for the 404 asked for.
       const problems = page.problems.filter((p) => !/Failed to load resource.*404/.test(p));
       assert.deepEqual(problems, []);
