@@ -167,3 +167,35 @@ fn the_expression_list_gives_facs_numbers_sides_and_other_names() {
     assert!(controls.iter().any(|c| c["name"] == "au30-left" && c["facs"] == 30 && c["side"] == "left"));
     assert!(doc["names"].as_array().unwrap().iter().any(|n| n["name"] == "happiness" && n["source"] == "emfacs"));
 }
+
+#[test]
+fn render_writes_a_png_and_finds_a_model_files_texture_beside_it() {
+    let dir = std::env::temp_dir().join(format!("pdeface-render-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let model = dir.join("face.json");
+    let text = include_str!("../src/face/models/james/james.json").replace("\"james.jpg\"", "\"face.jpg\"");
+    std::fs::write(&model, text).unwrap();
+    let png = dir.join("face.png");
+    let (model_arg, png_arg) = (model.to_str().unwrap(), png.to_str().unwrap());
+
+    // The texture the model names is missing: a clear error naming it.
+    let out = pdeface(&["render", "--model", model_arg, "--size", "64", "-o", png_arg]);
+    assert!(!out.status.success());
+    assert!(stderr(&out).contains("face.jpg"), "{}", stderr(&out));
+
+    // With it beside the model, or with --plain, a 64² PNG.
+    std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/src/face/models/james/james.jpg"), dir.join("face.jpg"))
+        .unwrap();
+    for extra in [None, Some("--plain")] {
+        let mut args = vec!["render", "--model", model_arg, "--size", "64", "--background", "#ffffff", "-o", png_arg];
+        args.extend(extra);
+        let out = pdeface(&args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let img = image::open(&png).unwrap().to_rgb8();
+        assert_eq!(img.dimensions(), (64, 64));
+        assert_ne!(img.get_pixel(32, 32).0, [255, 255, 255], "the face is drawn in the middle");
+    }
+    let out = pdeface(&["render", "--background", "teal", "-o", png_arg]);
+    assert!(stderr(&out).contains("#rrggbb"), "{}", stderr(&out));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

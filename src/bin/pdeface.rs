@@ -361,21 +361,25 @@ fn parse_background(text: &str) -> Result<[f32; 4]> {
     Ok([channel(0), channel(2), channel(4), 1.0])
 }
 
-/// The texture to draw: the file given, else the built-in model's own.
-fn load_texture(args: &RenderArgs) -> Result<Option<image::RgbaImage>> {
+/// The texture to draw: the file given; else the built-in model's own; else
+/// the one a model file names, relative to the model file.
+fn load_texture(args: &RenderArgs, face: &FaceModel) -> Result<Option<image::RgbaImage>> {
     if args.plain {
         return Ok(None);
     }
-    let decoded = match &args.texture {
-        Some(path) => image::open(path).with_context(|| format!("cannot read the texture {}", path.display()))?,
-        None => {
-            let name = args.model.model.as_deref().unwrap_or(face::BUILTIN_MODELS[0]);
-            match face::builtin_texture(name) {
-                Some(bytes) => image::load_from_memory(bytes).context("the built-in texture")?,
-                None => return Ok(None),
+    let name = args.model.model.as_deref().unwrap_or(face::BUILTIN_MODELS[0]);
+    let named = face.meta().texture.as_deref().filter(|_| face::builtin(name).is_none());
+    let path = match (&args.texture, named) {
+        (Some(path), _) => path.clone(),
+        (None, Some(texture)) => std::path::Path::new(name).parent().unwrap_or(std::path::Path::new("")).join(texture),
+        (None, None) => {
+            return match face::builtin_texture(name) {
+                Some(bytes) => Ok(Some(image::load_from_memory(bytes).context("the built-in texture")?.to_rgba8())),
+                None => Ok(None),
             }
         }
     };
+    let decoded = image::open(&path).with_context(|| format!("cannot read the texture {}", path.display()))?;
     Ok(Some(decoded.to_rgba8()))
 }
 
@@ -383,7 +387,7 @@ fn render_png(args: &RenderArgs) -> Result<()> {
     use pde_face::render::{offscreen::Offscreen, Bounds, Camera, MeshData, Style};
     let face = args.model.load()?;
     let background = parse_background(&args.background)?;
-    let texture = load_texture(args)?;
+    let texture = load_texture(args, &face)?;
     let options = SolverOptions::default().with_modes(args.modes).with_a(args.a);
     let mesh = FaceMesher::new(&options, &MeshOptions::default().with_grid(args.nu, args.nv))
         .and_then(|mut m| m.mesh(&face))
