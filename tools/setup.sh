@@ -79,8 +79,8 @@ ensure_browser_and_gpu() {
   local missing=()
   [ -x /usr/bin/chromium ] || missing+=(chromium)
   compgen -G "/usr/share/vulkan/icd.d/lvp_icd.*.json" >/dev/null || missing+=(mesa-vulkan-drivers)
-  ldconfig -p | grep -q libvulkan.so.1 || missing+=(libvulkan1)
-  ldconfig -p | grep -q libEGL_mesa.so.0 || missing+=(libegl1 libegl-mesa0 libgl1-mesa-dri)
+  ldconfig -p | grep -c libvulkan.so.1 >/dev/null || missing+=(libvulkan1)
+  ldconfig -p | grep -c libEGL_mesa.so.0 >/dev/null || missing+=(libegl1 libegl-mesa0 libgl1-mesa-dri)
   if [ ${#missing[@]} -gt 0 ]; then
     echo "setup: installing from Debian: ${missing[*]}"
     apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null
