@@ -115,7 +115,8 @@ for (const backend of ['webgpu', 'webgl2']) {
         }
         return { took, expression: last.face.expression, animating: last.face.animating, rejected };
       });
-      assert.ok(morph.took >= 290 && morph.took < 3000, `the morph took ${morph.took} ms`);
+      // Generous above: under the known slow-draw state (see the frame-time note) frames come ~80 ms apart.
+      assert.ok(morph.took >= 290 && morph.took < 20000, `the morph took ${morph.took} ms`);
       assert.deepEqual({ ...morph, took: 0 }, { took: 0, expression: 'frown', animating: false, rejected: morph.rejected });
       assert.match(morph.rejected, /nope/);
 
