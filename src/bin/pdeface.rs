@@ -45,18 +45,8 @@ enum Command {
     Mesh {
         #[command(flatten)]
         model: ModelArg,
-        /// Mesh points per patch along u (chin to forehead).
-        #[arg(long, default_value_t = DEFAULT_NU)]
-        nu: usize,
-        /// Mesh points per patch along v (right edge to left edge).
-        #[arg(long, default_value_t = DEFAULT_NV)]
-        nv: usize,
-        /// Fourier modes N of eq. 2.
-        #[arg(long, default_value_t = DEFAULT_MODES)]
-        modes: usize,
-        /// The PDE parameter a of eq. 1.
-        #[arg(long, default_value_t = DEFAULT_A, allow_negative_numbers = true)]
-        a: f64,
+        #[command(flatten)]
+        grid: MeshArgs,
         #[arg(long, value_enum, default_value_t = MeshFormat::Json)]
         format: MeshFormat,
         #[command(flatten)]
@@ -91,17 +81,8 @@ struct RenderArgs {
     /// Plain skin, no texture.
     #[arg(long, conflicts_with = "texture")]
     plain: bool,
-    /// Mesh points per patch along u and v.
-    #[arg(long, default_value_t = DEFAULT_NU)]
-    nu: usize,
-    #[arg(long, default_value_t = DEFAULT_NV)]
-    nv: usize,
-    /// Fourier modes N of eq. 2.
-    #[arg(long, default_value_t = DEFAULT_MODES)]
-    modes: usize,
-    /// The PDE parameter a of eq. 1.
-    #[arg(long, default_value_t = DEFAULT_A, allow_negative_numbers = true)]
-    a: f64,
+    #[command(flatten)]
+    grid: MeshArgs,
     /// The PNG to write.
     #[arg(short, long, value_name = "FILE")]
     output: PathBuf,
@@ -161,6 +142,32 @@ enum UnitsArg {
     Mm,
     Cm,
     M,
+}
+
+/// The solver's and the mesh's parameters, shared by `mesh` and `render`.
+#[derive(Args)]
+struct MeshArgs {
+    /// Mesh points per patch along u (chin to forehead).
+    #[arg(long, default_value_t = DEFAULT_NU)]
+    nu: usize,
+    /// Mesh points per patch along v (right edge to left edge).
+    #[arg(long, default_value_t = DEFAULT_NV)]
+    nv: usize,
+    /// Fourier modes N of eq. 2.
+    #[arg(long, default_value_t = DEFAULT_MODES)]
+    modes: usize,
+    /// The PDE parameter a of eq. 1.
+    #[arg(long, default_value_t = DEFAULT_A, allow_negative_numbers = true)]
+    a: f64,
+}
+
+impl MeshArgs {
+    /// The mesh of `face` with these parameters.
+    fn mesh(&self, face: &FaceModel) -> Result<pde_face::pde::Mesh> {
+        let options = SolverOptions::default().with_modes(self.modes).with_a(self.a);
+        let mesh_options = MeshOptions::default().with_grid(self.nu, self.nv);
+        FaceMesher::new(&options, &mesh_options).and_then(|mut m| m.mesh(face)).context("invalid solver or mesh option")
+    }
 }
 
 #[derive(Args)]
@@ -388,10 +395,7 @@ fn render_png(args: &RenderArgs) -> Result<()> {
     let face = args.model.load()?;
     let background = parse_background(&args.background)?;
     let texture = load_texture(args, &face)?;
-    let options = SolverOptions::default().with_modes(args.modes).with_a(args.a);
-    let mesh = FaceMesher::new(&options, &MeshOptions::default().with_grid(args.nu, args.nv))
-        .and_then(|mut m| m.mesh(&face))
-        .context("invalid solver or mesh option")?;
+    let mesh = args.grid.mesh(&face)?;
     let mut offscreen = Offscreen::new().context("cannot render")?;
     if let Some(tex) = &texture {
         offscreen.renderer().set_texture(tex.width(), tex.height(), tex.as_raw()).context("the texture")?;
@@ -432,13 +436,10 @@ fn run(cli: Cli) -> Result<()> {
             writeln!(out)?;
             out.flush()?;
         }
-        Command::Mesh { model, nu, nv, modes, a, format, output } => {
+        Command::Mesh { model, grid, format, output } => {
             let face = model.load()?;
-            let options = SolverOptions::default().with_modes(modes).with_a(a);
-            let mesh_options = MeshOptions::default().with_grid(nu, nv);
-            let mesh = FaceMesher::new(&options, &mesh_options)
-                .and_then(|mut m| m.mesh(&face))
-                .context("invalid solver or mesh option")?;
+            let mesh = grid.mesh(&face)?;
+            let MeshArgs { nu, nv, modes, a } = grid;
             let mut out = output.open()?;
             match format {
                 MeshFormat::Json => serde_json::to_writer(&mut out, &MeshDocument::new(&mesh))?,

@@ -68,8 +68,17 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, cle
   assert.match(r.error, /smiel/);
 });
 
-/** Opens `url` and waits for the page's <pde-face> to load; returns the event and a screenshot's path. */
-async function seeFace(url, name) {
+/** Serves `dir`, opens its index.html and waits for the page's <pde-face>; returns the event and console problems. */
+async function seeFace(dir, name) {
+  const server = await serve(dir);
+  try {
+    return await openFace(`${server.url}/index.html`, name);
+  } finally {
+    await server.close();
+  }
+}
+
+async function openFace(url, name) {
   const page = await chrome.page();
   await page.goto(url);
   const result = await page.evaluate(
@@ -97,14 +106,9 @@ ${script}</body></html>`;
 test('a plain static page: <script type="module" src="node_modules/pde-face/pde-face.js">', async () => {
   const dir = install('static-app');
   writeFileSync(join(dir, 'index.html'), PAGE('<script type="module" src="node_modules/pde-face/pde-face.js"></script>'));
-  const server = await serve(dir);
-  try {
-    const { result, problems } = await seeFace(`${server.url}/index.html`, 'static');
-    assert.equal(result.event, 'load', JSON.stringify(result));
-    assert.deepEqual(problems, []);
-  } finally {
-    await server.close();
-  }
+  const { result, problems } = await seeFace(dir, 'static');
+  assert.equal(result.event, 'load', JSON.stringify(result));
+  assert.deepEqual(problems, []);
 });
 
 test('a Vite app: import "pde-face", vite build, served as built', async () => {
@@ -114,12 +118,7 @@ test('a Vite app: import "pde-face", vite build, served as built', async () => {
   sh(join(ROOT, 'node_modules', '.bin', 'vite'), ['build', '--logLevel', 'warn'], dir);
   const assets = readdirSync(join(dir, 'dist', 'assets'));
   assert.ok(assets.some((f) => f.endsWith('.wasm')), `vite copied the wasm (dist/assets: ${assets.join(', ')})`);
-  const server = await serve(join(dir, 'dist'));
-  try {
-    const { result, problems } = await seeFace(`${server.url}/index.html`, 'vite');
-    assert.equal(result.event, 'load', JSON.stringify(result));
-    assert.deepEqual(problems, []);
-  } finally {
-    await server.close();
-  }
+  const { result, problems } = await seeFace(join(dir, 'dist'), 'vite');
+  assert.equal(result.event, 'load', JSON.stringify(result));
+  assert.deepEqual(problems, []);
 });
