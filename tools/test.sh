@@ -22,8 +22,9 @@ cargo bench --no-run --quiet
 # The wasm runner takes no --quiet. Only the test targets that have wasm
 # tests: the others are native-only (CLI, proptest, source checks).
 echo "== wasm tests under Node (variant: solver)"
+# With simd128, as the variants are built: its kernels (src/pde/gemm.rs) are tested too.
 features="$(python3 tools/variant.py solver features)"
-cargo test --target wasm32-unknown-unknown --no-default-features --features "$features" --lib --test face_surface
+RUSTFLAGS="-C target-feature=+simd128" cargo test --target wasm32-unknown-unknown --no-default-features --features "$features" --lib --test face_surface
 
 echo "== the wasm variants and the npm package (sizes against wasm-pack.toml's budgets)"
 python3 tools/build.py

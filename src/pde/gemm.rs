@@ -85,17 +85,13 @@ impl_gemm!(f64, matrixmultiply::dgemm);
 impl_gemm!(f32, matrixmultiply::sgemm);
 
 /// `C = α A B + β C` two rows of C at a time: row i is
-/// `β c_i + Σ_l α a_il b_l`, taken four rows of B per pass, each loaded once
-/// for both rows of C, in plain loops that LLVM vectorises (f64x2 and f32x4
-/// under wasm's simd128). No packing: at the mesher's sizes (`31 × 28` by
-/// `28 × 3nv P`) the rows of C stay in cache. Where β is 0, C's old values
-/// are never read (a NaN there does not survive).
+/// `β c_i + Σ_l α a_il b_l`, taken four rows of B per pass ([`Elem::pass2`]),
+/// each loaded once for both rows of C. No packing: at the mesher's sizes
+/// (`31 × 28` by `28 × 3nv P`) the rows of C stay in cache. Where β is 0,
+/// C's old values are never read (a NaN there does not survive).
 #[cfg(any(target_arch = "wasm32", test))]
 #[allow(clippy::too_many_arguments)]
-fn by_rows<T>(m: usize, k: usize, n: usize, alpha: T, a: &[T], b: &[T], rsb: usize, beta: T, c: &mut [T])
-where
-    T: Copy + PartialEq + Default + std::ops::Mul<Output = T> + std::ops::Add<Output = T>,
-{
+fn by_rows<T: Elem>(m: usize, k: usize, n: usize, alpha: T, a: &[T], b: &[T], rsb: usize, beta: T, c: &mut [T]) {
     let zero = T::default();
     let row = |l: usize| &b[l * rsb..l * rsb + n];
     let c = &mut c[..m * n];
@@ -104,43 +100,132 @@ where
     } else {
         c.iter_mut().for_each(|x| *x = beta * *x);
     }
+    let weights = |r: &[T], l: usize| [0, 1, 2, 3].map(|d| alpha * r[l + d]);
+    let four = |l: usize| [row(l), row(l + 1), row(l + 2), row(l + 3)];
     let mut pairs = c.chunks_exact_mut(2 * n);
     for (i, pair) in (0..).step_by(2).zip(&mut pairs) {
         let (c0, c1) = pair.split_at_mut(n);
         let (r0, r1) = (&a[i * k..(i + 1) * k], &a[(i + 1) * k..(i + 2) * k]);
-        let mut l = 0;
-        while l + 4 <= k {
-            let [p0, p1, p2, p3] = [0, 1, 2, 3].map(|d| alpha * r0[l + d]);
-            let [q0, q1, q2, q3] = [0, 1, 2, 3].map(|d| alpha * r1[l + d]);
-            let rows = row(l).iter().zip(row(l + 1)).zip(row(l + 2)).zip(row(l + 3));
-            for ((x0, x1), (((b0, b1), b2), b3)) in c0.iter_mut().zip(c1.iter_mut()).zip(rows) {
-                *x0 = *x0 + p0 * *b0 + p1 * *b1 + p2 * *b2 + p3 * *b3;
-                *x1 = *x1 + q0 * *b0 + q1 * *b1 + q2 * *b2 + q3 * *b3;
-            }
-            l += 4;
+        for l in (0..k - k % 4).step_by(4) {
+            T::pass2(c0, c1, weights(r0, l), weights(r1, l), four(l));
         }
-        for l in l..k {
-            let (p, q) = (alpha * r0[l], alpha * r1[l]);
-            for ((x0, x1), b) in c0.iter_mut().zip(c1.iter_mut()).zip(row(l)) {
-                *x0 = *x0 + p * *b;
-                *x1 = *x1 + q * *b;
-            }
+        for l in k - k % 4..k {
+            axpy(c0, alpha * r0[l], row(l));
+            axpy(c1, alpha * r1[l], row(l));
         }
     }
     let last = pairs.into_remainder();
     if !last.is_empty() {
         let r = &a[(m - 1) * k..m * k];
-        for (l, &r) in r.iter().enumerate() {
-            let p = alpha * r;
-            for (x, b) in last.iter_mut().zip(row(l)) {
-                *x = *x + p * *b;
-            }
+        for l in (0..k - k % 4).step_by(4) {
+            T::pass(last, weights(r, l), four(l));
+        }
+        for (l, &r) in r.iter().enumerate().skip(k - k % 4) {
+            axpy(last, alpha * r, row(l));
         }
     }
 }
 
+/// `c += p b`.
+#[cfg(any(target_arch = "wasm32", test))]
+fn axpy<T: Elem>(c: &mut [T], p: T, b: &[T]) {
+    for (x, b) in c.iter_mut().zip(b) {
+        *x = *x + p * *b;
+    }
+}
+
+/// An element type of [`by_rows`], with its inner passes: `c += w_0 b_0 +
+/// w_1 b_1 + w_2 b_2 + w_3 b_3`, summed in that order, over the length of
+/// the rows `b_d`, for one row c or for two at once.
+#[cfg(any(target_arch = "wasm32", test))]
+trait Elem: Copy + PartialEq + Default + std::ops::Mul<Output = Self> + std::ops::Add<Output = Self> {
+    fn pass(c: &mut [Self], w: [Self; 4], b: [&[Self]; 4]) {
+        let rows = b[0].iter().zip(b[1]).zip(b[2]).zip(b[3]);
+        for (x, (((b0, b1), b2), b3)) in c.iter_mut().zip(rows) {
+            *x = *x + w[0] * *b0 + w[1] * *b1 + w[2] * *b2 + w[3] * *b3;
+        }
+    }
+
+    fn pass2(c0: &mut [Self], c1: &mut [Self], w0: [Self; 4], w1: [Self; 4], b: [&[Self]; 4]) {
+        Self::pass(c0, w0, b);
+        Self::pass(c1, w1, b);
+    }
+}
+
+/// The passes in wasm's 128-bit SIMD, written out with no arrays in the
+/// loop: at opt-level s (the widget's) LLVM neither vectorises the plain
+/// loop nor keeps arrays of vectors in locals. The same sums in the same
+/// order as the plain pass, so the same results; the last `n mod lanes`
+/// columns go through the plain pass.
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+macro_rules! simd_pass {
+    ($t:ty, $lanes:literal, $splat:ident, $mul:ident, $add:ident) => {
+        impl Elem for $t {
+            fn pass(c: &mut [$t], w: [$t; 4], b: [&[$t]; 4]) {
+                Self::pass2(c, &mut [], w, [0.0; 4], b)
+            }
+
+            fn pass2(c0: &mut [$t], c1: &mut [$t], w0: [$t; 4], w1: [$t; 4], b: [&[$t]; 4]) {
+                use core::arch::wasm32::{v128, v128_load, v128_store, $add, $mul, $splat};
+                let two = !c1.is_empty();
+                let n = c0.len();
+                assert!(b.iter().all(|r| r.len() >= n) && (!two || c1.len() == n), "pass shapes");
+                let body = n - n % $lanes;
+                let [p0, p1, p2, p3] = w0.map(|x| $splat(x));
+                let [q0, q1, q2, q3] = w1.map(|x| $splat(x));
+                let [b0, b1, b2, b3] = b.map(|r| r.as_ptr());
+                let (x0, x1) = (c0.as_mut_ptr(), c1.as_mut_ptr());
+                let mut j = 0;
+                while j < body {
+                    // SAFETY: j + lanes ≤ n, and every row here holds at
+                    // least n values (asserted); v128_load and v128_store
+                    // need no alignment.
+                    unsafe {
+                        let v0 = v128_load(b0.add(j) as *const v128);
+                        let v1 = v128_load(b1.add(j) as *const v128);
+                        let v2 = v128_load(b2.add(j) as *const v128);
+                        let v3 = v128_load(b3.add(j) as *const v128);
+                        let at = x0.add(j) as *mut v128;
+                        let acc = $add(v128_load(at), $mul(p0, v0));
+                        let acc = $add($add($add(acc, $mul(p1, v1)), $mul(p2, v2)), $mul(p3, v3));
+                        v128_store(at, acc);
+                        if two {
+                            let at = x1.add(j) as *mut v128;
+                            let acc = $add(v128_load(at), $mul(q0, v0));
+                            let acc = $add($add($add(acc, $mul(q1, v1)), $mul(q2, v2)), $mul(q3, v3));
+                            v128_store(at, acc);
+                        }
+                    }
+                    j += $lanes;
+                }
+                let tail = b.map(|r| &r[body..n]);
+                let plain = |c: &mut [$t], w: [$t; 4]| {
+                    for (k, x) in c.iter_mut().enumerate() {
+                        *x = *x + w[0] * tail[0][k] + w[1] * tail[1][k] + w[2] * tail[2][k] + w[3] * tail[3][k];
+                    }
+                };
+                plain(&mut c0[body..], w0);
+                if two {
+                    plain(&mut c1[body..], w1);
+                }
+            }
+        }
+    };
+}
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+simd_pass!(f64, 2, f64x2_splat, f64x2_mul, f64x2_add);
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+simd_pass!(f32, 4, f32x4_splat, f32x4_mul, f32x4_add);
+#[cfg(all(any(target_arch = "wasm32", test), not(all(target_arch = "wasm32", target_feature = "simd128"))))]
+impl Elem for f64 {}
+#[cfg(all(any(target_arch = "wasm32", test), not(all(target_arch = "wasm32", target_feature = "simd128"))))]
+impl Elem for f32 {}
+
 #[cfg(test)]
 mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     use super::*;
 
     /// `α A B + β C` by the definition, in f64.
