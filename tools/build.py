@@ -82,6 +82,9 @@ def assemble(out):
     assets.mkdir(exist_ok=True)
     for model in ["james", "mediapipe-canonical"]:
         shutil.copy2(root / "src" / "face" / "models" / model / f"{model}.jpg", assets / f"{model}.jpg")
+    # The widget variants leave this model's curves out (feature
+    # `mediapipe-model`); the element fetches them from here.
+    shutil.copy2(root / "src/face/models/mediapipe-canonical/mediapipe-canonical.json", assets)
     for f in ["LICENSE"]:
         if (root / f).exists():
             shutil.copy2(root / f, out / f)

@@ -49,8 +49,14 @@ pub fn surface(face: &FaceModel, options: &SolverOptions) -> Result<Surface, Sol
     Surface::new(&face.boundary_curves(), options)
 }
 
-/// The names of the built-in models, the default first.
+/// The names of the built-in models, the default first. The
+/// mediapipe-canonical model is built in with the feature `mediapipe-model`
+/// (on by default; the widget's wasm leaves it out and fetches its file).
+#[cfg(feature = "mediapipe-model")]
 pub const BUILTIN_MODELS: &[&str] = &["james", "mediapipe-canonical", "analytic-test-face"];
+/// The names of the built-in models, the default first.
+#[cfg(not(feature = "mediapipe-model"))]
+pub const BUILTIN_MODELS: &[&str] = &["james", "analytic-test-face"];
 
 /// The default face: the scan "james" of menpo3d 0.8.6, imported by
 /// `tools/rebuild-james.sh` (see `src/face/models/james/NOTICE`).
@@ -58,12 +64,14 @@ const JAMES: &str = include_str!("models/james/james.json");
 /// A stylised face: MediaPipe's canonical face mesh, imported by
 /// `tools/rebuild-mediapipe.sh` with a painted texture (see
 /// `src/face/models/mediapipe-canonical/NOTICE`).
+#[cfg(feature = "mediapipe-model")]
 const MEDIAPIPE: &str = include_str!("models/mediapipe-canonical/mediapipe-canonical.json");
 
 /// The built-in model called `name`, if there is one.
 pub fn builtin(name: &str) -> Option<FaceModel> {
     match name {
         "james" => Some(FaceModel::from_json(JAMES).expect("the committed james model is valid (tested)")),
+        #[cfg(feature = "mediapipe-model")]
         "mediapipe-canonical" => {
             Some(FaceModel::from_json(MEDIAPIPE).expect("the committed mediapipe model is valid (tested)"))
         }
@@ -78,6 +86,7 @@ pub fn builtin(name: &str) -> Option<FaceModel> {
 pub fn builtin_texture(name: &str) -> Option<&'static [u8]> {
     match name {
         "james" => Some(include_bytes!("models/james/james.jpg")),
+        #[cfg(feature = "mediapipe-model")]
         "mediapipe-canonical" => Some(include_bytes!("models/mediapipe-canonical/mediapipe-canonical.jpg")),
         _ => None,
     }

@@ -148,6 +148,16 @@ for (const backend of ['webgpu', 'webgl2']) {
       assert.deepEqual(lazy.before, { loaded: false, renderer: null }, 'off screen, a lazy element has not started');
       assert.equal(lazy.after.event, 'load', JSON.stringify(lazy.after));
 
+      // A built-in whose curves the widget's wasm leaves out: fetched from the package.
+      const other = await page.evaluate(async (b) => {
+        const result = await makeFace({ backend: b, model: 'mediapipe-canonical' }, 200);
+        return { ...result, name: last.face?.name, builtIn: last.face?.constructor.builtinModels() };
+      }, backend);
+      assert.equal(other.event, 'load', JSON.stringify(other));
+      assert.equal(other.name, 'mediapipe-canonical');
+      assert.ok(!other.builtIn.includes('mediapipe-canonical'), `the widget's wasm has ${other.builtIn}`);
+      await page.locator('pde-face').last().screenshot({ path: `${ARTIFACTS}/element-${backend}-mediapipe.png` });
+
       // The only console error allowed is the browser's own line for the 404 asked for.
       const problems = page.problems.filter((p) => !/Failed to load resource.*404/.test(p));
       assert.deepEqual(problems, []);

@@ -21,6 +21,11 @@ const TEXTURES = {
   james: () => new URL('./assets/james.jpg', import.meta.url),
   'mediapipe-canonical': () => new URL('./assets/mediapipe-canonical.jpg', import.meta.url),
 };
+// Built-in models whose curves the widget's wasm leaves out, to keep the
+// first load small: fetched from the package when asked for.
+const MODEL_FILES = {
+  'mediapipe-canonical': () => new URL('./assets/mediapipe-canonical.json', import.meta.url),
+};
 
 const loaded = new Map();
 
@@ -355,7 +360,13 @@ export class PdeFaceElement extends HTMLElement {
         textureUrl = face.texture ? new URL(face.texture, url) : null;
       } else {
         const name = this.getAttribute('model') ?? 'james';
-        face = new api.Face(name);
+        if (!api.Face.builtinModels().includes(name) && MODEL_FILES[name]) {
+          const response = await fetch(MODEL_FILES[name]());
+          if (!response.ok) throw new Error(`HTTP ${response.status} ${response.statusText}`);
+          face = api.Face.fromJson(await response.text());
+        } else {
+          face = new api.Face(name);
+        }
         textureUrl = TEXTURES[name]?.() ?? null;
       }
     } catch (e) {
