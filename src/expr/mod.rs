@@ -357,7 +357,7 @@ pub(crate) mod tests {
 
     #[test]
     fn every_name_at_full_intensity_keeps_the_faces_valid_but_the_papers_frown() {
-        for model in ["james", "mediapipe-canonical", "analytic-test-face"] {
+        for &model in face::BUILTIN_MODELS {
             let f = face::builtin(model).unwrap();
             for n in Name::all().filter(|n| n.as_str() != "paper-frown" && n.source() != Source::Arkit) {
                 let moved = Expression::neutral().with(n, 1.0).unwrap().apply(&f).unwrap();

@@ -43,7 +43,11 @@ pub fn unit_normals(xu: &[f32], du0: [f32; 3], xv: &[f32], out: &mut [f32]) {
     let (nx, rest) = out.split_at_mut(nv);
     let (ny, nz) = rest.split_at_mut(nv);
     let (vx, vy, vz, ny, nz) = (&vx[..nv], &vy[..nv], &vz[..nv], &mut ny[..nv], &mut nz[..nv]);
-    for j in 0..nv {
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    let done = simd::unit_normals([ux, uy, uz], du0, [vx, vy, vz], [&mut *nx, &mut *ny, &mut *nz]);
+    #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+    let done = 0;
+    for j in done..nv {
         let (ux, uy, uz) = (ux[j] + du0[0], uy[j] + du0[1], uz[j] + du0[2]);
         let cx = vy[j] * uz - vz[j] * uy;
         let cy = vz[j] * ux - vx[j] * uz;
@@ -74,4 +78,49 @@ pub fn split3<T>(row: &[T]) -> (&[T], &[T], &[T]) {
     let (x, rest) = row.split_at(n);
     let (y, z) = rest.split_at(n);
     (x, y, &z[..n])
+}
+
+/// Kernels written out in wasm's 128-bit SIMD, where the widget's opt-level s
+/// leaves the plain loops scalar. Each computes what its plain loop does, in
+/// the same order (so the same bits), over the first multiple of the lane
+/// count, and returns how many columns it did; the caller does the rest.
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+mod simd {
+    use core::arch::wasm32::*;
+
+    /// [`super::unit_normals`] four columns at a time; the length test
+    /// becomes a mask (zero where `|c|² > 0` fails, as in the plain loop).
+    pub fn unit_normals(u: [&[f32]; 3], du0: [f32; 3], v: [&[f32]; 3], n: [&mut [f32]; 3]) -> usize {
+        let len = n[0].len();
+        assert!(u.iter().chain(&v).all(|r| r.len() >= len) && n.iter().all(|r| r.len() == len), "row shapes");
+        let body = len - len % 4;
+        let [dx, dy, dz] = du0.map(f32x4_splat_);
+        let ([ux, uy, uz], [vx, vy, vz]) = (u.map(|r| r.as_ptr()), v.map(|r| r.as_ptr()));
+        let [nx, ny, nz] = n.map(|r| r.as_mut_ptr());
+        let (zero, one) = (f32x4_splat(0.0), f32x4_splat(1.0));
+        let mut j = 0;
+        while j < body {
+            // SAFETY: j + 4 ≤ len, and every row holds at least len values
+            // (asserted); v128_load and v128_store need no alignment.
+            unsafe {
+                let load = |p: *const f32| v128_load(p.add(j) as *const v128);
+                let (ax, ay, az) = (f32x4_add(load(ux), dx), f32x4_add(load(uy), dy), f32x4_add(load(uz), dz));
+                let (bx, by, bz) = (load(vx), load(vy), load(vz));
+                let cx = f32x4_sub(f32x4_mul(by, az), f32x4_mul(bz, ay));
+                let cy = f32x4_sub(f32x4_mul(bz, ax), f32x4_mul(bx, az));
+                let cz = f32x4_sub(f32x4_mul(bx, ay), f32x4_mul(by, ax));
+                let len2 = f32x4_add(f32x4_add(f32x4_mul(cx, cx), f32x4_mul(cy, cy)), f32x4_mul(cz, cz));
+                let inv = v128_and(f32x4_gt(len2, zero), f32x4_div(one, f32x4_sqrt(len2)));
+                v128_store(nx.add(j) as *mut v128, f32x4_mul(cx, inv));
+                v128_store(ny.add(j) as *mut v128, f32x4_mul(cy, inv));
+                v128_store(nz.add(j) as *mut v128, f32x4_mul(cz, inv));
+            }
+            j += 4;
+        }
+        body
+    }
+
+    fn f32x4_splat_(x: f32) -> v128 {
+        f32x4_splat(x)
+    }
 }
