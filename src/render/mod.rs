@@ -17,6 +17,7 @@
 pub mod camera;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod offscreen;
+mod readback;
 
 use std::num::NonZeroU64;
 
@@ -25,6 +26,7 @@ use glam::Vec3;
 use wgpu::util::DeviceExt;
 
 pub use camera::{Bounds, Camera};
+pub use readback::Readback;
 
 /// What went wrong in the renderer, or with what it was given.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
@@ -451,7 +453,8 @@ impl Renderer {
             a: a as f64,
         };
         let direct;
-        let output = match &targets.staging {
+        let staging = targets.staging.as_ref().filter(|_| copy);
+        let output = match staging {
             Some((_, view)) => view,
             None => {
                 direct = target.create_view(&Default::default());
@@ -492,7 +495,7 @@ impl Renderer {
                 pass.draw_indexed(0..mesh.index_count, 0, 0..1);
             }
         }
-        if let Some((staging, _)) = &targets.staging {
+        if let Some((staging, _)) = staging {
             let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
             encoder.copy_texture_to_texture(staging.as_image_copy(), target.as_image_copy(), size);
         }
@@ -502,7 +505,9 @@ impl Renderer {
     /// The multisampled colour, depth and (for a plain target) staging
     /// textures, remade when the size or the need for staging changes.
     fn ensure_targets(&mut self, width: u32, height: u32, staged: bool) {
-        if self.targets.as_ref().is_some_and(|t| t.size == (width, height) && t.staging.is_some() == staged) {
+        // A staging texture, once made, stays: a frame read back (which needs
+        // none) between canvas frames must not make the canvas's anew.
+        if self.targets.as_ref().is_some_and(|t| t.size == (width, height) && (t.staging.is_some() || !staged)) {
             return;
         }
         let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };

@@ -75,63 +75,15 @@ impl Offscreen {
         camera: &Camera,
         style: &Style,
     ) -> Result<Vec<u8>, RenderError> {
-        let max = self.renderer.device().limits().max_texture_dimension_2d;
-        if width == 0 || height == 0 || width > max || height > max {
-            return Err(RenderError::TextureSize { width, height, max });
-        }
+        self.renderer.check_frame_size(width, height)?;
         self.renderer.set_mesh(mesh)?;
-        let device = self.renderer.device().clone();
-        let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
-        let target = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("pde-face offscreen target"),
-            size,
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
-        self.renderer.draw(&target, camera, style);
-
-        // Rows of a buffer copy are padded to 256 bytes.
-        let row = 4 * width;
-        let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let readback = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("pde-face readback"),
-            size: padded as u64 * height as u64,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("readback") });
-        encoder.copy_texture_to_buffer(
-            target.as_image_copy(),
-            wgpu::TexelCopyBufferInfo {
-                buffer: &readback,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(padded),
-                    rows_per_image: Some(height),
-                },
-            },
-            size,
-        );
-        self.renderer.queue().submit([encoder.finish()]);
+        let frame = self.renderer.draw_for_readback(width, height, camera, style)?;
         let (sender, receiver) = std::sync::mpsc::channel();
-        readback.slice(..).map_async(wgpu::MapMode::Read, move |result| {
+        frame.map(move |result| {
             let _ = sender.send(result);
         });
+        let device = self.renderer.device();
         device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Readback(e.to_string()))?;
-        receiver
-            .recv()
-            .map_err(|e| RenderError::Readback(e.to_string()))?
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
-        let mapped = readback.slice(..).get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
-        let mut pixels = Vec::with_capacity((row * height) as usize);
-        for y in 0..height as usize {
-            let start = y * padded as usize;
-            pixels.extend_from_slice(&mapped[start..start + row as usize]);
-        }
-        Ok(pixels)
+        receiver.recv().map_err(|e| RenderError::Readback(e.to_string()))??.pixels()
     }
 }
