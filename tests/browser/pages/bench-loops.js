@@ -7,9 +7,14 @@ function median(values) {
   return v[v.length >> 1];
 }
 
-/** Median µs per call of `f` over `rounds` rounds of `n` calls, after a warm-up. */
+/**
+ * Median µs per call of `f` over `rounds` rounds of `n` calls, after a
+ * warm-up of at least a second (as criterion warms up): wasm engines tier
+ * hot functions up from a baseline compiler only after a while.
+ */
 function time(f, n = 100, rounds = 15) {
-  for (let k = 0; k < n; k++) f();
+  const warm = performance.now();
+  while (performance.now() - warm < 1000) f();
   const per = [];
   for (let r = 0; r < rounds; r++) {
     const t0 = performance.now();
