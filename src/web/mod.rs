@@ -2,12 +2,15 @@
 //!
 //! - [`Face`] (feature `web`): a face model, its expression and animation,
 //!   the mesh in wasm memory; typed arrays and OBJ out. Works in Node.
+//!   Its static methods (`catalogue.rs`) list the action units and
+//!   expression names, for user interfaces.
 //! - [`View`] (feature `widget`): the renderer on a canvas with an orbit
 //!   camera. The `<pde-face>` element (`src/web/js/`) drives both.
 //!
 //! Errors reach JS as `Error`s carrying the Rust error's message. The panic
 //! hook is behind the `debug` feature: call `enablePanicMessages()`.
 
+mod catalogue;
 mod face;
 #[cfg(feature = "widget")]
 mod view;

@@ -56,6 +56,10 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, cle
       lengths: [positions.length, normals.length, uvs.length, indices.length],
       kinds: [positions.constructor.name, indices.constructor.name],
       obj: face.toObj().split('\\n').filter((l) => l.startsWith('v ')).length, error,
+      au12: Face.actionUnits().find((u) => u.number === 12),
+      au30: Face.actionUnits().find((u) => u.number === 30),
+      happiness: Face.expressionNames().find((n) => n.name === 'happiness'),
+      letters: [0, 0.2, 0.6, 1].map((x) => Face.facsLetter(x)),
     }));`);
   const r = JSON.parse(sh('node', ['main.js'], dir));
   assert.match(r.info, /solver$/);
@@ -66,6 +70,13 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, cle
   assert.deepEqual(r.kinds, ['Float32Array', 'Uint32Array']);
   assert.equal(r.obj, r.vertices);
   assert.match(r.error, /smiel/);
+  // The catalogue, for user interfaces.
+  assert.deepEqual(r.au12, { number: 12, name: 'lip corner puller', sides: 'each', both: 'au12', left: 'au12-left', right: 'au12-right' });
+  assert.equal(r.au30.sides, 'towards');
+  assert.equal(r.au30.both, null);
+  assert.deepEqual(r.happiness.source, 'emfacs');
+  assert.ok(r.happiness.meaning.some(([c, w]) => c.startsWith('au12') && w === 1), JSON.stringify(r.happiness));
+  assert.deepEqual(r.letters, [null, 'A', 'C', 'E']);
 });
 
 /** Serves `dir`, opens its index.html and waits for the page's <pde-face>; returns the event and console problems. */
