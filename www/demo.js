@@ -1,35 +1,329 @@
-// The minimal demo page: one <pde-face>, an expression box and presets.
-// (The full demo is issue 6.) The element is imported after the page has
-// chosen its backend from the URL (?backend=webgpu|webgl2).
+// The demo page: one <pde-face>, driven as a user's page would drive it
+// through the package's public API: an expression box, one slider per FACS
+// action unit (grouped, with the FACS letter of its intensity and a
+// left/right link for sided units), and presets that morph to the paper's
+// expressions and the six emotion prototypes. The element is imported after
+// the page has chosen its backend from the URL (?backend=webgpu|webgl2).
 const face = document.getElementById('face');
 const input = document.getElementById('expression');
 const status = document.getElementById('status');
+const unitsBox = document.getElementById('units');
 const backend = new URLSearchParams(location.search).get('backend');
 if (backend) face.setAttribute('backend', backend);
+// The state in the URL's hash: #model=…&expression=…&camera=yaw,pitch,zoom.
+const shared = new URLSearchParams(location.hash.slice(1));
+if (shared.get('model')) face.setAttribute('model', shared.get('model'));
+if (shared.get('expression')) face.setAttribute('expression', shared.get('expression'));
 await import('./node_modules/pde-face/pde-face.js');
+
+// The groups the sliders come in, by action unit number (a presentation
+// choice of this page; the units themselves come from Face.actionUnits()).
+const GROUPS = [
+  ['Brows', [1, 2, 4]],
+  ['Eyes', [5, 7, 43, 45, 46]],
+  ['Nose and cheeks', [6, 9]],
+  ['Mouth', [10, 12, 14, 15, 16, 17, 20, 23, 24, 25]],
+  ['Jaw', [26, 27, 30]],
+];
+// The paper's expressions and its combinations (as expression strings).
+const PAPER_PRESETS = [
+  ['smile', 'paper-smile'],
+  ['frown', 'paper-frown'],
+  ['smile, left side', 'smile-left'],
+  ['smile, right side', 'smile-right'],
+  ['mouth open', 'paper-mouth-open'],
+  ['brows raised', 'paper-brow-raise-left, paper-brow-raise-right'],
+  ['eyes closed', 'au43'],
+  ['lower lip to the left', 'lip-shift-left'],
+  ['lower lip to the right', 'lip-shift-right'],
+  ['brows raised + smile', 'brow-raise-smile'],
+  ['brows raised + frown', 'brow-raise-frown'],
+];
+
+/** Every slider row: expression name → {range, letter}. */
+const rows = new Map();
+/** Per sided unit: its link checkbox and its names. */
+const links = new Map();
+let Face = null;
+let names = new Map();
+/** A control → the slider whose name means that control alone. */
+const controlRow = new Map();
+
+function letterOf(value) {
+  return Face?.facsLetter(value) ?? '–';
+}
+
+function sliderRow(label, name, title) {
+  const row = document.createElement('div');
+  row.className = 'side';
+  const caption = document.createElement('span');
+  caption.textContent = label;
+  const range = Object.assign(document.createElement('input'), { type: 'range', min: 0, max: 1, step: 0.05, value: 0 });
+  range.dataset.name = name;
+  range.setAttribute('aria-label', title);
+  const letter = document.createElement('output');
+  letter.textContent = '–';
+  letter.setAttribute('aria-label', `${title}: FACS intensity`);
+  range.addEventListener('input', () => {
+    letter.textContent = letterOf(Number(range.value));
+    applySliders();
+  });
+  row.append(caption, range, letter);
+  rows.set(name, { range, letter, row });
+  return row;
+}
+
+function buildUnits(units) {
+  const byNumber = new Map(units.map((u) => [u.number, u]));
+  for (const [title, numbers] of GROUPS) {
+    const group = document.createElement('fieldset');
+    const legend = document.createElement('legend');
+    legend.textContent = title;
+    group.append(legend);
+    for (const number of numbers) {
+      const unit = byNumber.get(number);
+      if (!unit) continue;
+      const box = document.createElement('div');
+      box.className = 'unit';
+      const heading = document.createElement('div');
+      heading.className = 'name';
+      const name = document.createElement('span');
+      name.textContent = `AU${unit.number} ${unit.name}`;
+      heading.append(name);
+      box.append(heading);
+      const full = `AU${unit.number} ${unit.name}`;
+      if (unit.both) box.append(sliderRow(unit.left ? 'both' : '', unit.both, unit.left ? `${full}, both sides` : full));
+      if (unit.left) box.append(sliderRow('left', unit.left, `${full}, the face's left`));
+      if (unit.right) box.append(sliderRow('right', unit.right, `${full}, the face's right`));
+      if (unit.both && unit.left && unit.right) {
+        const label = document.createElement('label');
+        label.className = 'link';
+        const check = Object.assign(document.createElement('input'), { type: 'checkbox', checked: true });
+        check.setAttribute('aria-label', `${full}: both sides together`);
+        label.append(check, ' both sides together');
+        heading.append(label);
+        links.set(unit.number, { check, unit });
+        check.addEventListener('change', () => {
+          const [both, left, right] = [unit.both, unit.left, unit.right].map((n) => rows.get(n).range);
+          if (check.checked) both.value = Math.max(Number(left.value), Number(right.value));
+          else left.value = right.value = both.value;
+          showLink(unit.number);
+          applySliders();
+        });
+        showLink(unit.number);
+      }
+      group.append(box);
+    }
+    unitsBox.append(group);
+  }
+  const note = document.createElement('p');
+  note.className = 'lede';
+  note.textContent = 'Left and right are the face\u2019s own. Letters: A trace, B slight, C marked, D severe, E maximum.';
+  unitsBox.append(note);
+}
+
+/** Shows a sided unit's one slider (linked) or its two. */
+function showLink(number) {
+  const { check, unit } = links.get(number);
+  rows.get(unit.both).row.hidden = !check.checked;
+  rows.get(unit.left).row.hidden = rows.get(unit.right).row.hidden = check.checked;
+}
+
+/** The expression string of the visible, non-zero sliders. */
+function sliderSpec() {
+  const parts = [];
+  for (const [name, { range, row }] of rows) {
+    const value = Number(range.value);
+    if (!row.hidden && value > 0) parts.push(`${name}:${value.toFixed(2).replace(/0+$/, '').replace(/\.$/, '')}`);
+  }
+  return parts.join(', ');
+}
+
+function applySliders() {
+  try {
+    face.setExpression(sliderSpec());
+    status.textContent = '';
+  } catch (e) {
+    status.textContent = e.message;
+  }
+}
+
+function refreshLetters() {
+  for (const { range, letter } of rows.values()) letter.textContent = letterOf(Number(range.value));
+}
+
+/**
+ * Sets the sliders to an expression string made of names and weights
+ * (`name[:weight], …`), from each name's meaning in controls. Returns
+ * whether the sliders show all of it (some presets move curves that no
+ * action unit does, e.g. the paper's own smile).
+ */
+function setSlidersFrom(spec) {
+  const controls = new Map();
+  let complete = true;
+  for (const part of spec.split(',').map((p) => p.trim()).filter(Boolean)) {
+    const [name, weight = '1'] = part.split(':');
+    const entry = names.get(name);
+    const w = Number(weight);
+    if (!entry || !Number.isFinite(w)) return false;
+    for (const [control, cw] of entry.meaning) controls.set(control, (controls.get(control) ?? 0) + w * cw);
+  }
+  for (const { range } of rows.values()) range.value = 0;
+  for (const [control, value] of controls) {
+    const target = rows.get(controlRow.get(control));
+    if (target) target.range.value = Math.min(1, value);
+    else complete = false;
+  }
+  // A sided unit moved alike on both sides shows as one linked slider.
+  for (const { check, unit } of links.values()) {
+    const [l, r] = [controls.get(unit.left) ?? 0, controls.get(unit.right) ?? 0];
+    check.checked = l === r;
+    if (check.checked) rows.get(unit.both).range.value = Math.min(1, l);
+    showLink(unit.number);
+  }
+  refreshLetters();
+  return complete;
+}
+
+function morphTo(spec, label) {
+  const duration = Number(document.getElementById('duration').value);
+  const easing = document.getElementById('easing').value;
+  const shown = setSlidersFrom(spec);
+  status.textContent = shown ? '' : `“${label}” moves curves that no action unit slider shows; the sliders show the rest.`;
+  face.animateTo(spec, { duration, easing }).catch((e) => {
+    status.textContent = e.message;
+  });
+}
+
+function presetButton(label, spec, title) {
+  const button = Object.assign(document.createElement('button'), { type: 'button', textContent: label });
+  button.dataset.spec = spec;
+  if (title) button.title = title;
+  button.addEventListener('click', () => morphTo(spec, label));
+  return button;
+}
 
 face.addEventListener('load', (e) => {
   document.getElementById('renderer').textContent = `${e.detail.renderer}${e.detail.adapter ? ` (${e.detail.adapter})` : ''}`;
+  status.textContent = '';
+  if (Face) return; // a model swap: the controls stay
+  const camera = (shared.get('camera') ?? '').split(',').map(Number);
+  if (camera.length === 3 && camera.every(Number.isFinite)) face.view.setCamera(...camera);
+  const models = document.getElementById('model');
+  for (const name of face.models) models.append(new Option(name, name, false, name === (face.model ?? 'james')));
+  Face = face.face.constructor;
+  names = new Map(Face.expressionNames().map((n) => [n.name, n]));
+  buildUnits(Face.actionUnits());
+  for (const name of rows.keys()) {
+    const meaning = names.get(name)?.meaning ?? [];
+    if (meaning.length === 1 && meaning[0][1] === 1) controlRow.set(meaning[0][0], name);
+  }
+  const paper = document.getElementById('paper-presets');
+  for (const [label, spec] of PAPER_PRESETS) paper.append(presetButton(label, spec));
+  const emotions = document.getElementById('emotion-presets');
+  for (const n of Face.expressionNames().filter((n) => n.source === 'emfacs')) emotions.append(presetButton(n.name, n.name, n.note));
+  setSlidersFrom(face.expression ?? '');
+  document.body.dataset.ready = '';
 });
 face.addEventListener('error', (e) => {
-  status.textContent = `${e.detail.type}: ${e.detail.message}`;
+  // A file's blob: URL means nothing to its user; its name does.
+  const message = opened ? e.detail.message.replaceAll(opened.url, opened.name) : e.detail.message;
+  status.textContent = `${e.detail.type}: ${message}`;
 });
 face.addEventListener('expression-change', (e) => {
-  status.textContent = '';
   if (document.activeElement !== input) input.value = e.detail.expression;
 });
 
 input.addEventListener('change', () => {
   try {
     face.setExpression(input.value);
+    const shown = setSlidersFrom(input.value);
+    status.textContent = shown ? '' : 'The sliders cannot show all of this expression.';
   } catch (e) {
     status.textContent = e.message;
   }
 });
-for (const button of document.querySelectorAll('[data-spec]')) {
-  button.addEventListener('click', () => {
-    face.animateTo(button.dataset.spec, { duration: 500, easing: 'ease-in-out' }).catch((e) => {
-      status.textContent = e.message;
-    });
-  });
+document.getElementById('neutral').addEventListener('click', () => morphTo('', 'neutral'));
+
+// ---- model, share, readout ------------------------------------------------------------------
+
+document.getElementById('model').addEventListener('change', (e) => {
+  face.removeAttribute('src');
+  face.model = e.target.value;
+});
+
+/** Loads a model file the user gave; a bad one fires `error` and the face stays. */
+let opened = null; // { url, name } of the file the user gave last
+function openModel(file) {
+  if (!file) return;
+  status.textContent = `Loading ${file.name}…`;
+  if (opened) URL.revokeObjectURL(opened.url);
+  opened = { url: URL.createObjectURL(file), name: file.name };
+  face.src = opened.url;
 }
+document.getElementById('file').addEventListener('change', (e) => openModel(e.target.files[0]));
+const stage = document.querySelector('.stage');
+stage.addEventListener('dragover', (e) => {
+  e.preventDefault();
+  stage.classList.add('dropping');
+});
+stage.addEventListener('dragleave', () => stage.classList.remove('dropping'));
+stage.addEventListener('drop', (e) => {
+  e.preventDefault();
+  stage.classList.remove('dropping');
+  openModel(e.dataTransfer.files[0]);
+});
+
+/** The shareable state: model, expression, camera. */
+function state() {
+  const [yaw, pitch, zoom] = face.view ? [...face.view.cameraState()] : [0, 0, 1];
+  const out = new URLSearchParams();
+  if (!face.src && face.model && face.model !== 'james') out.set('model', face.model);
+  if (face.face?.expression) out.set('expression', face.face.expression);
+  const round = (x) => Math.round(x * 100) / 100;
+  if (yaw || pitch || zoom !== 1) out.set('camera', [yaw, pitch, zoom].map(round).join(','));
+  return out.toString();
+}
+
+const escapeAttribute = (text) => text.replace(/&/g, '&amp;').replace(/"/g, '&quot;').replace(/</g, '&lt;');
+
+function copy(text, what) {
+  navigator.clipboard.writeText(text).then(
+    () => (status.textContent = `Copied ${what}.`),
+    () => (status.textContent = `The browser refused the clipboard; the ${what}: ${text}`),
+  );
+}
+
+function download(blob, name) {
+  const a = Object.assign(document.createElement('a'), { href: URL.createObjectURL(blob), download: name });
+  a.click();
+  setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
+}
+
+document.getElementById('copy-expression').addEventListener('click', () => copy(face.face?.expression ?? '', 'expression'));
+document.getElementById('copy-html').addEventListener('click', () => {
+  const attrs = [['model', !face.src && face.model], ['expression', face.face?.expression]]
+    .filter(([, v]) => v)
+    .map(([k, v]) => ` ${k}="${escapeAttribute(v)}"`)
+    .join('');
+  copy(`<script type="module" src="node_modules/pde-face/pde-face.js"></script>\n<pde-face${attrs} camera-controls></pde-face>`, 'HTML');
+});
+document.getElementById('download-png').addEventListener('click', async () => {
+  try {
+    download(await face.toBlob(), 'pde-face.png');
+  } catch (e) {
+    status.textContent = e.message;
+  }
+});
+document.getElementById('download-obj').addEventListener('click', () => {
+  if (face.face) download(new Blob([face.face.toObj()], { type: 'model/obj' }), 'pde-face.obj');
+});
+
+// Twice a second: the readout, and the state into the hash (replacing, not adding history).
+setInterval(() => {
+  if (!face.loaded) return;
+  const ms = (x) => (x ? `${x.toFixed(2)} ms` : '–');
+  document.getElementById('readout').textContent = `update ${ms(face.updateTime)} · frame ${ms(face.frameTime)} (medians over the last second)`;
+  const hash = state();
+  if (hash !== location.hash.slice(1)) history.replaceState(null, '', hash ? `#${hash}` : location.pathname + location.search);
+}, 500);

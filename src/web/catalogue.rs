@@ -64,11 +64,8 @@ impl Face {
     pub fn expression_names() -> Array {
         Name::all()
             .map(|n| {
-                let meaning: Array = n
-                    .meaning()
-                    .iter()
-                    .map(|&(c, w)| JsValue::from(Array::of2(&c.name().into(), &w.into())))
-                    .collect();
+                let meaning: Array =
+                    n.meaning().iter().map(|&(c, w)| JsValue::from(Array::of2(&c.name().into(), &w.into()))).collect();
                 let object = object(&[
                     ("name", n.as_str().into()),
                     ("source", n.source().name().into()),

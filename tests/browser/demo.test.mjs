@@ -1,6 +1,8 @@
 // The demo page as tools/demo.sh serves it (www/ at /, the package at
-// /node_modules/pde-face/), on each backend: the face loads, a preset
-// animates it, no console errors. Screenshots go to target/browser-artifacts/.
+// /node_modules/pde-face/), on each backend: the face loads, the AU12
+// slider moves the mouth only, a preset morphs and sets the sliders, reset
+// goes back to neutral, a phone-sized viewport shows face and controls, no
+// console errors. Screenshots go to target/browser-artifacts/.
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
@@ -16,6 +18,35 @@ after(async () => {
   await chrome?.close();
   await server?.close();
 });
+
+/** The face's current frame as RGBA, through the element's own toBlob (run in the page). */
+async function frame() {
+  const bitmap = await createImageBitmap(await document.getElementById('face').toBlob());
+  const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+  const ctx = canvas.getContext('2d');
+  ctx.drawImage(bitmap, 0, 0);
+  return { width: bitmap.width, height: bitmap.height, data: [...ctx.getImageData(0, 0, bitmap.width, bitmap.height).data] };
+}
+
+/** Mean |Δ| over RGB in a region given as fractions [x0, y0, x1, y1] of the face's box (its opaque pixels). */
+function regionDiff(a, b, [x0, y0, x1, y1]) {
+  let [bx0, by0, bx1, by1] = [a.width, a.height, 0, 0];
+  for (let y = 0; y < a.height; y++) {
+    for (let x = 0; x < a.width; x++) {
+      if (a.data[4 * (y * a.width + x) + 3] > 0) [bx0, by0, bx1, by1] = [Math.min(bx0, x), Math.min(by0, y), Math.max(bx1, x), Math.max(by1, y)];
+    }
+  }
+  const [w, h] = [bx1 - bx0, by1 - by0];
+  let sum = 0, n = 0;
+  for (let y = Math.floor(by0 + y0 * h); y < by0 + y1 * h; y++) {
+    for (let x = Math.floor(bx0 + x0 * w); x < bx0 + x1 * w; x++) {
+      const i = 4 * (y * a.width + x);
+      for (let c = 0; c < 3; c++) sum += Math.abs(a.data[i + c] - b.data[i + c]);
+      n += 3;
+    }
+  }
+  return sum / n;
+}
 
 for (const backend of ['webgpu', 'webgl2']) {
   test(`the demo page on ${backend}`, async (t) => {
@@ -36,11 +67,75 @@ for (const backend of ['webgpu', 'webgl2']) {
     }
     assert.equal(loaded.renderer, backend, JSON.stringify(loaded));
     mkdirSync(ARTIFACTS, { recursive: true });
-    await page.screenshot({ path: join(ARTIFACTS, `demo-${backend}.png`) });
-    await page.click('button[data-spec="smile"]');
-    await page.waitForFunction(() => document.getElementById('expression').value === 'smile');
-    await page.waitForTimeout(700);
-    await page.screenshot({ path: join(ARTIFACTS, `demo-${backend}-smile.png`) });
+    await page.waitForSelector('body[data-ready]');
+    await page.screenshot({ path: join(ARTIFACTS, `demo-${backend}.png`), fullPage: true });
+
+    // The AU12 slider moves the mouth, not the forehead; its letter follows.
+    // (Idle life off first: a breath moves the whole face a little.)
+    await page.evaluate(() => document.getElementById('face').removeAttribute('animate'));
+    await page.waitForTimeout(300);
+    const before = await page.evaluate(frame);
+    await page.locator('input[data-name="au12"]').fill('0.6');
+    await page.waitForFunction(() => document.getElementById('face').face.expression === 'au12:0.6');
+    const after = await page.evaluate(frame);
+    const mouth = regionDiff(before, after, [0.3, 0.62, 0.7, 0.85]);
+    const forehead = regionDiff(before, after, [0.25, 0.05, 0.75, 0.2]);
+    t.diagnostic(`AU12 at 0.6: mouth changed by ${mouth.toFixed(2)}, forehead by ${forehead.toFixed(2)} (mean |Δ| of 255)`);
+    assert.ok(mouth > 2 && forehead < mouth / 5, `mouth ${mouth}, forehead ${forehead}`);
+    assert.equal(await page.locator('input[data-name="au12"] + output').textContent(), 'C');
+    await page.screenshot({ path: join(ARTIFACTS, `demo-${backend}-au12.png`), fullPage: true });
+
+    // A preset morphs there, and its action units show on the sliders.
+    await page.click('button[data-spec="happiness"]');
+    await page.waitForFunction(() => document.getElementById('expression').value === 'happiness');
+    await page.waitForFunction(() => !document.getElementById('face').face.animating);
+    assert.equal(await page.locator('input[data-name="au6"]').inputValue(), '1');
+    await page.screenshot({ path: join(ARTIFACTS, `demo-${backend}-happiness.png`), fullPage: true });
+    await page.click('#neutral');
+    await page.waitForFunction(() => document.getElementById('face').face.expression === '');
+    assert.equal(await page.locator('input[data-name="au12"]').inputValue(), '0');
+
+    // A bad model file: a clear message, and the face shown stays.
+    const shown = await page.evaluate(() => document.getElementById('face').face.name);
+    await page.setInputFiles('#file', { name: 'bad.json', mimeType: 'application/json', buffer: Buffer.from('{"format": "pde-face-model", "version": 1, "z_mirror": 0, "curves": []}') });
+    await page.waitForFunction(() => /^model-load: /.test(document.getElementById('status').textContent));
+    const bad = await page.evaluate(() => ({ message: document.getElementById('status').textContent, name: document.getElementById('face').face.name }));
+    t.diagnostic(`a bad file says: ${bad.message}`);
+    assert.equal(bad.name, shown, 'the face shown before stays');
+    assert.match(bad.message, /bad\.json.*curves/);
+
+    // The state goes into the hash, and a page opened at that hash shows it.
+    await page.locator('input[data-name="au2"]').fill('0.4');
+    await page.waitForFunction(() => location.hash.includes('expression=au2'));
+    const hash = await page.evaluate(() => location.hash);
+    const again = await chrome.page();
+    await again.goto(`${server.url}/?backend=${backend}${hash.replace('expression=', 'camera=20%2C5%2C1.2&expression=')}`);
+    await again.waitForSelector('body[data-ready]');
+    const restored = await again.evaluate(() => {
+      const el = document.getElementById('face');
+      return { expression: el.face.expression, camera: [...el.view.cameraState()].map((x) => Math.round(x * 10) / 10), au2: document.querySelector('input[data-name="au2"]').value };
+    });
+    assert.deepEqual(restored, { expression: 'au2:0.4', camera: [20, 5, 1.2], au2: '0.4' }, `from ${hash}`);
+    assert.deepEqual(again.problems, []);
+    await again.close();
+
+    // The readout shows medians once the face has drawn.
+    await page.waitForFunction(() => /update [\d.]+ ms · frame [\d.]+ ms/.test(document.getElementById('readout').textContent));
+    t.diagnostic(`readout: ${await page.locator('#readout').textContent()}`);
+
+    // On a phone-sized viewport the face and the controls are both there.
+    await page.setViewportSize({ width: 390, height: 844 });
+    await page.evaluate(() => window.scrollTo(0, 0));
+    await page.waitForTimeout(300);
+    const phone = await page.evaluate(() => {
+      const box = (el) => el.getBoundingClientRect();
+      const f = box(document.getElementById('face'));
+      return { face: [f.width, f.height], controls: box(document.getElementById('units')).width, scroll: document.documentElement.scrollWidth };
+    });
+    assert.ok(phone.face[0] > 300 && Math.abs(phone.face[0] - phone.face[1]) < 1, JSON.stringify(phone));
+    assert.ok(phone.scroll <= 390 && phone.controls > 300, `no sideways scrolling on a phone: ${JSON.stringify(phone)}`);
+    await page.screenshot({ path: join(ARTIFACTS, `demo-${backend}-phone.png`) });
+    // The only console error allowed is the browser's own line for the bad file's error event (none expected).
     assert.deepEqual(page.problems, []);
     await page.close();
   });

@@ -9,6 +9,12 @@ export declare class Face {
   static fromJson(text: string): Face;
   /** The built-in models' names, the default first. */
   static builtinModels(): string[];
+  /** The FACS action units and the expression names that move them. */
+  static actionUnits(): ActionUnit[];
+  /** Every expression name, with its meaning as [control, weight] pairs. */
+  static expressionNames(): ExpressionName[];
+  /** The FACS letter (A–E) of an intensity, or null for 0. */
+  static facsLetter(intensity: number): string | null;
   readonly name: string;
   /** The texture file the model names (relative to the model file, or a URL). */
   readonly texture: string | undefined;
@@ -96,6 +102,24 @@ export interface AnimateOptions {
   easing?: string;
 }
 
+export interface ActionUnit {
+  number: number;
+  name: string;
+  /** "each" (each side apart), "middle" (on the midline) or "towards" (a direction). */
+  sides: 'each' | 'middle' | 'towards';
+  both: string | null;
+  left: string | null;
+  right: string | null;
+}
+
+export interface ExpressionName {
+  name: string;
+  source: 'control' | 'facs' | 'everyday' | 'paper' | 'emfacs' | 'arkit' | 'vrm';
+  supported: boolean;
+  note: string;
+  meaning: [string, number][];
+}
+
 /** `<pde-face>`. */
 export declare class PdeFaceElement extends HTMLElement {
   /** A model file's URL; the built-in `model` when absent. */
@@ -120,8 +144,12 @@ export declare class PdeFaceElement extends HTMLElement {
   /** The renderer in use once loaded. */
   readonly renderer: 'webgpu' | 'webgl2' | null;
   readonly loaded: boolean;
-  /** Median milliseconds per drawn frame over the last 60. */
+  /** Milliseconds per drawn frame: the median over the last second. */
   readonly frameTime: number;
+  /** Milliseconds per expression update (curves → coefficients → mesh): the median over the last second. */
+  readonly updateTime: number;
+  /** The names `model` takes, once loaded. */
+  readonly models: string[];
   readonly face: Face | null;
   readonly view: View | null;
   setExpression(spec: string): void;

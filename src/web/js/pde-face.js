@@ -29,6 +29,22 @@ const MODEL_FILES = {
 
 const loaded = new Map();
 
+/** Adds `[now, now − t0]` to `list`, keeping about the last second (and at least one entry). */
+function record(list, t0) {
+  const now = performance.now();
+  list.push([now, now - t0]);
+  while (list.length > 1 && list[0][0] < now - 1000) list.shift();
+}
+
+/** The median ms of a `record` list's last second (the newest entry's when none is that recent; 0 when empty). */
+function recentMedian(list) {
+  const since = performance.now() - 1000;
+  const recent = list.filter(([when]) => when >= since).map(([, ms]) => ms);
+  if (!recent.length) return list.length ? list[list.length - 1][1] : 0;
+  recent.sort((a, b) => a - b);
+  return recent[recent.length >> 1];
+}
+
 /** Whether this browser gives a WebGPU adapter. */
 async function hasWebGPU() {
   try {
@@ -146,7 +162,8 @@ export class PdeFaceElement extends HTMLElement {
   #morph = null; // { resolve } of a pending animateTo
   #loadedOnce = false;
   #clock0 = performance.now();
-  #frameTimes = [];
+  #frameTimes = []; // [when, ms] of recent draws
+  #updateTimes = []; // [when, ms] of recent expression updates (curves → mesh)
 
   constructor() {
     super();
@@ -191,10 +208,20 @@ export class PdeFaceElement extends HTMLElement {
     return this.#loadedOnce;
   }
 
-  /** Milliseconds per drawn frame (median of the last 60; 0 before any). */
+  /** Milliseconds per drawn frame: the median over the last second (the last frame's when older; 0 before any). */
   get frameTime() {
-    const t = [...this.#frameTimes].sort((a, b) => a - b);
-    return t.length ? t[t.length >> 1] : 0;
+    return recentMedian(this.#frameTimes);
+  }
+
+  /** Milliseconds per expression update (curves → coefficients → mesh), as `frameTime`. */
+  get updateTime() {
+    return recentMedian(this.#updateTimes);
+  }
+
+  /** The model names the `model` attribute takes (once loaded; built in, or fetched from the package). */
+  get models() {
+    const api = this.#backend?.api;
+    return api ? [...new Set([...api.Face.builtinModels(), ...Object.keys(MODEL_FILES)])] : [];
   }
 
   connectedCallback() {
@@ -262,7 +289,9 @@ export class PdeFaceElement extends HTMLElement {
   /** Sets the expression at once. Throws an Error (and keeps the face) when `spec` is bad. */
   setExpression(spec) {
     this.#requireFace();
+    const t0 = performance.now();
     this.#face.setExpression(String(spec ?? ''));
+    record(this.#updateTimes, t0);
     this.#settle();
     this.#expressionChanged();
   }
@@ -418,7 +447,9 @@ export class PdeFaceElement extends HTMLElement {
 
   #applyExpression(spec) {
     try {
+      const t0 = performance.now();
       this.#face.setExpression(spec);
+      record(this.#updateTimes, t0);
       this.#settle();
       this.#expressionChanged();
     } catch (e) {
@@ -492,7 +523,11 @@ export class PdeFaceElement extends HTMLElement {
     const now = this.#now();
     const wasAnimating = this.#face.animating;
     try {
-      if (this.#face.tick(now)) this.#dirty = true;
+      const t0 = performance.now();
+      if (this.#face.tick(now)) {
+        record(this.#updateTimes, t0);
+        this.#dirty = true;
+      }
     } catch (e) {
       this.#report('expression', e);
       this.#settle();
@@ -523,8 +558,7 @@ export class PdeFaceElement extends HTMLElement {
       return;
     }
     this.#dirty = false;
-    this.#frameTimes.push(performance.now() - t0);
-    if (this.#frameTimes.length > 60) this.#frameTimes.shift();
+    record(this.#frameTimes, t0);
   }
 
   // ---- camera controls ------------------------------------------------------------------------
