@@ -153,21 +153,31 @@ function refreshLetters() {
 }
 
 /**
- * Sets the sliders to an expression string made of names and weights
- * (`name[:weight], …`), from each name's meaning in controls. Returns
- * whether the sliders show all of it (some presets move curves that no
- * action unit does, e.g. the paper's own smile).
+ * The controls an expression string made of names and weights
+ * (`name[:weight], …`) moves, from each name's meaning: control → weight.
+ * Null for what this page cannot read (an unknown name, a FACS letter).
  */
-function setSlidersFrom(spec) {
+function controlsOf(spec) {
   const controls = new Map();
-  let complete = true;
   for (const part of spec.split(',').map((p) => p.trim()).filter(Boolean)) {
-    const [name, weight = '1'] = part.split(':');
+    const [name, weight = '1'] = part.split(':').map((x) => x.trim());
     const entry = names.get(name);
     const w = Number(weight);
-    if (!entry || !Number.isFinite(w)) return false;
+    if (!entry || !Number.isFinite(w)) return null;
     for (const [control, cw] of entry.meaning) controls.set(control, (controls.get(control) ?? 0) + w * cw);
   }
+  return controls;
+}
+
+/**
+ * Sets the sliders to an expression string. Returns whether they show all
+ * of it (some presets move curves that no action unit does, e.g. the
+ * paper's own smile).
+ */
+function setSlidersFrom(spec) {
+  const controls = controlsOf(spec);
+  if (!controls) return false;
+  let complete = true;
   for (const { range } of rows.values()) range.value = 0;
   for (const [control, value] of controls) {
     const target = rows.get(controlRow.get(control));
@@ -327,3 +337,117 @@ setInterval(() => {
   const hash = state();
   if (hash !== location.hash.slice(1)) history.replaceState(null, '', hash ? `#${hash}` : location.pathname + location.search);
 }, 500);
+
+// ---- timeline -------------------------------------------------------------------------------
+// Keyframes of expressions at times; between two, each control's weight
+// goes linearly from one to the other (the rig blends weights linearly).
+
+const keys = []; // { time, spec, controls }, by time
+const scrub = document.getElementById('scrub');
+const playButton = document.getElementById('play');
+let playing = null; // { start (ms), from (s) }
+
+function renderKeys() {
+  const list = document.getElementById('keys');
+  list.replaceChildren(
+    ...keys.map((key, i) => {
+      const item = document.createElement('li');
+      const code = Object.assign(document.createElement('code'), { textContent: key.spec || '(neutral)' });
+      const remove = Object.assign(document.createElement('button'), { type: 'button', textContent: 'remove' });
+      remove.setAttribute('aria-label', `Remove the keyframe at ${key.time} s`);
+      remove.addEventListener('click', () => {
+        keys.splice(i, 1);
+        renderKeys();
+      });
+      item.append(`${key.time.toFixed(1)} s `, code, remove);
+      return item;
+    }),
+  );
+  scrub.max = keys.length ? keys[keys.length - 1].time : 0;
+}
+
+/** The expression string at `t` seconds into the timeline. */
+function specAt(t) {
+  if (!keys.length) return '';
+  let i = keys.findIndex((k) => k.time > t);
+  if (i === -1) return keys[keys.length - 1].spec;
+  if (i === 0) return keys[0].spec;
+  const [a, b] = [keys[i - 1], keys[i]];
+  const p = (t - a.time) / (b.time - a.time);
+  const parts = [];
+  for (const control of new Set([...a.controls.keys(), ...b.controls.keys()])) {
+    const w = (a.controls.get(control) ?? 0) * (1 - p) + (b.controls.get(control) ?? 0) * p;
+    if (Math.abs(w) > 5e-4) parts.push(`${control}:${Number(w.toFixed(3))}`);
+  }
+  return parts.join(', ');
+}
+
+function showAt(t) {
+  scrub.value = t;
+  document.getElementById('scrub-time').textContent = `${t.toFixed(2)} s`;
+  try {
+    face.setExpression(specAt(t));
+    setSlidersFrom(face.face.expression);
+  } catch (e) {
+    status.textContent = e.message;
+  }
+}
+
+function stop() {
+  playing = null;
+  playButton.textContent = 'Play';
+  playButton.setAttribute('aria-pressed', 'false');
+}
+
+function frame(now) {
+  if (!playing) return;
+  const end = Number(scrub.max);
+  let t = playing.from + (now - playing.start) / 1000;
+  if (t >= end) {
+    if (document.getElementById('loop').checked && end > 0) {
+      playing = { start: now, from: 0 };
+      t = 0;
+    } else {
+      showAt(end);
+      stop();
+      return;
+    }
+  }
+  showAt(t);
+  requestAnimationFrame(frame);
+}
+
+document.getElementById('add-key').addEventListener('click', () => {
+  const spec = face.face?.expression ?? '';
+  const controls = controlsOf(spec);
+  const time = Math.max(0, Number(document.getElementById('key-time').value) || 0);
+  if (!controls) {
+    status.textContent = `“${spec}” uses names or letters the timeline cannot blend; use names with numbers.`;
+    return;
+  }
+  const at = keys.findIndex((k) => k.time === time);
+  if (at >= 0) keys.splice(at, 1);
+  keys.push({ time, spec, controls });
+  keys.sort((a, b) => a.time - b.time);
+  document.getElementById('key-time').value = (time + 1).toFixed(1);
+  renderKeys();
+});
+scrub.addEventListener('input', () => {
+  stop();
+  showAt(Number(scrub.value));
+});
+playButton.addEventListener('click', () => {
+  if (playing) return stop();
+  if (keys.length < 2) {
+    status.textContent = 'Add two keyframes or more to play the timeline.';
+    return;
+  }
+  const from = Number(scrub.value) >= Number(scrub.max) ? 0 : Number(scrub.value);
+  playing = { start: performance.now(), from };
+  playButton.textContent = 'Pause';
+  playButton.setAttribute('aria-pressed', 'true');
+  requestAnimationFrame(frame);
+});
+document.getElementById('idle').addEventListener('change', (e) => {
+  face.animate = e.target.checked;
+});

@@ -95,6 +95,24 @@ for (const backend of ['webgpu', 'webgl2']) {
     await page.waitForFunction(() => document.getElementById('face').face.expression === '');
     assert.equal(await page.locator('input[data-name="au12"]').inputValue(), '0');
 
+    // The timeline: two keyframes, scrubbed half way, blend their weights; played, it ends on the last.
+    await page.locator('#key-time').fill('0');
+    await page.click('#add-key');
+    await page.locator('input[data-name="au12"]').fill('1');
+    await page.waitForFunction(() => document.getElementById('face').face.expression === 'au12');
+    await page.click('#add-key');
+    assert.equal(await page.locator('#keys li').count(), 2);
+    await page.locator('#scrub').fill('0.5');
+    const half = await page.evaluate(() => ({ expression: document.getElementById('face').face.expression, au12: document.querySelector('input[data-name="au12"]').value }));
+    assert.match(half.expression, /au12-right:0\.5\b/, JSON.stringify(half));
+    assert.match(half.expression, /au12-left:0\.5\b/, JSON.stringify(half));
+    assert.equal(half.au12, '0.5');
+    await page.click('#play');
+    await page.waitForFunction(() => document.getElementById('play').getAttribute('aria-pressed') === 'false', null, { timeout: 10_000 });
+    assert.equal(await page.evaluate(() => document.getElementById('face').face.expression), 'au12');
+    await page.click('#neutral');
+    await page.waitForFunction(() => document.getElementById('face').face.expression === '');
+
     // A bad model file: a clear message, and the face shown stays.
     const shown = await page.evaluate(() => document.getElementById('face').face.name);
     await page.setInputFiles('#file', { name: 'bad.json', mimeType: 'application/json', buffer: Buffer.from('{"format": "pde-face-model", "version": 1, "z_mirror": 0, "curves": []}') });
