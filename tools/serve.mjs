@@ -2,9 +2,10 @@
 // A small static server on 127.0.0.1, for the demo (tools/demo.sh) and the
 // browser tests. `mounts` maps URL prefixes to folders, longest first.
 //
-//   node tools/serve.mjs [PORT]      serves the demo: www/ at /, and the built
-//                                    package pkg/ at /node_modules/pde-face/,
-//                                    where a user's page would find it
+//   node tools/serve.mjs [PORT]      serves the demo (DEMO_MOUNTS): www/ at /,
+//                                    the built package pkg/ at
+//                                    /node_modules/pde-face/, where a user's
+//                                    page would find it, and three.js
 import { createServer } from 'node:http';
 import { readFile, stat } from 'node:fs/promises';
 import { extname, join, normalize, resolve } from 'node:path';
@@ -59,8 +60,15 @@ export async function serve(mounts = ROOT, { headers = {}, port = 0 } = {}) {
   };
 }
 
+/** The demo's folders: www/ at /, the built package and three.js (the performance page's) where a user's page would find them. */
+export const DEMO_MOUNTS = {
+  '/': join(ROOT, 'www'),
+  '/node_modules/pde-face/': join(ROOT, 'pkg'),
+  '/node_modules/three/': join(ROOT, 'node_modules', 'three'),
+};
+
 if (process.argv[1] && resolve(process.argv[1]) === fileURLToPath(import.meta.url)) {
   const port = Number(process.argv[2] ?? process.env.PORT ?? 8080);
-  const { url } = await serve({ '/': join(ROOT, 'www'), '/node_modules/pde-face/': join(ROOT, 'pkg') }, { port });
+  const { url } = await serve(DEMO_MOUNTS, { port });
   console.log(`pde-face demo: ${url}/  (Ctrl-C to stop)`);
 }

@@ -7,11 +7,11 @@ import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
-import { ARTIFACTS, ROOT, browser, serve } from './harness.mjs';
+import { ARTIFACTS, DEMO_MOUNTS, browser, serve } from './harness.mjs';
 
 let server, chrome;
 before(async () => {
-  server = await serve({ '/': join(ROOT, 'www'), '/node_modules/pde-face/': join(ROOT, 'pkg') });
+  server = await serve(DEMO_MOUNTS);
   chrome = await browser();
 });
 after(async () => {

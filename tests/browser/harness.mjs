@@ -5,9 +5,9 @@ import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { chromium } from 'playwright-core';
-import { ROOT, serve } from '../../tools/serve.mjs';
+import { DEMO_MOUNTS, ROOT, serve } from '../../tools/serve.mjs';
 
-export { ROOT, serve };
+export { DEMO_MOUNTS, ROOT, serve };
 /** Where the browser tests keep their screenshots, to look at. */
 export const ARTIFACTS = join(ROOT, 'target', 'browser-artifacts');
 

@@ -1,0 +1,159 @@
+// The performance page: our update-and-draw against the same mesh driven as
+// morph targets in three.js (npm `three`, a dev dependency of this page),
+// at the default mesh resolution and a dense one. Prints medians and the
+// ratio on the page and in `window.benchLines`, which
+// `tools/bench-demo.mjs` prints from headless Chromium.
+import * as THREE from '../node_modules/three/build/three.module.js';
+
+const el = document.getElementById('face');
+const out = document.getElementById('result');
+const backend = new URLSearchParams(location.search).get('backend');
+if (backend) el.setAttribute('backend', backend);
+await import('../node_modules/pde-face/pde-face.js');
+
+// The two expressions the frames alternate between.
+const STATES = ['smile:0.8, au2-left:0.5, blink:0.3', 'frown:0.5, au2:0.4'];
+const GRIDS = [
+  ['default 31 × 41', 3, 1, 31, 41],
+  ['dense 91 × 121', 3, 1, 91, 121],
+];
+const FRAMES = 120;
+
+const median = (v) => [...v].sort((a, b) => a - b)[v.length >> 1];
+const nextFrame = () => new Promise((r) => requestAnimationFrame(r));
+
+/**
+ * Over FRAMES animation frames (after 20 to warm up): the median ms of
+ * `work(k)` itself, and the median interval between frames, which counts
+ * the GPU's share too where frames are not capped (headless Chromium with
+ * vsync off, as tools/bench-demo.mjs runs it).
+ */
+async function perFrame(work) {
+  const times = [], gaps = [];
+  let last = 0;
+  for (let k = 0; k < FRAMES + 20; k++) {
+    const now = await nextFrame();
+    const t0 = performance.now();
+    work(k);
+    if (k >= 20) times.push(performance.now() - t0);
+    if (k > 20) gaps.push(now - last);
+    last = now;
+  }
+  return { work: median(times), frame: median(gaps) };
+}
+
+/** The controls (name → weight) an expression moves, from the catalogue's meanings. */
+function controlsOf(Face, spec) {
+  const meanings = new Map(Face.expressionNames().map((n) => [n.name, n.meaning]));
+  const controls = new Map();
+  for (const part of spec.split(',').map((p) => p.trim())) {
+    const [name, weight = '1'] = part.split(':');
+    for (const [c, w] of meanings.get(name)) controls.set(c, (controls.get(c) ?? 0) + Number(weight) * w);
+  }
+  return controls;
+}
+
+/** The face's mesh as three.js geometry, with one relative morph target per control in `controls`. */
+function morphGeometry(face, controls) {
+  face.setExpression('');
+  const { positions, normals, uvs, indices } = face.mesh();
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
+  geometry.setAttribute('normal', new THREE.BufferAttribute(normals, 3));
+  geometry.setAttribute('uv', new THREE.BufferAttribute(uvs, 2));
+  geometry.setIndex(new THREE.BufferAttribute(indices, 1));
+  geometry.morphTargetsRelative = true;
+  geometry.morphAttributes.position = [];
+  geometry.morphAttributes.normal = [];
+  for (const control of controls) {
+    face.setExpression(`${control}:1`);
+    const p = face.positions();
+    const n = face.normals();
+    for (let i = 0; i < p.length; i++) {
+      p[i] -= positions[i];
+      n[i] -= normals[i];
+    }
+    geometry.morphAttributes.position.push(new THREE.BufferAttribute(p, 3));
+    geometry.morphAttributes.normal.push(new THREE.BufferAttribute(n, 3));
+  }
+  face.setExpression('');
+  geometry.computeBoundingSphere();
+  return geometry;
+}
+
+async function run() {
+  await new Promise((resolve, reject) => {
+    if (el.loaded) resolve();
+    el.addEventListener('load', resolve, { once: true });
+    el.addEventListener('error', (e) => reject(new Error(`${e.detail.type}: ${e.detail.message}`)), { once: true });
+  });
+  el.removeAttribute('animate');
+  const { face, view } = el;
+  const Face = face.constructor;
+  const weights = STATES.map((s) => controlsOf(Face, s));
+  const controls = [...new Set(weights.flatMap((w) => [...w.keys()]))];
+
+  const renderer = new THREE.WebGLRenderer({ canvas: document.getElementById('three'), antialias: true });
+  renderer.setPixelRatio(1);
+  const scene = new THREE.Scene();
+  scene.add(new THREE.HemisphereLight(0xffffff, 0x444444, 1.5), new THREE.DirectionalLight(0xffffff, 1.5));
+  const material = new THREE.MeshStandardMaterial({ color: 0xd9a88c, roughness: 0.6 });
+
+  const lines = [
+    `pde-face ${el.renderer} vs three.js r${THREE.REVISION} WebGL2 (${controls.length} morph targets); medians over ${FRAMES} frames, ms:`,
+    'work = the update and draw calls; frame = the interval between frames; three.js finished = with a 1-pixel read per frame',
+  ];
+  for (const [label, modes, a, nu, nv] of GRIDS) {
+    face.setParameters(modes, a, nu, nv);
+    let update = [];
+    const ours = await perFrame((k) => {
+      const t0 = performance.now();
+      face.setExpression(STATES[k % 2]);
+      update.push(performance.now() - t0);
+      view.draw(face);
+    });
+    update = median(update);
+    const geometry = morphGeometry(face, controls);
+    const mesh = new THREE.Mesh(geometry, material);
+    scene.add(mesh);
+    const camera = new THREE.PerspectiveCamera(30, 1, 0.1, 1000);
+    const { center, radius } = geometry.boundingSphere;
+    camera.position.set(center.x, center.y, center.z + radius * 4);
+    camera.lookAt(center);
+    const influences = weights.map((w) => controls.map((c) => w.get(c) ?? 0));
+    // A one-pixel read after each frame waits for the GPU to finish it, so
+    // that three.js's frames are counted whole: WebGL queues work and
+    // returns, and without the wait frames pile up unfinished.
+    // (The read has a cost of its own, so the frames are timed without it too.)
+    const gl = renderer.getContext();
+    const pixel = new Uint8Array(4);
+    const queued = await perFrame((k) => {
+      mesh.morphTargetInfluences.splice(0, controls.length, ...influences[k % 2]);
+      renderer.render(scene, camera);
+    });
+    const theirs = await perFrame((k) => {
+      mesh.morphTargetInfluences.splice(0, controls.length, ...influences[k % 2]);
+      renderer.render(scene, camera);
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
+    });
+    scene.remove(mesh);
+    geometry.dispose();
+    const f = (x) => x.toFixed(2).padStart(7);
+    lines.push(
+      `${label.padEnd(16)} pde-face work ${f(ours.work)} (of it the update ${f(update)}) frame ${f(ours.frame)}` +
+        `   three.js work ${f(queued.work)} frame ${f(queued.frame)}, finished: work ${f(theirs.work)} frame ${f(theirs.frame)}` +
+        `   frame ratio (finished) ${(ours.frame / theirs.frame).toFixed(2)}×`,
+    );
+  }
+  face.setParameters(3, 1, 31, 41);
+  renderer.dispose();
+  return lines;
+}
+
+try {
+  window.benchLines = await run();
+} catch (e) {
+  window.benchLines = [`the benchmark failed: ${e.message}`];
+}
+out.textContent = window.benchLines.join('\n');
+document.body.dataset.done = '';
