@@ -94,7 +94,7 @@ mod simd {
         let len = n[0].len();
         assert!(u.iter().chain(&v).all(|r| r.len() >= len) && n.iter().all(|r| r.len() == len), "row shapes");
         let body = len - len % 4;
-        let [dx, dy, dz] = du0.map(f32x4_splat_);
+        let [dx, dy, dz] = du0.map(|x| f32x4_splat(x));
         let ([ux, uy, uz], [vx, vy, vz]) = (u.map(|r| r.as_ptr()), v.map(|r| r.as_ptr()));
         let [nx, ny, nz] = n.map(|r| r.as_mut_ptr());
         let (zero, one) = (f32x4_splat(0.0), f32x4_splat(1.0));
@@ -118,9 +118,5 @@ mod simd {
             j += 4;
         }
         body
-    }
-
-    fn f32x4_splat_(x: f32) -> v128 {
-        f32x4_splat(x)
     }
 }

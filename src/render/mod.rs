@@ -503,7 +503,7 @@ impl Renderer {
     }
 
     /// The multisampled colour, depth and (for a plain target) staging
-    /// textures, remade when the size or the need for staging changes.
+    /// textures, remade when the size changes or staging is first needed.
     fn ensure_targets(&mut self, width: u32, height: u32, staged: bool) {
         // A staging texture, once made, stays: a frame read back (which needs
         // none) between canvas frames must not make the canvas's anew.

@@ -76,14 +76,6 @@ impl Renderer {
 }
 
 impl Readback {
-    pub fn width(&self) -> u32 {
-        self.width
-    }
-
-    pub fn height(&self) -> u32 {
-        self.height
-    }
-
     /// Asks for the buffer; `done` gets the frame back once it is mapped,
     /// ready for [`Readback::pixels`], or the error. Natively, and on
     /// WebGL2, the device must be polled for that to happen.
