@@ -23,6 +23,7 @@ const TYPES = {
   '.png': 'image/png',
   '.css': 'text/css',
   '.svg': 'image/svg+xml',
+  '.webp': 'image/webp',
 };
 
 /** Serves `mounts` ({ '/prefix/': folder }, or one folder for '/') on 127.0.0.1:`port` (0: any free one). */

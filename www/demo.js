@@ -451,3 +451,24 @@ playButton.addEventListener('click', () => {
 document.getElementById('idle').addEventListener('change', (e) => {
   face.animate = e.target.checked;
 });
+
+// ---- the method's parameters ----------------------------------------------------------------
+
+function showMeshSize() {
+  document.getElementById('mesh-size').textContent = `${face.face.vertexCount.toLocaleString('en')} vertices in 9 patches`;
+}
+
+/** Re-rigs the face for N, a, nu × nv; a bad set keeps the face and says why. */
+function applyParameters() {
+  const [modes, a, nu, nv] = ['modes', 'a', 'nu', 'nv'].map((id) => Number(document.getElementById(id).value));
+  try {
+    face.face.setParameters(modes, a, nu, nv);
+    face.setExpression(face.face.expression); // draws the new mesh
+    showMeshSize();
+    status.textContent = '';
+  } catch (e) {
+    status.textContent = `The parameters N ${modes}, a ${a}, ${nu} × ${nv}: ${e.message}`;
+  }
+}
+for (const id of ['modes', 'a', 'nu', 'nv']) document.getElementById(id).addEventListener('change', applyParameters);
+face.addEventListener('load', showMeshSize);

@@ -113,6 +113,18 @@ for (const backend of ['webgpu', 'webgl2']) {
     await page.click('#neutral');
     await page.waitForFunction(() => document.getElementById('face').face.expression === '');
 
+    // The method's parameters re-mesh the face; a bad one says why and keeps it.
+    await page.locator('#nu').fill('21');
+    await page.locator('#nu').dispatchEvent('change');
+    await page.waitForFunction(() => document.getElementById('face').face.vertexCount === 9 * 20 * 41 + 41);
+    await page.locator('#a').fill('0');
+    await page.locator('#a').dispatchEvent('change');
+    assert.match(await page.locator('#status').textContent(), /a = 0 is invalid/);
+    assert.equal(await page.evaluate(() => document.getElementById('face').face.vertexCount), 9 * 20 * 41 + 41);
+    await page.locator('#a').fill('1');
+    await page.locator('#nu').fill('31');
+    await page.locator('#nu').dispatchEvent('change');
+
     // A bad model file: a clear message, and the face shown stays.
     const shown = await page.evaluate(() => document.getElementById('face').face.name);
     await page.setInputFiles('#file', { name: 'bad.json', mimeType: 'application/json', buffer: Buffer.from('{"format": "pde-face-model", "version": 1, "z_mirror": 0, "curves": []}') });
