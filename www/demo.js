@@ -216,7 +216,11 @@ function presetButton(label, spec, title) {
 face.addEventListener('load', (e) => {
   document.getElementById('renderer').textContent = `${e.detail.renderer}${e.detail.adapter ? ` (${e.detail.adapter})` : ''}`;
   status.textContent = '';
-  if (Face) return; // a model swap: the controls stay
+  if (Face) {
+    // A model swap: the controls stay, and the new face takes the method's parameters shown.
+    applyParameters();
+    return;
+  }
   const camera = (shared.get('camera') ?? '').split(',').map(Number);
   if (camera.length === 3 && camera.every(Number.isFinite)) face.view.setCamera(...camera);
   const models = document.getElementById('model');

@@ -122,8 +122,15 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.match(await page.locator('#status').textContent(), /a = 0 is invalid/);
     assert.equal(await page.evaluate(() => document.getElementById('face').face.vertexCount), 9 * 20 * 41 + 41);
     await page.locator('#a').fill('1');
+    // Another built-in model keeps the parameters shown (nu 21), then back to james at 31.
+    await page.selectOption('#model', 'mediapipe-canonical');
+    await page.waitForFunction(() => document.getElementById('face').face.name === 'mediapipe-canonical');
+    await page.waitForFunction(() => document.getElementById('face').face.vertexCount === 9 * 20 * 41 + 41);
+    await page.selectOption('#model', 'james');
+    await page.waitForFunction(() => document.getElementById('face').face.name === 'james');
     await page.locator('#nu').fill('31');
     await page.locator('#nu').dispatchEvent('change');
+    await page.waitForFunction(() => document.getElementById('face').face.vertexCount === 11111);
 
     // A bad model file: a clear message, and the face shown stays.
     const shown = await page.evaluate(() => document.getElementById('face').face.name);
