@@ -4,6 +4,8 @@
 // left/right link for sided units), and presets that morph to the paper's
 // expressions and the six emotion prototypes. The element is imported after
 // the page has chosen its backend from the URL (?backend=webgpu|webgl2).
+import { controlsOf } from './meaning.js';
+
 const face = document.getElementById('face');
 const input = document.getElementById('expression');
 const status = document.getElementById('status');
@@ -153,29 +155,12 @@ function refreshLetters() {
 }
 
 /**
- * The controls an expression string made of names and weights
- * (`name[:weight], …`) moves, from each name's meaning: control → weight.
- * Null for what this page cannot read (an unknown name, a FACS letter).
- */
-function controlsOf(spec) {
-  const controls = new Map();
-  for (const part of spec.split(',').map((p) => p.trim()).filter(Boolean)) {
-    const [name, weight = '1'] = part.split(':').map((x) => x.trim());
-    const entry = names.get(name);
-    const w = Number(weight);
-    if (!entry || !Number.isFinite(w)) return null;
-    for (const [control, cw] of entry.meaning) controls.set(control, (controls.get(control) ?? 0) + w * cw);
-  }
-  return controls;
-}
-
-/**
  * Sets the sliders to an expression string. Returns whether they show all
  * of it (some presets move curves that no action unit does, e.g. the
  * paper's own smile).
  */
 function setSlidersFrom(spec) {
-  const controls = controlsOf(spec);
+  const controls = controlsOf(names, spec);
   if (!controls) return false;
   let complete = true;
   for (const { range } of rows.values()) range.value = 0;
@@ -235,8 +220,9 @@ face.addEventListener('load', (e) => {
   const paper = document.getElementById('paper-presets');
   for (const [label, spec] of PAPER_PRESETS) paper.append(presetButton(label, spec));
   const emotions = document.getElementById('emotion-presets');
-  for (const n of Face.expressionNames().filter((n) => n.source === 'emfacs')) emotions.append(presetButton(n.name, n.name, n.note));
+  for (const n of names.values()) if (n.source === 'emfacs') emotions.append(presetButton(n.name, n.name, n.note));
   setSlidersFrom(face.expression ?? '');
+  showMeshSize();
   document.body.dataset.ready = '';
 });
 face.addEventListener('error', (e) => {
@@ -423,7 +409,7 @@ function frame(now) {
 
 document.getElementById('add-key').addEventListener('click', () => {
   const spec = face.face?.expression ?? '';
-  const controls = controlsOf(spec);
+  const controls = controlsOf(names, spec);
   const time = Math.max(0, Number(document.getElementById('key-time').value) || 0);
   if (!controls) {
     status.textContent = `“${spec}” uses names or letters the timeline cannot blend; use names with numbers.`;
@@ -475,4 +461,3 @@ function applyParameters() {
   }
 }
 for (const id of ['modes', 'a', 'nu', 'nv']) document.getElementById(id).addEventListener('change', applyParameters);
-face.addEventListener('load', showMeshSize);

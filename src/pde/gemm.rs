@@ -140,10 +140,7 @@ fn axpy<T: Elem>(c: &mut [T], p: T, b: &[T]) {
 #[cfg(any(target_arch = "wasm32", test))]
 trait Elem: Copy + PartialEq + Default + std::ops::Mul<Output = Self> + std::ops::Add<Output = Self> {
     fn pass(c: &mut [Self], w: [Self; 4], b: [&[Self]; 4]) {
-        let rows = b[0].iter().zip(b[1]).zip(b[2]).zip(b[3]);
-        for (x, (((b0, b1), b2), b3)) in c.iter_mut().zip(rows) {
-            *x = *x + w[0] * *b0 + w[1] * *b1 + w[2] * *b2 + w[3] * *b3;
-        }
+        plain_pass(c, w, b)
     }
 
     fn pass2(c0: &mut [Self], c1: &mut [Self], w0: [Self; 4], w1: [Self; 4], b: [&[Self]; 4]) {
@@ -152,11 +149,20 @@ trait Elem: Copy + PartialEq + Default + std::ops::Mul<Output = Self> + std::ops
     }
 }
 
+/// The pass as a plain loop: each type's own, and the SIMD passes' tail.
+#[cfg(any(target_arch = "wasm32", test))]
+fn plain_pass<T: Elem>(c: &mut [T], w: [T; 4], b: [&[T]; 4]) {
+    let rows = b[0].iter().zip(b[1]).zip(b[2]).zip(b[3]);
+    for (x, (((b0, b1), b2), b3)) in c.iter_mut().zip(rows) {
+        *x = *x + w[0] * *b0 + w[1] * *b1 + w[2] * *b2 + w[3] * *b3;
+    }
+}
+
 /// The passes in wasm's 128-bit SIMD, written out with no arrays in the
 /// loop: at opt-level s (the widget's) LLVM neither vectorises the plain
 /// loop nor keeps arrays of vectors in locals. The same sums in the same
-/// order as the plain pass, so the same results; the last `n mod lanes`
-/// columns go through the plain pass.
+/// order as [`plain_pass`], so the same results; the last `n mod lanes`
+/// columns go through it.
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
 macro_rules! simd_pass {
     ($t:ty, $lanes:literal, $splat:ident, $mul:ident, $add:ident) => {
@@ -199,14 +205,9 @@ macro_rules! simd_pass {
                     j += $lanes;
                 }
                 let tail = b.map(|r| &r[body..n]);
-                let plain = |c: &mut [$t], w: [$t; 4]| {
-                    for (k, x) in c.iter_mut().enumerate() {
-                        *x = *x + w[0] * tail[0][k] + w[1] * tail[1][k] + w[2] * tail[2][k] + w[3] * tail[3][k];
-                    }
-                };
-                plain(&mut c0[body..], w0);
+                plain_pass(&mut c0[body..], w0, tail);
                 if two {
-                    plain(&mut c1[body..], w1);
+                    plain_pass(&mut c1[body..], w1, tail);
                 }
             }
         }

@@ -4,6 +4,7 @@
 // ratio on the page and in `window.benchLines`, which
 // `tools/bench-demo.mjs` prints from headless Chromium.
 import * as THREE from '../node_modules/three/build/three.module.js';
+import { controlsOf } from '../meaning.js';
 
 const el = document.getElementById('face');
 const out = document.getElementById('result');
@@ -40,17 +41,6 @@ async function perFrame(work) {
     last = now;
   }
   return { work: median(times), frame: median(gaps) };
-}
-
-/** The controls (name → weight) an expression moves, from the catalogue's meanings. */
-function controlsOf(Face, spec) {
-  const meanings = new Map(Face.expressionNames().map((n) => [n.name, n.meaning]));
-  const controls = new Map();
-  for (const part of spec.split(',').map((p) => p.trim())) {
-    const [name, weight = '1'] = part.split(':');
-    for (const [c, w] of meanings.get(name)) controls.set(c, (controls.get(c) ?? 0) + Number(weight) * w);
-  }
-  return controls;
 }
 
 /** The face's mesh as three.js geometry, with one relative morph target per control in `controls`. */
@@ -90,7 +80,8 @@ async function run() {
   el.removeAttribute('animate');
   const { face, view } = el;
   const Face = face.constructor;
-  const weights = STATES.map((s) => controlsOf(Face, s));
+  const names = new Map(Face.expressionNames().map((n) => [n.name, n]));
+  const weights = STATES.map((s) => controlsOf(names, s));
   const controls = [...new Set(weights.flatMap((w) => [...w.keys()]))];
 
   const renderer = new THREE.WebGLRenderer({ canvas: document.getElementById('three'), antialias: true });

@@ -289,11 +289,7 @@ export class PdeFaceElement extends HTMLElement {
   /** Sets the expression at once. Throws an Error (and keeps the face) when `spec` is bad. */
   setExpression(spec) {
     this.#requireFace();
-    const t0 = performance.now();
-    this.#face.setExpression(String(spec ?? ''));
-    record(this.#updateTimes, t0);
-    this.#settle();
-    this.#expressionChanged();
+    this.#setShown(String(spec ?? ''));
   }
 
   /**
@@ -445,13 +441,18 @@ export class PdeFaceElement extends HTMLElement {
 
   // ---- state ----------------------------------------------------------------------------------
 
+  /** Sets the face's expression at once (timed), ends a morph, tells listeners; throws for a bad `spec`. */
+  #setShown(spec) {
+    const t0 = performance.now();
+    this.#face.setExpression(spec);
+    record(this.#updateTimes, t0);
+    this.#settle();
+    this.#expressionChanged();
+  }
+
   #applyExpression(spec) {
     try {
-      const t0 = performance.now();
-      this.#face.setExpression(spec);
-      record(this.#updateTimes, t0);
-      this.#settle();
-      this.#expressionChanged();
+      this.#setShown(spec);
     } catch (e) {
       this.#report('expression', e);
     }
