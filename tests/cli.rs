@@ -199,3 +199,44 @@ fn render_writes_a_png_and_finds_a_model_files_texture_beside_it() {
     assert!(stderr(&out).contains("#rrggbb"), "{}", stderr(&out));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn mesh_glb_holds_the_welded_mesh_and_the_texture() {
+    let out = pdeface(&["mesh", "--format", "glb", "--expression", "smile"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let (doc, buffers, images) = gltf::import_slice(&out.stdout).expect("a valid glb");
+    let prim = doc.meshes().next().unwrap().primitives().next().unwrap();
+    let reader = prim.reader(|b| Some(&buffers[b.index()]));
+    assert_eq!(reader.read_positions().unwrap().count(), (9 * 30 + 1) * 41);
+    assert_eq!(reader.read_indices().unwrap().into_u32().count(), 9 * 30 * 40 * 6);
+    // james's texture, as its file has it.
+    let jpeg = image::load_from_memory(include_bytes!("../src/face/models/james/james.jpg")).unwrap();
+    assert_eq!((images[0].width, images[0].height), (jpeg.width(), jpeg.height()));
+    assert_eq!(doc.meshes().next().unwrap().name(), Some("james"));
+}
+
+#[test]
+fn render_draws_the_overlays_and_names_a_bad_one() {
+    let dir = std::env::temp_dir().join(format!("pdeface-overlay-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let shot = |name: &str, overlay: &str| {
+        let png = dir.join(name);
+        let args = ["render", "--plain", "--size", "128", "--expression", "au2-left", "--overlay", overlay, "-o"];
+        let out = pdeface(&[&args[..], &[png.to_str().unwrap()]].concat());
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        image::open(&png).unwrap().to_rgba8()
+    };
+    let (plain, curves) = (shot("plain.png", ""), shot("curves.png", "curves"));
+    // The moved curves' orange: more red than green and little blue, where
+    // the plain face has none of it.
+    let orange =
+        |img: &image::RgbaImage| img.pixels().filter(|p| p[3] > 0 && p[0] > 200 && p[1] < 170 && p[2] < 80).count();
+    assert_eq!(orange(&plain), 0);
+    assert!(orange(&curves) > 20, "{} orange pixels", orange(&curves));
+    let wire = shot("wire.png", "wireframe");
+    let changed = wire.pixels().zip(plain.pixels()).filter(|(a, b)| a != b).count();
+    assert!(changed > 500, "{changed} pixels changed by the wireframe");
+    let out = pdeface(&["render", "--overlay", "curves,grid", "-o", dir.join("x.png").to_str().unwrap()]);
+    assert!(stderr(&out).contains("unknown overlay \"grid\""), "{}", stderr(&out));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -30,7 +30,7 @@ fn render(expression: &str, yaw: f32) -> image::RgbaImage {
     let mut camera = Camera::framing(Bounds::of(mesh.positions()).unwrap());
     camera.set_angles_deg(yaw, 0.0);
     let style = Style { background: [1.0, 1.0, 1.0, 1.0], ..Style::default() };
-    let pixels = offscreen.render(data, SIZE, SIZE, &camera, &style).unwrap();
+    let pixels = offscreen.render(data, &[], SIZE, SIZE, &camera, &style).unwrap();
     image::RgbaImage::from_raw(SIZE, SIZE, pixels).unwrap()
 }
 

@@ -12,10 +12,11 @@ const status = document.getElementById('status');
 const unitsBox = document.getElementById('units');
 const backend = new URLSearchParams(location.search).get('backend');
 if (backend) face.setAttribute('backend', backend);
-// The state in the URL's hash: #model=…&expression=…&camera=yaw,pitch,zoom.
+// The state in the URL's hash: #model=…&expression=…&camera=yaw,pitch,zoom&overlay=….
 const shared = new URLSearchParams(location.hash.slice(1));
 if (shared.get('model')) face.setAttribute('model', shared.get('model'));
 if (shared.get('expression')) face.setAttribute('expression', shared.get('expression'));
+if (shared.get('overlay')) face.setAttribute('overlay', shared.get('overlay'));
 await import('./node_modules/pde-face/pde-face.js');
 
 // The groups the sliders come in, by action unit number (a presentation
@@ -274,7 +275,7 @@ stage.addEventListener('drop', (e) => {
   openModel(e.dataTransfer.files[0]);
 });
 
-/** The shareable state: model, expression, camera. */
+/** The shareable state: model, expression, camera, overlays. */
 function state() {
   const [yaw, pitch, zoom] = face.view ? [...face.view.cameraState()] : [0, 0, 1];
   const out = new URLSearchParams();
@@ -282,6 +283,7 @@ function state() {
   if (face.face?.expression) out.set('expression', face.face.expression);
   const round = (x) => Math.round(x * 100) / 100;
   if (yaw || pitch || zoom !== 1) out.set('camera', [yaw, pitch, zoom].map(round).join(','));
+  if (face.overlay) out.set('overlay', face.overlay);
   return out.toString();
 }
 
@@ -302,7 +304,7 @@ function download(blob, name) {
 
 document.getElementById('copy-expression').addEventListener('click', () => copy(face.face?.expression ?? '', 'expression'));
 document.getElementById('copy-html').addEventListener('click', () => {
-  const attrs = [['model', !face.src && face.model], ['expression', face.face?.expression]]
+  const attrs = [['model', !face.src && face.model], ['expression', face.face?.expression], ['overlay', face.overlay]]
     .filter(([, v]) => v)
     .map(([k, v]) => ` ${k}="${escapeAttribute(v)}"`)
     .join('');
@@ -317,6 +319,15 @@ document.getElementById('download-png').addEventListener('click', async () => {
 });
 document.getElementById('download-obj').addEventListener('click', () => {
   if (face.face) download(new Blob([face.face.toObj()], { type: 'model/obj' }), 'pde-face.obj');
+});
+document.getElementById('download-glb').addEventListener('click', async () => {
+  status.textContent = 'Writing the glTF…';
+  try {
+    download(await face.toGlb(), 'pde-face.glb');
+    status.textContent = '';
+  } catch (e) {
+    status.textContent = `glTF: ${e.message}`;
+  }
 });
 
 // Twice a second: the readout, and the state into the hash (replacing, not adding history).
@@ -461,3 +472,16 @@ function applyParameters() {
   }
 }
 for (const id of ['modes', 'a', 'nu', 'nv']) document.getElementById(id).addEventListener('change', applyParameters);
+
+// ---- overlays: the curves, the patches, the wireframe (the paper's Figures 1–2, live) ----------
+
+const overlayBoxes = [...document.querySelectorAll('input[name="overlay"]')];
+const shownOverlays = new Set((face.overlay ?? '').split(/\s+/));
+for (const box of overlayBoxes) {
+  box.checked = shownOverlays.has(box.value);
+  box.addEventListener('change', () => {
+    const on = overlayBoxes.filter((b) => b.checked).map((b) => b.value).join(' ');
+    if (on) face.overlay = on;
+    else face.removeAttribute('overlay');
+  });
+}

@@ -2,16 +2,17 @@
 
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use pde_face::expr::{Control, Expression, Name, Source};
+use pde_face::expr::{Control, Expression, Name, Overlay, OverlayOptions, Rig, Source};
 use pde_face::face::{self, FaceMesher, FaceModel, ModelMeta};
 use pde_face::import;
 use pde_face::pde::{
-    write_obj, MeshDocument, MeshOptions, SolverOptions, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV,
+    write_glb, write_obj, GlbTexture, MeshDocument, MeshOptions, SolverOptions, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU,
+    DEFAULT_NV,
 };
 
 #[derive(Parser)]
@@ -41,7 +42,7 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Solve the nine PDE patches and write the mesh as JSON (unwelded, patch by patch) or OBJ (welded).
+    /// Solve the nine PDE patches and write the mesh as JSON (unwelded, patch by patch), OBJ or glTF (welded).
     Mesh {
         #[command(flatten)]
         model: ModelArg,
@@ -83,6 +84,11 @@ struct RenderArgs {
     plain: bool,
     #[command(flatten)]
     grid: MeshArgs,
+    /// Lines over the face, the method laid bare, any of: "curves" (the 28 generating curves as the
+    /// surface carries them; those the expression moves in orange), "patches" (the nine patches'
+    /// outlines), "wireframe" (every mesh edge), separated by commas.
+    #[arg(long, value_name = "LIST", default_value = "")]
+    overlay: String,
     /// The PNG to write.
     #[arg(short, long, value_name = "FILE")]
     output: PathBuf,
@@ -162,10 +168,16 @@ struct MeshArgs {
 }
 
 impl MeshArgs {
+    fn options(&self) -> (SolverOptions, MeshOptions) {
+        (
+            SolverOptions::default().with_modes(self.modes).with_a(self.a),
+            MeshOptions::default().with_grid(self.nu, self.nv),
+        )
+    }
+
     /// The mesh of `face` with these parameters.
     fn mesh(&self, face: &FaceModel) -> Result<pde_face::pde::Mesh> {
-        let options = SolverOptions::default().with_modes(self.modes).with_a(self.a);
-        let mesh_options = MeshOptions::default().with_grid(self.nu, self.nv);
+        let (options, mesh_options) = self.options();
         FaceMesher::new(&options, &mesh_options).and_then(|mut m| m.mesh(face)).context("invalid solver or mesh option")
     }
 }
@@ -192,11 +204,20 @@ struct OutputArg {
 enum MeshFormat {
     Json,
     Obj,
+    /// Binary glTF 2.0, with the model's texture (the one its file names, or a built-in's) embedded.
+    Glb,
 }
 
 impl ModelArg {
     /// The model, with the expression on it.
     fn load(&self) -> Result<FaceModel> {
+        let (neutral, expression) = self.load_parts()?;
+        let name = self.model.as_deref().unwrap_or(face::BUILTIN_MODELS[0]);
+        expression.apply(&neutral).with_context(|| format!("the expression {:?} on {name}", self.expression))
+    }
+
+    /// The neutral model and the expression, apart.
+    fn load_parts(&self) -> Result<(FaceModel, Expression)> {
         let expression =
             Expression::parse(&self.expression).with_context(|| format!("the expression {:?}", self.expression))?;
         let name = self.model.as_deref().unwrap_or(face::BUILTIN_MODELS[0]);
@@ -215,7 +236,7 @@ impl ModelArg {
         for n in expression.unsupported() {
             eprintln!("pdeface: note: {} has no counterpart on this face ({}); it moves nothing", n.as_str(), n.note());
         }
-        expression.apply(&neutral).with_context(|| format!("the expression {:?} on {name}", self.expression))
+        Ok((neutral, expression))
     }
 }
 
@@ -370,32 +391,51 @@ fn parse_background(text: &str) -> Result<[f32; 4]> {
 
 /// The texture to draw: the file given; else the built-in model's own; else
 /// the one a model file names, relative to the model file.
+/// The texture's file: `explicit`, else the one the model file names
+/// (beside it), else a built-in model's own; with where it came from.
+fn texture_file(model: &ModelArg, face: &FaceModel, explicit: Option<&Path>) -> Result<Option<(Vec<u8>, String)>> {
+    let name = model.model.as_deref().unwrap_or(face::BUILTIN_MODELS[0]);
+    let named = face.meta().texture.as_deref().filter(|_| face::builtin(name).is_none());
+    let path = match (explicit, named) {
+        (Some(path), _) => path.to_path_buf(),
+        (None, Some(texture)) => Path::new(name).parent().unwrap_or(Path::new("")).join(texture),
+        (None, None) => {
+            return Ok(face::builtin_texture(name).map(|b| (b.to_vec(), format!("{name}'s built-in texture"))))
+        }
+    };
+    let bytes = std::fs::read(&path).with_context(|| format!("cannot read the texture {}", path.display()))?;
+    Ok(Some((bytes, path.display().to_string())))
+}
+
 fn load_texture(args: &RenderArgs, face: &FaceModel) -> Result<Option<image::RgbaImage>> {
     if args.plain {
         return Ok(None);
     }
-    let name = args.model.model.as_deref().unwrap_or(face::BUILTIN_MODELS[0]);
-    let named = face.meta().texture.as_deref().filter(|_| face::builtin(name).is_none());
-    let path = match (&args.texture, named) {
-        (Some(path), _) => path.clone(),
-        (None, Some(texture)) => std::path::Path::new(name).parent().unwrap_or(std::path::Path::new("")).join(texture),
-        (None, None) => {
-            return match face::builtin_texture(name) {
-                Some(bytes) => Ok(Some(image::load_from_memory(bytes).context("the built-in texture")?.to_rgba8())),
-                None => Ok(None),
-            }
-        }
-    };
-    let decoded = image::open(&path).with_context(|| format!("cannot read the texture {}", path.display()))?;
+    let Some((bytes, from)) = texture_file(&args.model, face, args.texture.as_deref())? else { return Ok(None) };
+    let decoded = image::load_from_memory(&bytes).with_context(|| format!("cannot read the texture {from}"))?;
     Ok(Some(decoded.to_rgba8()))
 }
 
 fn render_png(args: &RenderArgs) -> Result<()> {
-    use pde_face::render::{offscreen::Offscreen, Bounds, Camera, MeshData, Style};
+    use pde_face::render::{offscreen::Offscreen, Bounds, Camera, Lines, MeshData, Style};
     let face = args.model.load()?;
     let background = parse_background(&args.background)?;
     let texture = load_texture(args, &face)?;
-    let mesh = args.grid.mesh(&face)?;
+    let options = OverlayOptions::parse(&args.overlay).map_err(|e| anyhow::anyhow!("--overlay: {e}"))?;
+    let mut overlay = Overlay::new(options);
+    let mesh = if options.any() {
+        // The rig's mesh, whose mesher carries the curves the overlay draws.
+        let (neutral, expression) = args.model.load_parts()?;
+        let (solver, grid) = args.grid.options();
+        let mut rig = Rig::new(&neutral, &solver, &grid).context("invalid solver or mesh option")?;
+        let mesh = rig.mesh(&expression)?;
+        overlay.update(&rig, &expression, &mesh);
+        mesh
+    } else {
+        args.grid.mesh(&face)?
+    };
+    let lines: Vec<Lines> =
+        overlay.sets().iter().map(|s| Lines { points: s.points, segments: s.segments, colour: s.colour }).collect();
     let mut offscreen = Offscreen::new().context("cannot render")?;
     if let Some(tex) = &texture {
         offscreen.renderer().set_texture(tex.width(), tex.height(), tex.as_raw()).context("the texture")?;
@@ -407,7 +447,7 @@ fn render_png(args: &RenderArgs) -> Result<()> {
     camera.set_angles_deg(args.yaw, args.pitch);
     camera.zoom(1.0 / args.zoom);
     let style = Style { background, textured: texture.is_some(), ..Style::default() };
-    let pixels = offscreen.render(data, args.size, args.size, &camera, &style).context("cannot render")?;
+    let pixels = offscreen.render(data, &lines, args.size, args.size, &camera, &style).context("cannot render")?;
     let img = image::RgbaImage::from_raw(args.size, args.size, pixels).expect("the renderer returns size² pixels");
     img.save(&args.output).with_context(|| format!("cannot write {}", args.output.display()))?;
     eprintln!("wrote {} ({}×{} on {})", args.output.display(), args.size, args.size, offscreen.adapter());
@@ -442,6 +482,23 @@ fn run(cli: Cli) -> Result<()> {
             let MeshArgs { nu, nv, modes, a } = grid;
             let mut out = output.open()?;
             match format {
+                MeshFormat::Glb => {
+                    let texture = texture_file(&model, &face, None)?;
+                    let texture = match &texture {
+                        Some((bytes, from)) => {
+                            let mime_type = match image::guess_format(bytes) {
+                                Ok(image::ImageFormat::Png) => "image/png",
+                                Ok(image::ImageFormat::Jpeg) => "image/jpeg",
+                                _ => anyhow::bail!("the texture {from} is neither PNG nor JPEG, as glTF needs"),
+                            };
+                            Some(GlbTexture { bytes, mime_type })
+                        }
+                        None => None,
+                    };
+                    out.write_all(&write_glb((&mesh).into(), &face.meta().name, texture)?)?;
+                    out.flush()?;
+                    return Ok(());
+                }
                 MeshFormat::Json => serde_json::to_writer(&mut out, &MeshDocument::new(&mesh))?,
                 MeshFormat::Obj => {
                     let header = format!(

@@ -13,6 +13,7 @@ mod controls;
 mod designed;
 mod facs;
 mod names;
+mod overlay;
 mod paper;
 mod rig;
 
@@ -25,6 +26,7 @@ pub use controls::{Control, Side};
 pub use designed::{eye_close, eye_profile, lip_shift, Bump, Span, EYE_CLOSE, LIP_SHIFT, LIP_SHIFT_WIDTH};
 pub use facs::{facs_letter, ActionUnit, Design, Sides, ACTION_UNITS, FACS_LETTERS};
 pub use names::{arkit_names, Name, Source};
+pub use overlay::{colours, LineSet, Overlay, OverlayOptions};
 pub use paper::{brow_raise, mouth_open, smile_or_frown, zero, Displacement};
 pub use rig::Rig;
 
@@ -434,6 +436,28 @@ pub(crate) mod tests {
         let err = rig.update(&Expression::parse("paper-frown").unwrap(), &mut mesh).unwrap_err();
         assert!(matches!(err, ExprError::Invalid(_)));
         assert_eq!(mesh, before);
+    }
+
+    #[test]
+    fn the_rig_names_the_curves_a_state_moves() {
+        let james = face::builtin("james").unwrap();
+        let rig = Rig::new(&james, &SolverOptions::default(), &MeshOptions::default()).unwrap();
+        let moved = |text: &str| -> Vec<usize> {
+            let flags = rig.moved_curves(&Expression::parse(text).unwrap());
+            (1..=28).filter(|&j| flags[j - 1]).collect()
+        };
+        assert_eq!(moved(""), Vec::<usize>::new());
+        assert_eq!(moved("au12:0"), Vec::<usize>::new(), "a zero weight moves nothing");
+        let brows = moved("au2-left");
+        assert!(!brows.is_empty() && brows.iter().all(|&j| j >= 20), "the brow's curves only: {brows:?}");
+        let corner = moved("au12-right");
+        assert!(corner.contains(&7) && !corner.contains(&28), "{corner:?}");
+        // A curve is named exactly when some point of it moves.
+        let state = Expression::parse("smile, au2-left:0.5").unwrap();
+        let d = state.displacement(&james);
+        for (j, flag) in rig.moved_curves(&state).iter().enumerate() {
+            assert_eq!(*flag, d[j].iter().any(|p| *p != DVec3::ZERO), "curve {}", j + 1);
+        }
     }
 
     #[test]

@@ -63,6 +63,22 @@ impl Rig {
         moved(&self.neutral, &total)
     }
 
+    /// Which of the 28 curves the controls of `state` with a non-zero
+    /// weight move: those whose points some such control's displacement
+    /// does not leave at rest.
+    pub fn moved_curves(&self, state: &Expression) -> [bool; CURVES] {
+        let mut moved = [false; CURVES];
+        for (control, w) in state.weights() {
+            if w == 0.0 {
+                continue;
+            }
+            for (flag, curve) in moved.iter_mut().zip(&self.displacements[control.index()]) {
+                *flag |= curve.iter().any(|d| *d != glam::DVec3::ZERO);
+            }
+        }
+        moved
+    }
+
     /// A new mesh of the face in `state`.
     pub fn mesh(&mut self, state: &Expression) -> Result<Mesh, ExprError> {
         let mut mesh = self.mesher.new_mesh();

@@ -90,6 +90,49 @@ impl Mesh {
     }
 }
 
+impl Mesh {
+    /// Every edge of the grid, along v then along u, as pairs of vertex
+    /// indices (a line list): the wireframe.
+    pub fn grid_lines(&self) -> Vec<u32> {
+        let (rows, nv) = (self.rows(), self.nv);
+        let mut out = Vec::with_capacity(4 * rows * nv);
+        for r in 0..rows {
+            push_run(&mut out, (0..nv).map(|j| r * nv + j));
+        }
+        for j in 0..nv {
+            push_run(&mut out, (0..rows).map(|r| r * nv + j));
+        }
+        out
+    }
+
+    /// The outline of every patch as pairs of vertex indices: the rows where
+    /// patches meet (and the first and last), then the grid's two side
+    /// columns (v's ends).
+    pub fn patch_outlines(&self) -> Vec<u32> {
+        let (rows, nv) = (self.rows(), self.nv);
+        let mut out = Vec::new();
+        for p in 0..=self.patches {
+            let r = p * (self.nu - 1);
+            push_run(&mut out, (0..nv).map(|j| r * nv + j));
+        }
+        for j in [0, nv - 1] {
+            push_run(&mut out, (0..rows).map(|r| r * nv + j));
+        }
+        out
+    }
+}
+
+/// Appends the segments joining consecutive vertices of a polyline.
+pub fn push_run(out: &mut Vec<u32>, vertices: impl Iterator<Item = usize>) {
+    let mut last = None;
+    for k in vertices {
+        if let Some(prev) = last {
+            out.extend_from_slice(&[prev as u32, k as u32]);
+        }
+        last = Some(k);
+    }
+}
+
 /// Appends the triangles of a `rows × nv` vertex grid whose first vertex is
 /// `first`: two per quad, counter-clockwise from the side the normals face
 /// (along v, then up u).
@@ -317,6 +360,36 @@ impl Mesher {
         Ok(())
     }
 
+    /// The generating curves of the last mesh as the surface carries them:
+    /// point j of curve c is the surface at c's u-knot and the mesh's `v_j`,
+    /// which by eq. 2 with the cardinal u-functions (each 1 at its own knot,
+    /// 0 at the others) and eq. 6's remainder is the curve's own part,
+    /// `a_0 + Σ_{n=1}^{N} (a_n cos n v_j + b_n sin n v_j) + d(v_j)`, its
+    /// truncated series plus its Catmull–Rom residual. So the points lie on
+    /// the surface, through every sample of the curve that a `v_j` meets.
+    /// `out` gets `C · nv` points, curve by curve; before any mesh, every
+    /// point is at the origin.
+    pub fn curve_points(&self, out: &mut Vec<[f32; 3]>) {
+        let (nv, modes, width) = (self.mesh_options.nv, self.options.modes, 3 * self.curves);
+        out.clear();
+        if self.fit.curves() != self.curves {
+            out.resize(self.curves * nv, [0.0; 3]);
+            return;
+        }
+        for c in 0..self.curves {
+            let mean = self.fit.mean(c);
+            for j in 0..nv {
+                let d = &self.residual[j * width + 3 * c..j * width + 3 * c + 3];
+                let mut p = mean + DVec3::new(d[0], d[1], d[2]);
+                for n in 1..=modes {
+                    let (a, b) = self.fit.mode(c, n);
+                    p += a * self.cos[(n - 1) * nv + j] + b * self.sin[(n - 1) * nv + j];
+                }
+                out.push(p.as_vec3().to_array());
+            }
+        }
+    }
+
     fn check(&self, curves: &[BoundaryCurve]) -> Result<(), SolveError> {
         let samples = validate_curves(curves)?;
         self.mismatch(curves.len(), samples).map_or(Ok(()), Err)
@@ -507,6 +580,58 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    #[test]
+    fn grid_lines_and_patch_outlines_join_neighbours() {
+        let mesh =
+            Mesher::new(7, 8, &SolverOptions::default(), &MeshOptions::default().with_grid(4, 3)).unwrap().new_mesh();
+        // 2 patches of 4 rows, welded: 7 rows of 3.
+        let lines = mesh.grid_lines();
+        assert_eq!(lines.len(), 2 * (7 * 2 + 3 * 6));
+        assert_eq!(&lines[..4], &[0, 1, 1, 2]);
+        assert_eq!(&lines[2 * 14..2 * 14 + 2], &[0, 3]);
+        for pair in lines.chunks(2) {
+            let (a, b) = (pair[0] as usize, pair[1] as usize);
+            let (ra, ja, rb, jb) = (a / 3, a % 3, b / 3, b % 3);
+            assert!((ra == rb && jb == ja + 1) || (ja == jb && rb == ra + 1), "{a}–{b} are not neighbours");
+        }
+        // Rows 0, 3 and 6, then columns 0 and 2.
+        let outline = mesh.patch_outlines();
+        assert_eq!(&outline[..12], &[0, 1, 1, 2, 9, 10, 10, 11, 18, 19, 19, 20]);
+        assert_eq!(&outline[12..14], &[0, 3]);
+        assert_eq!(outline.len(), 12 + 2 * 2 * 6);
+        assert_eq!(outline.last(), Some(&20));
+    }
+
+    #[test]
+    fn curve_points_are_the_surface_at_each_curves_knot() {
+        let curves = smooth_chain(28, 46, CurveShape::Wavy);
+        let options = SolverOptions::default();
+        let mo = MeshOptions::default().with_grid(13, 17);
+        let mut mesher = Mesher::new(28, 46, &options, &mo).unwrap();
+        let mut points = Vec::new();
+        mesher.curve_points(&mut points);
+        assert_eq!(points, vec![[0.0; 3]; 28 * 17], "before any mesh");
+        let mesh = mesher.mesh(&curves).unwrap();
+        let surface = Surface::new(&curves, &options).unwrap();
+        mesher.curve_points(&mut points);
+        assert_eq!(points.len(), 28 * 17);
+        for c in 0..28 {
+            // Curve c is knot l of patch p (the last knot of the patch below
+            // for a shared curve: the same point).
+            let (p, l) = if c == 27 { (8, 3) } else { (c / 3, c % 3) };
+            for j in 0..17 {
+                let want = surface.eval(p, options.u_knots[l], mo.v_at(j)).position.as_vec3();
+                let got = Vec3::from(points[c * 17 + j]);
+                assert!((got - want).abs().max_element() < 1e-5, "curve {c}, v_{j}: {got} vs {want}");
+            }
+        }
+        // The knots at patch joins are rows of the mesh (to rounding).
+        for j in 0..17 {
+            let row = Vec3::from(mesh.positions()[mesh.vertex(1, 0, j)]);
+            assert!((Vec3::from(points[3 * 17 + j]) - row).abs().max_element() < 1e-5);
         }
     }
 

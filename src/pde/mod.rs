@@ -13,6 +13,8 @@ mod error;
 mod export;
 mod fourier;
 mod gemm;
+#[cfg(feature = "gltf-export")]
+mod glb;
 mod kernels;
 mod mesh;
 mod options;
@@ -25,7 +27,9 @@ pub use basis::{Group, GroupKind, UBasis};
 pub use error::SolveError;
 pub use export::{write_obj, MeshDocument};
 pub use fourier::{sample_parameter, BoundaryCurve, CurveFit, CurveSeries, SeriesPlan};
-pub use mesh::{Mesh, Mesher};
+#[cfg(feature = "gltf-export")]
+pub use glb::{write_glb, GlbTexture, GltfError, MeshArrays};
+pub use mesh::{push_run, Mesh, Mesher};
 pub use options::{
     MeshOptions, SolverOptions, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV, DEFAULT_U_KNOTS, DEFAULT_V_RANGE,
     MAX_GRID,

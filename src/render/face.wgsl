@@ -12,7 +12,7 @@
 
 struct Uniforms {
     view_proj: mat4x4<f32>,
-    // xyz: the camera's position; w unused.
+    // xyz: the camera's position; w: how far lines are drawn towards it (lines.rs).
     eye: vec4<f32>,
     // xyz: towards the key light; w: its intensity.
     key: vec4<f32>,
@@ -82,4 +82,27 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
 
     let color = albedo * (diffuse + ambient) + specular;
     return vec4<f32>(color, 1.0);
+}
+
+// Lines over the face (see lines.rs): one colour per set, linear and
+// premultiplied, each point drawn a little towards the eye so that a line
+// on the surface stays in front of it.
+
+struct LineOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) colour: vec4<f32>,
+};
+
+@vertex
+fn vs_line(@location(0) position: vec3<f32>, @location(1) colour: vec4<f32>) -> LineOut {
+    var out: LineOut;
+    let lifted = mix(position, u.eye.xyz, u.eye.w);
+    out.clip = u.view_proj * vec4<f32>(lifted, 1.0);
+    out.colour = colour;
+    return out;
+}
+
+@fragment
+fn fs_line(in: LineOut) -> @location(0) vec4<f32> {
+    return in.colour;
 }

@@ -15,6 +15,7 @@
 //! same pixels.
 
 pub mod camera;
+mod lines;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod offscreen;
 mod readback;
@@ -26,7 +27,10 @@ use glam::Vec3;
 use wgpu::util::DeviceExt;
 
 pub use camera::{Bounds, Camera};
+pub use lines::{Lines, LIFT};
 pub use readback::Readback;
+
+use lines::GpuLines;
 
 /// What went wrong in the renderer, or with what it was given.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
@@ -53,6 +57,8 @@ pub enum RenderError {
     Surface(String),
     #[error("reading the frame back failed: {0}")]
     Readback(String),
+    #[error("the lines: {0}")]
+    Lines(String),
 }
 
 /// A mesh as the renderer takes it: parallel vertex arrays and a triangle list.
@@ -157,7 +163,7 @@ impl Uniforms {
         let base = style.base.map(srgb_to_linear);
         Uniforms {
             view_proj: camera.view_proj(aspect).to_cols_array_2d(),
-            eye: eye.extend(1.0).to_array(),
+            eye: eye.extend(LIFT).to_array(),
             key: key.extend(style.key).to_array(),
             fill: fill.extend(style.fill).to_array(),
             shading: [style.ambient, style.specular, style.wrap, if style.textured { 1.0 } else { 0.0 }],
@@ -218,12 +224,14 @@ pub struct Renderer {
     format: wgpu::TextureFormat,
     samples: u32,
     pipeline: wgpu::RenderPipeline,
+    line_pipeline: wgpu::RenderPipeline,
     layout: wgpu::BindGroupLayout,
     uniforms: wgpu::Buffer,
     sampler: wgpu::Sampler,
     bind_group: wgpu::BindGroup,
     has_texture: bool,
     mesh: Option<GpuMesh>,
+    lines: Vec<GpuLines>,
     targets: Option<Targets>,
 }
 
@@ -309,6 +317,45 @@ impl Renderer {
             multiview_mask: None,
             cache: None,
         });
+        let colour = [wgpu::VertexAttribute { format: wgpu::VertexFormat::Float32x4, offset: 0, shader_location: 1 }];
+        let line_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("pde-face line pipeline"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_line"),
+                compilation_options: Default::default(),
+                buffers: &[
+                    buffer(12, &position),
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: 16,
+                        step_mode: wgpu::VertexStepMode::Instance,
+                        attributes: &colour,
+                    }),
+                ],
+            },
+            primitive: wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::LineList, ..Default::default() },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(false),
+                depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: wgpu::MultisampleState { count: samples, ..Default::default() },
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_line"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format,
+                    blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("pde-face uniforms"),
             size: std::mem::size_of::<Uniforms>() as u64,
@@ -332,12 +379,14 @@ impl Renderer {
             format,
             samples,
             pipeline,
+            line_pipeline,
             layout,
             uniforms,
             sampler,
             bind_group,
             has_texture: false,
             mesh: None,
+            lines: Vec::new(),
             targets: None,
         }
     }
@@ -370,8 +419,9 @@ impl Renderer {
         self.mesh.as_ref().map_or(0, |m| m.vertices)
     }
 
-    /// Replaces the mesh (new buffers), after [`MeshData::validate`]. On an
-    /// error the mesh drawn so far stays.
+    /// Replaces the mesh (new buffers), after [`MeshData::validate`], and
+    /// clears the lines (which may name its vertices). On an error the mesh
+    /// drawn so far stays, with its lines.
     pub fn set_mesh(&mut self, mesh: MeshData<'_>) -> Result<(), RenderError> {
         mesh.validate()?;
         let buffer = |label, contents: &[u8], usage| {
@@ -390,6 +440,66 @@ impl Renderer {
             vertices: mesh.positions.len(),
             index_count: mesh.indices.len() as u32,
         });
+        self.lines.clear();
+        Ok(())
+    }
+
+    /// Sets the lines drawn over the mesh (see [`Lines`]), after checking
+    /// every set against the mesh being drawn. Sets of the same sizes as the
+    /// last call's, in the same places, are written into the buffers they
+    /// had; an animation's overlay allocates nothing. On an error the lines
+    /// drawn so far stay.
+    pub fn set_lines(&mut self, sets: &[Lines<'_>]) -> Result<(), RenderError> {
+        let vertices = self.vertices();
+        for (k, set) in sets.iter().enumerate() {
+            set.validate(vertices).map_err(|e| RenderError::Lines(format!("set {k}: {e}")))?;
+        }
+        let device = &self.device;
+        let buffer = |label, contents: &[u8], usage| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage: usage | wgpu::BufferUsages::COPY_DST,
+            })
+        };
+        self.lines.truncate(sets.len());
+        for (k, set) in sets.iter().enumerate() {
+            let colour = set.linear_colour();
+            let own = set.points;
+            match self.lines.get_mut(k).filter(|gpu| gpu.fits(set)) {
+                Some(gpu) => {
+                    if let (Some((points, _)), Some(own)) = (&gpu.points, own) {
+                        self.queue.write_buffer(points, 0, bytemuck::cast_slice(own));
+                    }
+                    if gpu.written != set.segments {
+                        self.queue.write_buffer(&gpu.segments, 0, bytemuck::cast_slice(set.segments));
+                        gpu.written.copy_from_slice(set.segments);
+                    }
+                    self.queue.write_buffer(&gpu.colour, 0, bytemuck::bytes_of(&colour));
+                }
+                None => {
+                    let vertex = wgpu::BufferUsages::VERTEX;
+                    // A buffer may not be empty: an empty set keeps one unused index.
+                    let segments: &[u32] = if set.segments.is_empty() { &[0] } else { set.segments };
+                    let gpu = GpuLines {
+                        points: own.map(|p| (buffer("pde-face line points", bytemuck::cast_slice(p), vertex), p.len())),
+                        segments: buffer(
+                            "pde-face line segments",
+                            bytemuck::cast_slice(segments),
+                            wgpu::BufferUsages::INDEX,
+                        ),
+                        ends: set.segments.len(),
+                        written: set.segments.to_vec(),
+                        colour: buffer("pde-face line colour", bytemuck::bytes_of(&colour), vertex),
+                    };
+                    if k < self.lines.len() {
+                        self.lines[k] = gpu;
+                    } else {
+                        self.lines.push(gpu);
+                    }
+                }
+            }
+        }
         Ok(())
     }
 
@@ -493,6 +603,14 @@ impl Renderer {
                 pass.set_vertex_buffer(2, mesh.uvs.slice(..));
                 pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+                pass.set_pipeline(&self.line_pipeline);
+                for set in self.lines.iter().filter(|set| set.ends > 0) {
+                    let points = set.points.as_ref().map_or(&mesh.positions, |p| &p.0);
+                    pass.set_vertex_buffer(0, points.slice(..));
+                    pass.set_vertex_buffer(1, set.colour.slice(..));
+                    pass.set_index_buffer(set.segments.slice(..), wgpu::IndexFormat::Uint32);
+                    pass.draw_indexed(0..set.ends as u32, 0, 0..1);
+                }
             }
         }
         if let Some((staging, _)) = staging {

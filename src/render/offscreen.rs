@@ -6,7 +6,7 @@
 //! through EGL from `libegl-mesa0`); `WGPU_BACKEND=vulkan` or `gl` picks one,
 //! `WGPU_ADAPTER_NAME` a named adapter, as wgpu reads them.
 
-use super::{required_limits, sample_count, Camera, MeshData, RenderError, Renderer, Style};
+use super::{required_limits, sample_count, Camera, Lines, MeshData, RenderError, Renderer, Style};
 
 /// The offscreen target's format: sRGB, so the bytes read back are the
 /// encoded colours a PNG stores.
@@ -66,10 +66,12 @@ impl Offscreen {
     }
 
     /// Draws `mesh` (with the texture set on [`Offscreen::renderer`], if
-    /// any) at `width × height` and returns the RGBA pixels, rows from the top.
+    /// any) and `lines` over it at `width × height` and returns the RGBA
+    /// pixels, rows from the top.
     pub fn render(
         &mut self,
         mesh: MeshData<'_>,
+        lines: &[Lines<'_>],
         width: u32,
         height: u32,
         camera: &Camera,
@@ -77,6 +79,7 @@ impl Offscreen {
     ) -> Result<Vec<u8>, RenderError> {
         self.renderer.check_frame_size(width, height)?;
         self.renderer.set_mesh(mesh)?;
+        self.renderer.set_lines(lines)?;
         let frame = self.renderer.draw_for_readback(width, height, camera, style)?;
         let (sender, receiver) = std::sync::mpsc::channel();
         frame.map(move |result| {

@@ -7,6 +7,8 @@ use wasm_bindgen::prelude::*;
 
 use crate::expr::{Blinker, Easing, ExprError, Expression, Rig, Timeline};
 use crate::face::{self, FaceMesher, FaceModel};
+#[cfg(feature = "gltf-export")]
+use crate::pde::{write_glb, GlbTexture, MeshArrays};
 use crate::pde::{write_obj, Mesh, MeshOptions, SolverOptions};
 
 /// A distinct number for each face made, so that a view can tell faces apart.
@@ -239,12 +241,58 @@ impl Face {
         String::from_utf8(out).expect("OBJ text is UTF-8")
     }
 
+    /// The mesh as binary glTF 2.0 (`.glb`, in metres; see
+    /// `pde::write_glb`), with `texture`'s file bytes (`mimeType`
+    /// "image/jpeg" or "image/png") as its base colour when given.
+    #[cfg(feature = "gltf-export")]
+    #[wasm_bindgen(js_name = toGlb)]
+    pub fn to_glb(&self, texture: Option<Vec<u8>>, mime_type: Option<String>) -> Result<Vec<u8>, JsError> {
+        glb((&self.mesh).into(), &self.name(), texture, mime_type)
+    }
+
     /// The names in the expression that move nothing on this face (tracker
     /// names with no counterpart), to report rather than drop.
     #[wasm_bindgen(js_name = unsupportedNames)]
     pub fn unsupported_names(&self) -> Vec<String> {
         self.target.unsupported().map(|n| n.as_str().to_string()).collect()
     }
+}
+
+/// A glTF of `mesh` with the texture file `texture` of `mime_type`.
+#[cfg(feature = "gltf-export")]
+fn glb(
+    mesh: MeshArrays<'_>,
+    name: &str,
+    texture: Option<Vec<u8>>,
+    mime_type: Option<String>,
+) -> Result<Vec<u8>, JsError> {
+    let mime_type = mime_type.unwrap_or_default();
+    let texture = texture.as_deref().map(|bytes| GlbTexture { bytes, mime_type: &mime_type });
+    write_glb(mesh, name, texture).map_err(js_error)
+}
+
+/// A mesh's arrays as `Face.mesh()` gives them (x y z, x y z, U V per
+/// vertex, three indices per triangle) as binary glTF 2.0, named `name`,
+/// with a texture file as its base colour when given: the widget's
+/// `toGlb()` hands its face's mesh to the solver build through this.
+#[cfg(feature = "gltf-export")]
+#[wasm_bindgen(js_name = meshToGlb)]
+pub fn mesh_to_glb(
+    positions: &[f32],
+    normals: &[f32],
+    uvs: &[f32],
+    indices: &[u32],
+    name: &str,
+    texture: Option<Vec<u8>>,
+    mime_type: Option<String>,
+) -> Result<Vec<u8>, JsError> {
+    let (positions, p_rest) = positions.as_chunks::<3>();
+    let (normals, n_rest) = normals.as_chunks::<3>();
+    let (uvs, t_rest) = uvs.as_chunks::<2>();
+    if !(p_rest.is_empty() && n_rest.is_empty() && t_rest.is_empty()) {
+        return Err(JsError::new("meshToGlb: positions and normals come in threes, uvs in twos"));
+    }
+    glb(MeshArrays { positions, normals, uvs, indices }, name, texture, mime_type)
 }
 
 /// Rust-side helpers, for the view and the tests.
@@ -285,6 +333,16 @@ impl Face {
     /// The mesh, for the renderer.
     pub fn mesh_ref(&self) -> &Mesh {
         &self.mesh
+    }
+
+    /// The rig, whose mesher made the mesh (for the overlays).
+    pub fn rig(&self) -> &Rig {
+        &self.rig
+    }
+
+    /// The expression on the mesh now.
+    pub fn shown(&self) -> &Expression {
+        &self.shown
     }
 
     /// (face, shape, positions) versions: a view re-uploads what changed.

@@ -15,6 +15,8 @@ mod face;
 #[cfg(feature = "widget")]
 mod view;
 
+#[cfg(feature = "gltf-export")]
+pub use face::mesh_to_glb;
 pub use face::Face;
 #[cfg(feature = "widget")]
 pub use view::View;

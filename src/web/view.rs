@@ -11,7 +11,8 @@ use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
 use super::face::Face;
-use crate::render::{self, Bounds, Camera, MeshData, Renderer, Style};
+use crate::expr::{Overlay, OverlayOptions};
+use crate::render::{self, Bounds, Camera, Lines, MeshData, Renderer, Style};
 
 /// A canvas, the renderer drawing on it, and the camera.
 #[wasm_bindgen]
@@ -29,6 +30,9 @@ pub struct View {
     breath: f32,
     /// The face versions on the GPU (see [`Face::versions`]).
     uploaded: Option<(u64, u64, u64)>,
+    /// The lines over the face, and the face versions they were made for.
+    overlay: Overlay,
+    overlaid: Option<(u64, u64, u64)>,
     /// The first GPU error or device loss since the last draw, reported by
     /// wgpu's callbacks (whose default would panic, aborting the wasm).
     gpu_error: Arc<Mutex<Option<String>>>,
@@ -138,6 +142,8 @@ impl View {
             style: Style::default(),
             breath: 0.0,
             uploaded: None,
+            overlay: Overlay::default(),
+            overlaid: None,
             gpu_error,
         })
     }
@@ -195,6 +201,20 @@ impl View {
         self.style.textured = on;
     }
 
+    /// Lines over the face: any of "curves" (the 28 generating curves; those
+    /// the expression moves in orange), "patches" (the nine patches'
+    /// outlines) and "wireframe", separated by spaces or commas; "" for
+    /// none. An unknown name is an error and the overlay stays.
+    #[wasm_bindgen(js_name = setOverlay)]
+    pub fn set_overlay(&mut self, names: &str) -> Result<(), JsError> {
+        let options = OverlayOptions::parse(names).map_err(|e| JsError::new(&format!("overlay: {e}")))?;
+        if options != self.overlay.options() {
+            self.overlay = Overlay::new(options);
+            self.overlaid = None;
+        }
+        Ok(())
+    }
+
     /// Turns the camera by radians (a drag): yaw about the vertical, pitch up.
     pub fn orbit(&mut self, yaw: f32, pitch: f32) {
         if let (Some(camera), true) = (&mut self.camera, yaw.is_finite() && pitch.is_finite()) {
@@ -238,9 +258,11 @@ impl View {
         self.breath = if lift.is_finite() { lift.clamp(-0.05, 0.05) } else { 0.0 };
     }
 
-    /// Draws `face` (uploading its mesh if it changed since the last draw).
+    /// Draws `face` (uploading its mesh, and its overlay, if they changed
+    /// since the last draw).
     pub fn draw(&mut self, face: &Face) -> Result<(), JsError> {
         self.upload(face)?;
+        self.lay_over(face)?;
         let frame = match self.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(frame) | wgpu::CurrentSurfaceTexture::Suboptimal(frame) => frame,
             wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => return Ok(()),
@@ -265,6 +287,21 @@ impl View {
 }
 
 impl View {
+    /// Remakes the overlay's lines for a new face version or new options.
+    fn lay_over(&mut self, face: &Face) -> Result<(), JsError> {
+        let versions = face.versions();
+        if self.overlaid == Some(versions) {
+            return Ok(());
+        }
+        self.overlay.update(face.rig(), face.shown(), face.mesh_ref());
+        let sets = self.overlay.sets();
+        let lines: Vec<Lines> =
+            sets.iter().map(|s| Lines { points: s.points, segments: s.segments, colour: s.colour }).collect();
+        self.renderer.set_lines(&lines).map_err(|e| err("the overlay", e))?;
+        self.overlaid = Some(versions);
+        Ok(())
+    }
+
     fn aim(camera: &mut Camera, (yaw, pitch, zoom): (f32, f32, f32)) {
         camera.set_angles_deg(yaw, pitch);
         camera.distance = camera.framing;

@@ -85,10 +85,24 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.equal(await page.locator('input[data-name="au12"] + output').textContent(), 'C');
     await page.screenshot({ path: join(ARTIFACTS, `demo-${backend}-au12.png`), fullPage: true });
 
-    // A preset morphs there, and its action units show on the sliders.
+    // A preset morphs there: the frames differ while it runs, then settle;
+    // and its action units show on the sliders. (The element's own
+    // screenshots, so that the frames are the page's as shown.)
+    await page.selectOption('#duration', '2500');
     await page.click('button[data-spec="happiness"]');
-    await page.waitForFunction(() => document.getElementById('expression').value === 'happiness');
+    const shots = [];
+    while (shots.length < 12 && (await page.evaluate(() => document.getElementById('face').face.animating))) {
+      shots.push(await page.locator('#face').screenshot());
+    }
     await page.waitForFunction(() => !document.getElementById('face').face.animating);
+    const distinct = new Set(shots.map((b) => b.toString('base64'))).size;
+    t.diagnostic(`the morph to happiness: ${distinct} distinct frames of ${shots.length} taken while it ran`);
+    assert.ok(distinct >= 2, `the morph shows moving frames (${distinct} of ${shots.length})`);
+    await page.waitForTimeout(200);
+    const [settled1, settled2] = [await page.locator('#face').screenshot(), await page.locator('#face').screenshot()];
+    assert.ok(settled1.equals(settled2), 'after the morph the frames settle');
+    await page.selectOption('#duration', '600');
+    await page.waitForFunction(() => document.getElementById('expression').value === 'happiness');
     assert.equal(await page.locator('input[data-name="au6"]').inputValue(), '1');
     await page.screenshot({ path: join(ARTIFACTS, `demo-${backend}-happiness.png`), fullPage: true });
     await page.click('#neutral');
@@ -155,6 +169,49 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.deepEqual(restored, { expression: 'au2:0.4', camera: [20, 5, 1.2], au2: '0.4' }, `from ${hash}`);
     assert.deepEqual(again.problems, []);
     await again.close();
+
+    // The overlays: the generating curves (the ones AU2 moves in orange),
+    // then the wireframe; a bad overlay name is reported and the face kept.
+    const orange = (f) => {
+      let n = 0;
+      for (let i = 0; i < f.data.length; i += 4) if (f.data[i + 3] > 0 && f.data[i] > 200 && f.data[i + 1] < 170 && f.data[i + 2] < 80) n++;
+      return n;
+    };
+    const bare = await page.evaluate(frame);
+    await page.check('input[name="overlay"][value="curves"]');
+    await page.waitForFunction(() => document.getElementById('face').overlay === 'curves');
+    const curves = await page.evaluate(frame);
+    t.diagnostic(`orange (moved-curve) pixels: ${orange(bare)} bare, ${orange(curves)} with the curves shown`);
+    assert.ok(orange(bare) < 5 && orange(curves) > 50, `${orange(bare)} → ${orange(curves)}`);
+    await page.check('input[name="overlay"][value="wireframe"]');
+    await page.check('input[name="overlay"][value="patches"]');
+    await page.waitForFunction(() => document.getElementById('face').overlay === 'curves patches wireframe');
+    const wire = await page.evaluate(frame);
+    assert.ok(regionDiff(curves, wire, [0.2, 0.3, 0.8, 0.6]) > 2, 'the wireframe shows');
+    await page.screenshot({ path: join(ARTIFACTS, `demo-${backend}-overlays.png`), fullPage: true });
+    const refused = await page.evaluate(
+      () =>
+        new Promise((resolve) => {
+          const el = document.getElementById('face');
+          el.addEventListener('error', (e) => resolve(`${e.detail.type}: ${e.detail.message}`), { once: true });
+          el.overlay = 'curves grid';
+        }),
+    );
+    assert.match(refused, /^attribute: overlay: unknown overlay "grid"/);
+    for (const box of ['curves', 'patches', 'wireframe']) await page.uncheck(`input[name="overlay"][value="${box}"]`);
+    await page.waitForFunction(() => document.getElementById('face').overlay === null);
+    assert.ok(regionDiff(bare, await page.evaluate(frame), [0, 0, 1, 1]) < 0.5, 'no overlay: the bare face again');
+
+    // Download glTF: a binary glTF of the mesh shown, with its texture in it.
+    const [download] = await Promise.all([page.waitForEvent('download'), page.click('#download-glb')]);
+    const glb = await (await import('node:fs/promises')).readFile(await download.path());
+    assert.equal(glb.subarray(0, 4).toString(), 'glTF');
+    assert.equal(glb.readUInt32LE(8), glb.length, 'the header gives the file length');
+    const doc = JSON.parse(glb.subarray(20, 20 + glb.readUInt32LE(12)).toString());
+    const vertices = await page.evaluate(() => document.getElementById('face').face.vertexCount);
+    assert.equal(doc.accessors[0].count, vertices);
+    assert.equal(doc.images?.[0]?.mimeType, 'image/jpeg', 'james.jpg embedded');
+    t.diagnostic(`glTF: ${glb.length} bytes, ${doc.accessors[0].count} vertices, ${doc.accessors[3].count / 3} triangles`);
 
     // The readout shows medians once the face has drawn.
     await page.waitForFunction(() => /update [\d.]+ ms · frame [\d.]+ ms/.test(document.getElementById('readout').textContent));

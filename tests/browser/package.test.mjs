@@ -42,10 +42,10 @@ test('the tarball holds the element, the three wasm variants, the textures and t
   assert.ok(!files.some((f) => f.startsWith('sizes')), 'build reports stay out of the tarball');
 });
 
-test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, clear errors', () => {
+test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glTF, clear errors', () => {
   const dir = install('node-app');
   writeFileSync(join(dir, 'main.js'), `
-    import { Face, buildInfo } from 'pde-face';
+    import { Face, buildInfo, meshToGlb } from 'pde-face';
     const face = new Face();
     face.setExpression('smile:0.8, blink');
     const { positions, normals, uvs, indices } = face.mesh();
@@ -60,6 +60,9 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, cle
       au30: Face.actionUnits().find((u) => u.number === 30),
       happiness: Face.expressionNames().find((n) => n.name === 'happiness'),
       letters: [0, 0.2, 0.6, 1].map((x) => Face.facsLetter(x)),
+      glb: [...face.toGlb().subarray(0, 4)].map((b) => String.fromCharCode(b)).join(''),
+      glbOf: meshToGlb(positions, normals, uvs, indices, face.name).join() === face.toGlb().join(),
+      glbError: (() => { try { meshToGlb(positions, normals, uvs.subarray(2), indices, 'x'); } catch (e) { return e.message; } })(),
     }));`);
   const r = JSON.parse(sh('node', ['main.js'], dir));
   assert.match(r.info, /solver$/);
@@ -77,6 +80,10 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, cle
   assert.deepEqual(r.happiness.source, 'emfacs');
   assert.ok(r.happiness.meaning.some(([c, w]) => c.startsWith('au12') && w === 1), JSON.stringify(r.happiness));
   assert.deepEqual(r.letters, [null, 'A', 'C', 'E']);
+  // glTF: from the face, or from its arrays; bad arrays are refused.
+  assert.equal(r.glb, 'glTF');
+  assert.ok(r.glbOf, 'meshToGlb of the face\'s arrays is its toGlb');
+  assert.match(r.glbError, /texture coordinates/);
 });
 
 /** Serves `dir`, opens its index.html and waits for the page's <pde-face>; returns the event and console problems. */

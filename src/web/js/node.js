@@ -5,8 +5,8 @@
 //   face.setExpression('smile:0.8, blink');
 //   const { positions, normals, uvs, indices } = face.mesh();
 import { readFileSync } from 'node:fs';
-import { initSync, Face, buildInfo, enablePanicMessages } from './wasm/solver/pde_face.js';
+import { initSync, Face, buildInfo, enablePanicMessages, meshToGlb } from './wasm/solver/pde_face.js';
 
 initSync({ module: readFileSync(new URL('./wasm/solver/pde_face_bg.wasm', import.meta.url)) });
 
-export { Face, buildInfo, enablePanicMessages };
+export { Face, buildInfo, enablePanicMessages, meshToGlb };

@@ -41,6 +41,8 @@ export declare class Face {
   mesh(): { positions: Float32Array; normals: Float32Array; uvs: Float32Array; indices: Uint32Array };
   /** The mesh as Wavefront OBJ text. */
   toObj(): string;
+  /** The mesh as binary glTF 2.0 (in metres), with a texture file (PNG or JPEG) as its base colour when given. Solver build only (Node, `pde-face/solver`). */
+  toGlb?(texture?: Uint8Array, mimeType?: 'image/png' | 'image/jpeg'): Uint8Array;
   /** Names in the expression that move nothing on this face (tracker names with no counterpart). */
   unsupportedNames(): string[];
   /** Frees the wasm memory now (otherwise when garbage-collected). */
@@ -60,6 +62,8 @@ export declare class View {
   setTexture(width: number, height: number, rgba: Uint8Array): void;
   setBackground(r: number, g: number, b: number, a: number): void;
   setTextured(on: boolean): void;
+  /** Lines over the face: any of "curves" (the 28 generating curves; those the expression moves in orange), "patches", "wireframe"; "" for none. Throws for an unknown name. */
+  setOverlay(names: string): void;
   orbit(yaw: number, pitch: number): void;
   zoom(factor: number): void;
   setCamera(yawDeg: number, pitchDeg: number, zoom: number): void;
@@ -72,8 +76,23 @@ export declare class View {
 export declare function buildInfo(): string;
 export declare function enablePanicMessages(): void;
 
+/**
+ * A mesh's arrays, as `Face.mesh()` gives them, as binary glTF 2.0 named
+ * `name`, with a texture file (PNG or JPEG) as its base colour when given.
+ * Solver build only (Node, `pde-face/solver`).
+ */
+export declare function meshToGlb(
+  positions: Float32Array,
+  normals: Float32Array,
+  uvs: Float32Array,
+  indices: Uint32Array,
+  name: string,
+  texture?: Uint8Array,
+  mimeType?: 'image/png' | 'image/jpeg',
+): Uint8Array;
+
 /** The solver-only API in a browser (`pde-face/solver`). */
-export declare function loadSolver(): Promise<{ Face: typeof Face; buildInfo: typeof buildInfo }>;
+export declare function loadSolver(): Promise<{ Face: typeof Face; buildInfo: typeof buildInfo; meshToGlb: typeof meshToGlb }>;
 
 /** Loads a renderer's wasm ("auto": WebGPU where it has an adapter, else WebGL2). */
 export declare function loadBackend(
@@ -141,6 +160,8 @@ export declare class PdeFaceElement extends HTMLElement {
   backend: string | null;
   /** "transparent" (default) or #rgb / #rrggbb / #rrggbbaa. */
   background: string | null;
+  /** Lines over the face, the method laid bare: any of "curves", "patches", "wireframe", space-separated. */
+  overlay: string | null;
   /** The renderer in use once loaded. */
   readonly renderer: 'webgpu' | 'webgl2' | null;
   readonly loaded: boolean;
@@ -156,6 +177,8 @@ export declare class PdeFaceElement extends HTMLElement {
   /** Resolves on arrival (or when another change takes over); rejects, keeping the face, for a bad spec or options. */
   animateTo(spec: string, options?: AnimateOptions): Promise<void>;
   toBlob(type?: string, quality?: number): Promise<Blob>;
+  /** The mesh shown as binary glTF (model/gltf-binary, in metres) with the texture in use; the first call loads the solver build. */
+  toGlb(): Promise<Blob>;
   addEventListener(type: 'error', listener: (e: CustomEvent<PdeFaceErrorDetail>) => void, options?: boolean | AddEventListenerOptions): void;
   addEventListener(type: 'load', listener: (e: CustomEvent<{ renderer: 'webgpu' | 'webgl2'; adapter: string }>) => void, options?: boolean | AddEventListenerOptions): void;
   addEventListener(type: 'expression-change', listener: (e: CustomEvent<{ expression: string }>) => void, options?: boolean | AddEventListenerOptions): void;

@@ -99,6 +99,24 @@ async function decodeImage(url) {
   return { width: bitmap.width, height: bitmap.height, rgba: new Uint8Array(data.buffer) };
 }
 
+/**
+ * A texture file's bytes as glTF takes them: PNG or JPEG as they are, any
+ * other image the browser reads re-encoded as PNG.
+ */
+async function textureFile(url) {
+  const response = await fetch(url);
+  if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
+  const blob = await response.blob();
+  const bytes = new Uint8Array(await blob.arrayBuffer());
+  if (bytes[0] === 0x89 && bytes[1] === 0x50 && bytes[2] === 0x4e && bytes[3] === 0x47) return { bytes, mime: 'image/png' };
+  if (bytes[0] === 0xff && bytes[1] === 0xd8) return { bytes, mime: 'image/jpeg' };
+  const bitmap = await createImageBitmap(blob);
+  const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+  canvas.getContext('2d').drawImage(bitmap, 0, 0);
+  const png = await canvas.convertToBlob({ type: 'image/png' });
+  return { bytes: new Uint8Array(await png.arrayBuffer()), mime: 'image/png' };
+}
+
 /** `#rgb`, `#rrggbb`, `#rrggbbaa` or `transparent` as straight-alpha sRGB in [0, 1]. */
 function parseColor(text) {
   const t = (text ?? '').trim().toLowerCase();
@@ -136,7 +154,7 @@ function styleSheet() {
 
 const ATTRIBUTES = [
   'src', 'model', 'expression', 'alt', 'camera-controls', 'auto-rotate', 'animate', 'loading', 'poster',
-  'backend', 'background',
+  'backend', 'background', 'overlay',
 ];
 const BOOLEAN = new Set(['camera-controls', 'auto-rotate', 'animate']);
 const camel = (a) => a.replace(/-([a-z])/g, (_, c) => c.toUpperCase());
@@ -153,6 +171,7 @@ export class PdeFaceElement extends HTMLElement {
   #backend = null; // { backend, api }
   #face = null;
   #view = null;
+  #textureUrl = null; // the texture shown, for toGlb
   #started = null;
   #frame = 0;
   #dirty = true;
@@ -279,6 +298,9 @@ export class PdeFaceElement extends HTMLElement {
       case 'background':
         this.#applyBackground();
         break;
+      case 'overlay':
+        this.#applyOverlay();
+        break;
       default:
         this.#wake();
     }
@@ -320,6 +342,20 @@ export class PdeFaceElement extends HTMLElement {
     return new Promise((resolve, reject) =>
       this.#canvas.toBlob((b) => (b ? resolve(b) : reject(new Error('the canvas gave no image'))), type, quality),
     );
+  }
+
+  /**
+   * The mesh shown now as binary glTF 2.0 (a Blob of model/gltf-binary,
+   * in metres), with the texture in use embedded. The first call loads the
+   * solver build (about 170 KB gzipped), which writes it.
+   */
+  async toGlb() {
+    this.#requireFace();
+    const { meshToGlb } = await (await import('./solver.js')).loadSolver();
+    const { positions, normals, uvs, indices } = this.#face.mesh();
+    const texture = this.#textureUrl ? await textureFile(this.#textureUrl) : null;
+    const glb = meshToGlb(positions, normals, uvs, indices, this.#face.name, texture?.bytes, texture?.mime);
+    return new Blob([glb], { type: 'model/gltf-binary' });
   }
 
   /** The face's API handle (see pde-face.d.ts `Face`), once loaded. */
@@ -366,6 +402,7 @@ export class PdeFaceElement extends HTMLElement {
     }
     this.#fit();
     this.#applyBackground();
+    this.#applyOverlay();
     await this.#reloadModel();
   }
 
@@ -403,11 +440,13 @@ export class PdeFaceElement extends HTMLElement {
     } catch (e) {
       this.#report('expression', e);
     }
+    let shownTexture = null;
     if (textureUrl) {
       try {
         const { width, height, rgba } = await decodeImage(textureUrl);
         this.#view.setTexture(width, height, rgba);
         this.#view.setTextured(true);
+        shownTexture = textureUrl;
       } catch (e) {
         this.#view.setTextured(false);
         this.#report('texture-load', e);
@@ -417,6 +456,7 @@ export class PdeFaceElement extends HTMLElement {
     }
     this.#face?.free();
     this.#face = face;
+    this.#textureUrl = shownTexture;
     face.setBlinking(this.#idle(), 1);
     this.#message.textContent = '';
     this.#dirty = true;
@@ -468,6 +508,18 @@ export class PdeFaceElement extends HTMLElement {
   #settle() {
     this.#morph?.resolve();
     this.#morph = null;
+  }
+
+  /** The `overlay` attribute on the view; an unknown name is reported and the overlay shown stays. */
+  #applyOverlay() {
+    if (!this.#view) return;
+    try {
+      this.#view.setOverlay(this.getAttribute('overlay') ?? '');
+    } catch (e) {
+      this.#report('attribute', e);
+    }
+    this.#dirty = true;
+    this.#wake();
   }
 
   #applyBackground() {

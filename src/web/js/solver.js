@@ -3,7 +3,7 @@
 //
 //   import { loadSolver } from 'pde-face/solver';
 //   const { Face } = await loadSolver();
-import init, { Face, buildInfo, enablePanicMessages } from './wasm/solver/pde_face.js';
+import init, { Face, buildInfo, enablePanicMessages, meshToGlb } from './wasm/solver/pde_face.js';
 
 let ready = null;
 
@@ -13,6 +13,7 @@ export function loadSolver() {
     Face,
     buildInfo,
     enablePanicMessages,
+    meshToGlb,
   }));
   return ready;
 }
