@@ -222,7 +222,7 @@ face.addEventListener('load', (e) => {
   for (const [label, spec] of PAPER_PRESETS) paper.append(presetButton(label, spec));
   const emotions = document.getElementById('emotion-presets');
   for (const n of names.values()) if (n.source === 'emfacs') emotions.append(presetButton(n.name, n.name, n.note));
-  setSlidersFrom(face.expression ?? '');
+  setSlidersFrom(face.face.expression);
   showMeshSize();
   document.body.dataset.ready = '';
 });
@@ -238,7 +238,8 @@ face.addEventListener('expression-change', (e) => {
 input.addEventListener('change', () => {
   try {
     face.setExpression(input.value);
-    const shown = setSlidersFrom(input.value);
+    // The face's own spelling of it: numbers for FACS letters, names in full.
+    const shown = setSlidersFrom(face.face.expression);
     status.textContent = shown ? '' : 'The sliders cannot show all of this expression.';
   } catch (e) {
     status.textContent = e.message;
@@ -333,7 +334,7 @@ document.getElementById('download-glb').addEventListener('click', async () => {
 // Twice a second: the readout, and the state into the hash (replacing, not adding history).
 setInterval(() => {
   if (!face.loaded) return;
-  const ms = (x) => (x ? `${x.toFixed(2)} ms` : '–');
+  const ms = (x) => (x ? `${x.toFixed(2)} ms` : 'none yet');
   document.getElementById('readout').textContent = `update ${ms(face.updateTime)} · frame ${ms(face.frameTime)} (medians over the last second)`;
   const hash = state();
   if (hash !== location.hash.slice(1)) history.replaceState(null, '', hash ? `#${hash}` : location.pathname + location.search);

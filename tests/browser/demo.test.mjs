@@ -109,6 +109,17 @@ for (const backend of ['webgpu', 'webgl2']) {
     await page.waitForFunction(() => document.getElementById('face').face.expression === '');
     assert.equal(await page.locator('input[data-name="au12"]').inputValue(), '0');
 
+    // Typed, with a FACS letter, and Enter: applied and shown on the sliders; the page stays.
+    const url = page.url();
+    await page.fill('#expression', 'smile:0.5, au2:C');
+    await page.press('#expression', 'Enter');
+    await page.waitForFunction(() => document.getElementById('face').face.expression === 'smile:0.5, au2:0.6');
+    assert.equal(await page.locator('input[data-name="au2"]').inputValue(), '0.6');
+    assert.equal(await page.locator('input[data-name="au12"]').inputValue(), '0.5');
+    assert.equal(page.url().split('#')[0], url.split('#')[0], 'Enter does not reload the page');
+    await page.click('#neutral');
+    await page.waitForFunction(() => document.getElementById('face').face.expression === '');
+
     // The timeline: two keyframes, scrubbed half way, blend their weights; played, it ends on the last.
     await page.locator('#key-time').fill('0');
     await page.click('#add-key');
