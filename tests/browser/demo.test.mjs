@@ -237,9 +237,14 @@ for (const backend of ['webgpu', 'webgl2']) {
       const f = box(document.getElementById('face'));
       return { face: [f.width, f.height], controls: box(document.getElementById('units')).width, scroll: document.documentElement.scrollWidth };
     });
-    assert.ok(phone.face[0] > 300 && Math.abs(phone.face[0] - phone.face[1]) < 1, JSON.stringify(phone));
+    // The face is a band across the top, edge to edge, that stays while the controls scroll under it.
+    assert.ok(phone.face[0] >= 389 && phone.face[1] > 300, JSON.stringify(phone));
     assert.ok(phone.scroll <= 390 && phone.controls > 300, `no sideways scrolling on a phone: ${JSON.stringify(phone)}`);
     await page.screenshot({ path: join(ARTIFACTS, `demo-${backend}-phone.png`) });
+    await page.locator('input[data-name="au25"]').scrollIntoViewIfNeeded();
+    const stuck = await page.evaluate(() => ({ top: document.getElementById('face').getBoundingClientRect().top, y: scrollY }));
+    assert.ok(stuck.y > 1000 && Math.abs(stuck.top) < 1, `the face stays at the top: ${JSON.stringify(stuck)}`);
+    await page.screenshot({ path: join(ARTIFACTS, `demo-${backend}-phone-scrolled.png`) });
     // The only console error allowed is the browser's own line for the bad file's error event (none expected).
     assert.deepEqual(page.problems, []);
     await page.close();
