@@ -603,8 +603,11 @@ impl Renderer {
                 pass.set_vertex_buffer(2, mesh.uvs.slice(..));
                 pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..mesh.index_count, 0, 0..1);
-                pass.set_pipeline(&self.line_pipeline);
-                for set in self.lines.iter().filter(|set| set.ends > 0) {
+                let mut sets = self.lines.iter().filter(|set| set.ends > 0).peekable();
+                if sets.peek().is_some() {
+                    pass.set_pipeline(&self.line_pipeline);
+                }
+                for set in sets {
                     let points = set.points.as_ref().map_or(&mesh.positions, |p| &p.0);
                     pass.set_vertex_buffer(0, points.slice(..));
                     pass.set_vertex_buffer(1, set.colour.slice(..));

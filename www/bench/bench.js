@@ -21,6 +21,16 @@ const GRIDS = [
 const FRAMES = 120;
 
 const median = (v) => [...v].sort((a, b) => a - b)[v.length >> 1];
+
+// Waits until a canvas's frame is drawn, the same way for both: its
+// pixels are copied into a 1 × 1 2D canvas and read, which waits for the
+// GPU (WebGL queues its work and returns; WebGPU too, until its frames in
+// flight run out).
+const probe = new OffscreenCanvas(1, 1).getContext('2d', { willReadFrequently: true });
+function finish(canvas) {
+  probe.drawImage(canvas, 0, 0, 1, 1);
+  probe.getImageData(0, 0, 1, 1);
+}
 const nextFrame = () => new Promise((r) => requestAnimationFrame(r));
 
 /**
@@ -92,7 +102,8 @@ async function run() {
 
   const lines = [
     `pde-face ${el.renderer} vs three.js r${THREE.REVISION} WebGL2 (${controls.length} morph targets); medians over ${FRAMES} frames, ms:`,
-    'work = the update and draw calls; frame = the interval between frames; three.js finished = with a 1-pixel read per frame',
+    'work = the update and draw calls; frame = the interval between frames; ratio = ours / three.js per frame;',
+    'finished = each frame read back (1 pixel through a 2D canvas), which waits for the GPU, for both',
   ];
   for (const [label, modes, a, nu, nv] of GRIDS) {
     face.setParameters(modes, a, nu, nv);
@@ -104,6 +115,13 @@ async function run() {
       view.draw(face);
     });
     update = median(update);
+    // The element's canvas (in its open shadow root), for the finishing read.
+    const ourCanvas = el.shadowRoot.querySelector('canvas');
+    const oursFinished = await perFrame((k) => {
+      face.setExpression(STATES[k % 2]);
+      view.draw(face);
+      finish(ourCanvas);
+    });
     const geometry = morphGeometry(face, controls);
     const mesh = new THREE.Mesh(geometry, material);
     scene.add(mesh);
@@ -112,12 +130,8 @@ async function run() {
     camera.position.set(center.x, center.y, center.z + radius * 4);
     camera.lookAt(center);
     const influences = weights.map((w) => controls.map((c) => w.get(c) ?? 0));
-    // A one-pixel read after each frame waits for the GPU to finish it, so
-    // that three.js's frames are counted whole: WebGL queues work and
-    // returns, and without the wait frames pile up unfinished.
-    // (The read has a cost of its own, so the frames are timed without it too.)
-    const gl = renderer.getContext();
-    const pixel = new Uint8Array(4);
+    // Queued (as the page would run) and finished (with the read that
+    // waits for the GPU, the same read as for ours; it has a cost of its own).
     const queued = await perFrame((k) => {
       mesh.morphTargetInfluences.splice(0, controls.length, ...influences[k % 2]);
       renderer.render(scene, camera);
@@ -125,15 +139,16 @@ async function run() {
     const theirs = await perFrame((k) => {
       mesh.morphTargetInfluences.splice(0, controls.length, ...influences[k % 2]);
       renderer.render(scene, camera);
-      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
+      finish(renderer.domElement);
     });
     scene.remove(mesh);
     geometry.dispose();
     const f = (x) => x.toFixed(2).padStart(7);
     lines.push(
-      `${label.padEnd(16)} pde-face work ${f(ours.work)} (of it the update ${f(update)}) frame ${f(ours.frame)}` +
-        `   three.js work ${f(queued.work)} frame ${f(queued.frame)}, finished: work ${f(theirs.work)} frame ${f(theirs.frame)}` +
-        `   frame ratio (finished) ${(ours.frame / theirs.frame).toFixed(2)}×`,
+      `${label.padEnd(16)} queued:   pde-face work ${f(ours.work)} (update ${f(update)}) frame ${f(ours.frame)}` +
+        `   three.js work ${f(queued.work)} frame ${f(queued.frame)}   ratio ${(ours.frame / queued.frame).toFixed(2)}×`,
+      `${''.padEnd(16)} finished: pde-face work ${f(oursFinished.work)}                  frame ${f(oursFinished.frame)}` +
+        `   three.js work ${f(theirs.work)} frame ${f(theirs.frame)}   ratio ${(oursFinished.frame / theirs.frame).toFixed(2)}×`,
     );
   }
   face.setParameters(3, 1, 31, 41);
