@@ -1,6 +1,8 @@
 // The demo page as tools/demo.sh serves it (www/ at /, the package at
 // /node_modules/pde-face/), on each backend: the face loads, the AU12
-// slider moves the mouth only, a preset morphs and sets the sliders, reset
+// slider moves the mouth only, a preset morphs (its frames differ, then
+// settle) and sets the sliders, the overlays draw, bad files (picked or
+// dropped) keep the face, glTF downloads, reset
 // goes back to neutral, a phone-sized viewport shows face and controls, no
 // console errors. Screenshots go to target/browser-artifacts/.
 import { after, before, test } from 'node:test';
@@ -165,6 +167,19 @@ for (const backend of ['webgpu', 'webgl2']) {
     t.diagnostic(`a bad file says: ${bad.message}`);
     assert.equal(bad.name, shown, 'the face shown before stays');
     assert.match(bad.message, /bad\.json.*curves/);
+    // The same, dropped on the face.
+    await page.evaluate(() => {
+      const files = new DataTransfer();
+      files.items.add(new File(['{"format": "pde-face-model", "version": 7, "z_mirror": 0, "curves": []}'], 'dropped.json', { type: 'application/json' }));
+      const stage = document.querySelector('.stage');
+      stage.dispatchEvent(new DragEvent('dragover', { dataTransfer: files, bubbles: true, cancelable: true }));
+      document.getElementById('face').dispatchEvent(new DragEvent('drop', { dataTransfer: files, bubbles: true, cancelable: true }));
+    });
+    await page.waitForFunction(() => /dropped\.json/.test(document.getElementById('status').textContent));
+    const dropped = await page.evaluate(() => ({ message: document.getElementById('status').textContent, name: document.getElementById('face').face.name }));
+    t.diagnostic(`a bad dropped file says: ${dropped.message}`);
+    assert.match(dropped.message, /^model-load: .*dropped\.json.*version 7/);
+    assert.equal(dropped.name, shown, 'the face shown before stays');
 
     // The state goes into the hash, and a page opened at that hash shows it.
     await page.locator('input[data-name="au2"]').fill('0.4');
