@@ -468,9 +468,13 @@ export class PdeFaceElement extends HTMLElement {
   }
 
   #fail(type, error) {
-    // Text, never HTML; and a face already shown stays, with no message over it.
+    // Text, never HTML; and a face already shown stays, with no message over
+    // it. With no GPU at all, a plain sentence; the event has the details.
     if (!this.#face) {
-      this.#message.textContent = this.hasAttribute('poster') ? '' : `This face cannot be shown: ${error.message}`;
+      const asked = { webgpu: 'WebGPU', webgl2: 'WebGL2' }[this.getAttribute('backend')];
+      const none = asked ? `this browser does not offer ${asked}` : 'this browser offers neither WebGPU nor WebGL2';
+      const why = type === 'webgl-unsupported' ? none : error.message;
+      this.#message.textContent = this.hasAttribute('poster') ? '' : `This face cannot be shown: ${why}.`;
     }
     this.#report(type, error);
   }
