@@ -34,3 +34,6 @@ node --test --test-concurrency=1 tests/browser/
 
 echo "== native tests (unit, integration, CLI, properties, reference images, doc)"
 cargo test --quiet
+
+echo "== hostile input, fuzzed: 100 000 cases per target, optimised with overflow checks"
+PDE_FACE_FUZZ_CASES=100000 cargo test --profile fuzz --quiet --test hostile_input

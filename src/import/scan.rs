@@ -113,9 +113,21 @@ impl Scan {
     /// Reads a Wavefront OBJ with texture coordinates (polygons are
     /// triangulated; all objects in the file are merged).
     pub fn from_obj(path: &Path) -> Result<Self, ImportError> {
+        let text = std::fs::read(path)
+            .map_err(|e| ImportError::Mesh { path: path.to_path_buf(), message: format!("cannot read it: {e}") })?;
+        Self::from_obj_text(&text, path)
+    }
+
+    /// Reads OBJ text as [`Scan::from_obj`] reads a file: `path` names it in
+    /// errors, and its folder is where a material library (and its
+    /// texture) is looked for.
+    pub fn from_obj_text(text: &[u8], path: &Path) -> Result<Self, ImportError> {
+        check_obj_indices(text).map_err(|message| ImportError::Mesh { path: path.to_path_buf(), message })?;
         let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
-        let (models, materials) = tobj::load_obj(path, &options)
-            .map_err(|e| ImportError::Mesh { path: path.to_path_buf(), message: e.to_string() })?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let (models, materials) =
+            tobj::load_obj_buf(&mut std::io::BufReader::new(text), &options, |mtl| tobj::load_mtl(dir.join(mtl)))
+                .map_err(|e| ImportError::Mesh { path: path.to_path_buf(), message: e.to_string() })?;
         let (mut positions, mut uvs, mut triangles) = (Vec::new(), Vec::new(), Vec::new());
         for model in &models {
             let mesh = &model.mesh;
@@ -161,6 +173,43 @@ impl Scan {
     pub fn map_positions(&self, f: impl Fn(DVec3) -> DVec3) -> Self {
         Self { positions: self.positions.iter().map(|&p| f(p)).collect(), ..self.clone() }
     }
+}
+
+/// Checks that every index of every face, line and point statement names
+/// an element the file has (`1..=count`, or `-count..=-1` counted back),
+/// before `tobj` reads them: its index arithmetic overflows on indices far
+/// out of range (found by `tests/hostile_input.rs`).
+fn check_obj_indices(text: &[u8]) -> Result<(), String> {
+    let text = String::from_utf8_lossy(text);
+    let mut counts = [0i64; 3]; // v, vt, vn
+    for line in text.lines() {
+        match line.split_whitespace().next() {
+            Some("v") => counts[0] += 1,
+            Some("vt") => counts[1] += 1,
+            Some("vn") => counts[2] += 1,
+            _ => {}
+        }
+    }
+    const KIND: [&str; 3] = ["vertex", "texture coordinate", "normal"];
+    for (number, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        if !matches!(words.next(), Some("f" | "l" | "p")) {
+            continue;
+        }
+        for corner in words {
+            for (k, index) in corner.split('/').enumerate().filter(|(_, i)| !i.is_empty()) {
+                let count = *counts
+                    .get(k)
+                    .ok_or_else(|| format!("line {}: {corner:?} has more than three indices", number + 1))?;
+                let ok = index.parse::<i64>().is_ok_and(|i| (1..=count).contains(&i) || (-count..=-1).contains(&i));
+                if !ok {
+                    let kind = KIND[k];
+                    return Err(format!("line {}: {kind} index {index} is not one of the file's {count}", number + 1));
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// A glTF image as RGB, for the 8-bit formats a photo texture comes in.
