@@ -212,8 +212,13 @@ impl ModelArg {
     /// The model, with the expression on it.
     fn load(&self) -> Result<FaceModel> {
         let (neutral, expression) = self.load_parts()?;
+        self.apply(&neutral, &expression)
+    }
+
+    /// `neutral` (this model) with `expression` (this expression) on it.
+    fn apply(&self, neutral: &FaceModel, expression: &Expression) -> Result<FaceModel> {
         let name = self.model.as_deref().unwrap_or(face::BUILTIN_MODELS[0]);
-        expression.apply(&neutral).with_context(|| format!("the expression {:?} on {name}", self.expression))
+        expression.apply(neutral).with_context(|| format!("the expression {:?} on {name}", self.expression))
     }
 
     /// The neutral model and the expression, apart.
@@ -389,8 +394,6 @@ fn parse_background(text: &str) -> Result<[f32; 4]> {
     Ok([channel(0), channel(2), channel(4), 1.0])
 }
 
-/// The texture to draw: the file given; else the built-in model's own; else
-/// the one a model file names, relative to the model file.
 /// The texture's file: `explicit`, else the one the model file names
 /// (beside it), else a built-in model's own; with where it came from.
 fn texture_file(model: &ModelArg, face: &FaceModel, explicit: Option<&Path>) -> Result<Option<(Vec<u8>, String)>> {
@@ -418,14 +421,14 @@ fn load_texture(args: &RenderArgs, face: &FaceModel) -> Result<Option<image::Rgb
 
 fn render_png(args: &RenderArgs) -> Result<()> {
     use pde_face::render::{offscreen::Offscreen, Bounds, Camera, Lines, MeshData, Style};
-    let face = args.model.load()?;
+    let (neutral, expression) = args.model.load_parts()?;
+    let face = args.model.apply(&neutral, &expression)?;
     let background = parse_background(&args.background)?;
     let texture = load_texture(args, &face)?;
     let options = OverlayOptions::parse(&args.overlay).map_err(|e| anyhow::anyhow!("--overlay: {e}"))?;
     let mut overlay = Overlay::new(options);
     let mesh = if options.any() {
         // The rig's mesh, whose mesher carries the curves the overlay draws.
-        let (neutral, expression) = args.model.load_parts()?;
         let (solver, grid) = args.grid.options();
         let mut rig = Rig::new(&neutral, &solver, &grid).context("invalid solver or mesh option")?;
         let mesh = rig.mesh(&expression)?;

@@ -97,6 +97,9 @@ impl Overlay {
     /// ([`Rig::update`]): the curves are the rig's mesher's
     /// [`curve_points`](crate::pde::Mesher::curve_points), so they lie on it.
     pub fn update(&mut self, rig: &Rig, state: &Expression, mesh: &Mesh) {
+        if !self.options.any() {
+            return;
+        }
         let shape = (mesh.patches(), mesh.nu(), mesh.nv());
         if self.shape != Some(shape) {
             self.shape = Some(shape);
