@@ -50,6 +50,16 @@ function regionDiff(a, b, [x0, y0, x1, y1]) {
   return sum / n;
 }
 
+/**
+ * Screenshots of a step: the whole page, and the face on its own (a
+ * full-page capture resizes the viewport, which the face band's height
+ * follows, so the face is shot at its size as shown).
+ */
+async function shoot(page, name) {
+  await page.locator('#face').screenshot({ path: join(ARTIFACTS, `${name}-face.png`) });
+  await page.screenshot({ path: join(ARTIFACTS, `${name}.png`), fullPage: true });
+}
+
 for (const backend of ['webgpu', 'webgl2']) {
   test(`the demo page on ${backend}`, async (t) => {
     const page = await chrome.page();
@@ -70,7 +80,7 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.equal(loaded.renderer, backend, JSON.stringify(loaded));
     mkdirSync(ARTIFACTS, { recursive: true });
     await page.waitForSelector('body[data-ready]');
-    await page.screenshot({ path: join(ARTIFACTS, `demo-${backend}.png`), fullPage: true });
+    await shoot(page, `demo-${backend}`);
 
     // The AU12 slider moves the mouth, not the forehead; its letter follows.
     // (Idle life off first: a breath moves the whole face a little.)
@@ -85,7 +95,7 @@ for (const backend of ['webgpu', 'webgl2']) {
     t.diagnostic(`AU12 at 0.6: mouth changed by ${mouth.toFixed(2)}, forehead by ${forehead.toFixed(2)} (mean |Δ| of 255)`);
     assert.ok(mouth > 2 && forehead < mouth / 5, `mouth ${mouth}, forehead ${forehead}`);
     assert.equal(await page.locator('input[data-name="au12"] + output').textContent(), 'C');
-    await page.screenshot({ path: join(ARTIFACTS, `demo-${backend}-au12.png`), fullPage: true });
+    await shoot(page, `demo-${backend}-au12`);
 
     // A preset morphs there: the frames differ while it runs, then settle;
     // and its action units show on the sliders. (The element's own
@@ -106,7 +116,7 @@ for (const backend of ['webgpu', 'webgl2']) {
     await page.selectOption('#duration', '600');
     await page.waitForFunction(() => document.getElementById('expression').value === 'happiness');
     assert.equal(await page.locator('input[data-name="au6"]').inputValue(), '1');
-    await page.screenshot({ path: join(ARTIFACTS, `demo-${backend}-happiness.png`), fullPage: true });
+    await shoot(page, `demo-${backend}-happiness`);
     await page.click('#neutral');
     await page.waitForFunction(() => document.getElementById('face').face.expression === '');
     assert.equal(await page.locator('input[data-name="au12"]').inputValue(), '0');
@@ -214,7 +224,7 @@ for (const backend of ['webgpu', 'webgl2']) {
     await page.waitForFunction(() => document.getElementById('face').overlay === 'curves patches wireframe');
     const wire = await page.evaluate(frame);
     assert.ok(regionDiff(curves, wire, [0.2, 0.3, 0.8, 0.6]) > 2, 'the wireframe shows');
-    await page.screenshot({ path: join(ARTIFACTS, `demo-${backend}-overlays.png`), fullPage: true });
+    await shoot(page, `demo-${backend}-overlays`);
     const refused = await page.evaluate(
       () =>
         new Promise((resolve) => {

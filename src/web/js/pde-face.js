@@ -559,12 +559,16 @@ export class PdeFaceElement extends HTMLElement {
     const dpr = globalThis.devicePixelRatio || 1;
     const w = Math.max(1, Math.round(this.clientWidth * dpr));
     const h = Math.max(1, Math.round(this.clientHeight * dpr));
-    if (this.#canvas.width !== w || this.#canvas.height !== h) {
+    const resized = this.#canvas.width !== w || this.#canvas.height !== h;
+    if (resized) {
       this.#canvas.width = w;
       this.#canvas.height = h;
     }
     this.#view?.resize(w, h);
     this.#dirty = true;
+    // A resized canvas is blank: draw it now (a ResizeObserver runs before
+    // the paint), so that no empty frame shows while the page resizes.
+    if (resized && this.#view && this.#face) this.#draw();
     this.#wake();
   }
 
