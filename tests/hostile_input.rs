@@ -220,4 +220,7 @@ fn an_obj_naming_a_billionth_vertex_is_refused_before_allocating_for_it() {
         let text = format!("{OBJ}f 1/1/1 2/2/1 {corner}\n");
         assert!(Scan::from_obj_text(text.as_bytes(), Path::new("x.obj")).is_err(), "{corner}");
     }
+    // A relative index counts back from the elements before its line, not from the file's total.
+    let early = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/-3 2/1 3/1\nvt 1 1\nvt 1 0\n";
+    assert!(Scan::from_obj_text(early.as_bytes(), Path::new("x.obj")).is_err());
 }

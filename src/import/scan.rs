@@ -176,32 +176,40 @@ impl Scan {
 }
 
 /// Checks that every index of every face, line and point statement names
-/// an element the file has (`1..=count`, or `-count..=-1` counted back),
-/// before `tobj` reads them: its index arithmetic overflows on indices far
-/// out of range (found by `tests/hostile_input.rs`).
+/// an element the file has: `1..=total`, or counted back from the elements
+/// before its line, `-so_far..=-1`, as OBJ reads them. `tobj`'s index
+/// arithmetic overflows on indices out of range (found by
+/// `tests/hostile_input.rs`), so they are refused before it reads them.
 fn check_obj_indices(text: &[u8]) -> Result<(), String> {
     let text = String::from_utf8_lossy(text);
-    let mut counts = [0i64; 3]; // v, vt, vn
-    for line in text.lines() {
-        match line.split_whitespace().next() {
-            Some("v") => counts[0] += 1,
-            Some("vt") => counts[1] += 1,
-            Some("vn") => counts[2] += 1,
-            _ => {}
-        }
+    let kind = |line: &str| match line.split_whitespace().next() {
+        Some("v") => Some(0),
+        Some("vt") => Some(1),
+        Some("vn") => Some(2),
+        _ => None,
+    };
+    let mut total = [0i64; 3]; // v, vt, vn
+    for k in text.lines().filter_map(kind) {
+        total[k] += 1;
     }
     const KIND: [&str; 3] = ["vertex", "texture coordinate", "normal"];
+    let mut so_far = [0i64; 3];
     for (number, line) in text.lines().enumerate() {
+        if let Some(k) = kind(line) {
+            so_far[k] += 1;
+            continue;
+        }
         let mut words = line.split_whitespace();
         if !matches!(words.next(), Some("f" | "l" | "p")) {
             continue;
         }
         for corner in words {
             for (k, index) in corner.split('/').enumerate().filter(|(_, i)| !i.is_empty()) {
-                let count = *counts
+                let (count, before) = total
                     .get(k)
+                    .zip(so_far.get(k))
                     .ok_or_else(|| format!("line {}: {corner:?} has more than three indices", number + 1))?;
-                let ok = index.parse::<i64>().is_ok_and(|i| (1..=count).contains(&i) || (-count..=-1).contains(&i));
+                let ok = index.parse::<i64>().is_ok_and(|i| (1..=*count).contains(&i) || (-before..=-1).contains(&i));
                 if !ok {
                     let kind = KIND[k];
                     return Err(format!("line {}: {kind} index {index} is not one of the file's {count}", number + 1));
