@@ -69,6 +69,18 @@ pub(super) struct GpuLines {
     pub colour: wgpu::Buffer,
 }
 
+impl Drop for GpuLines {
+    /// Frees the buffers at once: WebGPU otherwise keeps them until the JS
+    /// garbage collector finds their handles.
+    fn drop(&mut self) {
+        if let Some((points, _)) = &self.points {
+            points.destroy();
+        }
+        self.segments.destroy();
+        self.colour.destroy();
+    }
+}
+
 impl GpuLines {
     /// Whether `lines` fits these buffers as they are, so that writing them
     /// is enough.

@@ -15,18 +15,20 @@
 //! same pixels.
 
 pub mod camera;
+mod gpu;
 mod lines;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod offscreen;
 mod readback;
 
-use std::num::NonZeroU64;
+use std::rc::Rc;
 
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 use wgpu::util::DeviceExt;
 
 pub use camera::{Bounds, Camera};
+pub use gpu::{Gpu, Texture};
 pub use lines::{Lines, LIFT};
 pub use readback::Readback;
 
@@ -210,202 +212,99 @@ struct GpuMesh {
     index_count: u32,
 }
 
-struct Targets {
-    size: (u32, u32),
-    color: Option<wgpu::TextureView>,
-    depth: wgpu::TextureView,
-    staging: Option<(wgpu::Texture, wgpu::TextureView)>,
+/// Freeing GPU memory when the Rust handle goes: WebGPU (through wgpu)
+/// otherwise keeps a buffer or texture until the JS garbage collector finds
+/// its handle, which a page making and removing faces may outrun.
+impl Drop for GpuMesh {
+    fn drop(&mut self) {
+        for buffer in [&self.positions, &self.normals, &self.uvs, &self.indices] {
+            buffer.destroy();
+        }
+    }
 }
 
-/// Draws one mesh with one texture; see the module docs.
+/// A texture and its default view.
+type Target = (wgpu::Texture, wgpu::TextureView);
+
+struct Targets {
+    size: (u32, u32),
+    color: Option<Target>,
+    depth: Target,
+    staging: Option<Target>,
+}
+
+impl Drop for Targets {
+    fn drop(&mut self) {
+        for (texture, _) in self.color.iter().chain([&self.depth]).chain(&self.staging) {
+            texture.destroy();
+        }
+    }
+}
+
+/// Draws one mesh with one texture on a shared [`Gpu`]; see the module docs.
 pub struct Renderer {
-    device: wgpu::Device,
-    queue: wgpu::Queue,
-    format: wgpu::TextureFormat,
-    samples: u32,
-    pipeline: wgpu::RenderPipeline,
-    line_pipeline: wgpu::RenderPipeline,
-    layout: wgpu::BindGroupLayout,
+    gpu: Rc<Gpu>,
     uniforms: wgpu::Buffer,
-    sampler: wgpu::Sampler,
     bind_group: wgpu::BindGroup,
-    has_texture: bool,
+    texture: Option<Rc<Texture>>,
     mesh: Option<GpuMesh>,
     lines: Vec<GpuLines>,
     targets: Option<Targets>,
 }
 
+impl Drop for Renderer {
+    fn drop(&mut self) {
+        self.uniforms.destroy();
+    }
+}
+
 impl Renderer {
-    /// A renderer for colour targets of `format` (an sRGB format; see the
-    /// module docs) with `samples` samples per pixel (1 or 4).
+    /// A renderer on a device of its own, for colour targets of `format`
+    /// (an sRGB format; see the module docs) with `samples` samples per
+    /// pixel (1 or 4).
     pub fn new(device: wgpu::Device, queue: wgpu::Queue, format: wgpu::TextureFormat, samples: u32) -> Renderer {
-        let shader = device.create_shader_module(wgpu::include_wgsl!("face.wgsl"));
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("pde-face bind group layout"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: NonZeroU64::new(std::mem::size_of::<Uniforms>() as u64),
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-            ],
-        });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("pde-face pipeline layout"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let attribute = |location, format| [wgpu::VertexAttribute { format, offset: 0, shader_location: location }];
-        let position = attribute(0, wgpu::VertexFormat::Float32x3);
-        let normal = attribute(1, wgpu::VertexFormat::Float32x3);
-        let uv = attribute(2, wgpu::VertexFormat::Float32x2);
-        let buffer = |stride: u64, attributes| {
-            Some(wgpu::VertexBufferLayout { array_stride: stride, step_mode: wgpu::VertexStepMode::Vertex, attributes })
-        };
-        let depth = |write, compare| {
-            Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(write),
-                depth_compare: Some(compare),
-                stencil: Default::default(),
-                bias: Default::default(),
-            })
-        };
-        let target = |blend| [Some(wgpu::ColorTargetState { format, blend, write_mask: wgpu::ColorWrites::ALL })];
-        let (opaque, blended) = (target(None), target(Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING)));
-        let fragment = |entry, targets| {
-            Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some(entry),
-                compilation_options: Default::default(),
-                targets,
-            })
-        };
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("pde-face pipeline"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[buffer(12, &position), buffer(12, &normal), buffer(8, &uv)],
-            },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                front_face: wgpu::FrontFace::Ccw,
-                // The face is an open surface: its inside shows at the edges
-                // when it turns, so both sides are drawn.
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: depth(true, wgpu::CompareFunction::Less),
-            multisample: wgpu::MultisampleState { count: samples, ..Default::default() },
-            fragment: fragment("fs_main", &opaque),
-            multiview_mask: None,
-            cache: None,
-        });
-        let colour = [wgpu::VertexAttribute { format: wgpu::VertexFormat::Float32x4, offset: 0, shader_location: 1 }];
-        let line_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("pde-face line pipeline"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_line"),
-                compilation_options: Default::default(),
-                buffers: &[
-                    buffer(12, &position),
-                    Some(wgpu::VertexBufferLayout {
-                        array_stride: 16,
-                        step_mode: wgpu::VertexStepMode::Instance,
-                        attributes: &colour,
-                    }),
-                ],
-            },
-            primitive: wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::LineList, ..Default::default() },
-            // Lines are tested against the face's depth but leave it as it is.
-            depth_stencil: depth(false, wgpu::CompareFunction::LessEqual),
-            multisample: wgpu::MultisampleState { count: samples, ..Default::default() },
-            fragment: fragment("fs_line", &blended),
-            multiview_mask: None,
-            cache: None,
-        });
-        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+        Renderer::on(Rc::new(Gpu::new(device, queue, format, samples)))
+    }
+
+    /// A renderer on `gpu`, which any number of renderers share: each has
+    /// its own mesh, lines, texture binding and targets.
+    pub fn on(gpu: Rc<Gpu>) -> Renderer {
+        let uniforms = gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("pde-face uniforms"),
             size: std::mem::size_of::<Uniforms>() as u64,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("pde-face sampler"),
-            address_mode_u: wgpu::AddressMode::ClampToEdge,
-            address_mode_v: wgpu::AddressMode::ClampToEdge,
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            mipmap_filter: wgpu::MipmapFilterMode::Linear,
-            ..Default::default()
-        });
-        let placeholder = upload_texture(&device, &queue, 1, 1, &[255, 255, 255, 255]);
-        let bind_group = bind(&device, &layout, &uniforms, &placeholder, &sampler);
-        Renderer {
-            device,
-            queue,
-            format,
-            samples,
-            pipeline,
-            line_pipeline,
-            layout,
-            uniforms,
-            sampler,
-            bind_group,
-            has_texture: false,
-            mesh: None,
-            lines: Vec::new(),
-            targets: None,
-        }
+        let bind_group = gpu.bind(&uniforms, &gpu.placeholder);
+        Renderer { gpu, uniforms, bind_group, texture: None, mesh: None, lines: Vec::new(), targets: None }
+    }
+
+    /// The device and pipelines this renderer draws with.
+    pub fn gpu(&self) -> &Rc<Gpu> {
+        &self.gpu
     }
 
     pub fn device(&self) -> &wgpu::Device {
-        &self.device
+        &self.gpu.device
     }
 
     pub fn queue(&self) -> &wgpu::Queue {
-        &self.queue
+        &self.gpu.queue
     }
 
     /// The colour format it draws into.
     pub fn format(&self) -> wgpu::TextureFormat {
-        self.format
+        self.gpu.format
     }
 
     /// Samples per pixel (4 with multisampling).
     pub fn samples(&self) -> u32 {
-        self.samples
+        self.gpu.samples
     }
 
     /// Whether a texture was given (else [`Style::base`] is shown).
     pub fn has_texture(&self) -> bool {
-        self.has_texture
+        self.texture.is_some()
     }
 
     /// Vertices of the mesh being drawn, 0 before [`Renderer::set_mesh`].
@@ -419,7 +318,7 @@ impl Renderer {
     pub fn set_mesh(&mut self, mesh: MeshData<'_>) -> Result<(), RenderError> {
         mesh.validate()?;
         let buffer = |label, contents: &[u8], usage| {
-            self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            self.gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(label),
                 contents,
                 usage: usage | wgpu::BufferUsages::COPY_DST,
@@ -448,7 +347,7 @@ impl Renderer {
         for (k, set) in sets.iter().enumerate() {
             set.validate(vertices).map_err(|e| RenderError::Lines(format!("set {k}: {e}")))?;
         }
-        let device = &self.device;
+        let device = &self.gpu.device;
         let buffer = |label, contents: &[u8], usage| {
             device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(label),
@@ -463,13 +362,13 @@ impl Renderer {
             match self.lines.get_mut(k).filter(|gpu| gpu.fits(set)) {
                 Some(gpu) => {
                     if let (Some((points, _)), Some(own)) = (&gpu.points, own) {
-                        self.queue.write_buffer(points, 0, bytemuck::cast_slice(own));
+                        self.gpu.queue.write_buffer(points, 0, bytemuck::cast_slice(own));
                     }
                     if gpu.written != set.segments {
-                        self.queue.write_buffer(&gpu.segments, 0, bytemuck::cast_slice(set.segments));
+                        self.gpu.queue.write_buffer(&gpu.segments, 0, bytemuck::cast_slice(set.segments));
                         gpu.written.copy_from_slice(set.segments);
                     }
-                    self.queue.write_buffer(&gpu.colour, 0, bytemuck::bytes_of(&colour));
+                    self.gpu.queue.write_buffer(&gpu.colour, 0, bytemuck::bytes_of(&colour));
                 }
                 None => {
                     let vertex = wgpu::BufferUsages::VERTEX;
@@ -509,28 +408,30 @@ impl Renderer {
         }
         check_finite(positions)?;
         if let Some(mesh) = &self.mesh {
-            self.queue.write_buffer(&mesh.positions, 0, bytemuck::cast_slice(positions));
-            self.queue.write_buffer(&mesh.normals, 0, bytemuck::cast_slice(normals));
+            self.gpu.queue.write_buffer(&mesh.positions, 0, bytemuck::cast_slice(positions));
+            self.gpu.queue.write_buffer(&mesh.normals, 0, bytemuck::cast_slice(normals));
         }
         Ok(())
     }
 
-    /// Sets the texture from `width × height` RGBA pixels (sRGB, rows from
-    /// the top, i.e. V = 0 at the top as in the model's texture files), with
-    /// a full mip chain. On an error the texture shown so far stays.
+    /// Sets the texture from `width × height` RGBA pixels (see
+    /// [`Gpu::texture`]). On an error the texture shown so far stays.
     pub fn set_texture(&mut self, width: u32, height: u32, rgba: &[u8]) -> Result<(), RenderError> {
-        let expected = 4 * width as usize * height as usize;
-        if rgba.len() != expected || width == 0 || height == 0 {
-            return Err(RenderError::TextureBytes { width, height, expected, found: rgba.len() });
-        }
-        let max = self.device.limits().max_texture_dimension_2d;
-        if width > max || height > max {
-            return Err(RenderError::TextureSize { width, height, max });
-        }
-        let texture = upload_texture(&self.device, &self.queue, width, height, rgba);
-        self.bind_group = bind(&self.device, &self.layout, &self.uniforms, &texture, &self.sampler);
-        self.has_texture = true;
+        let texture = self.gpu.texture(width, height, rgba)?;
+        self.use_texture(texture);
         Ok(())
+    }
+
+    /// Shows `texture`, uploaded on this renderer's [`Gpu`] (perhaps shown
+    /// by other renderers too).
+    pub fn use_texture(&mut self, texture: Rc<Texture>) {
+        self.bind_group = self.gpu.bind(&self.uniforms, &texture);
+        self.texture = Some(texture);
+    }
+
+    /// The texture shown, if one was given.
+    pub fn texture(&self) -> Option<&Rc<Texture>> {
+        self.texture.as_ref()
     }
 
     /// Draws the mesh (or only the background, before a mesh is set) into
@@ -543,10 +444,10 @@ impl Renderer {
     /// everywhere.) The target needs `COPY_DST` usage then.
     pub fn draw(&mut self, target: &wgpu::Texture, camera: &Camera, style: &Style) {
         let (width, height) = (target.width(), target.height());
-        let copy = target.format() != self.format;
+        let copy = target.format() != self.gpu.format;
         self.ensure_targets(width, height, copy);
         let uniforms = Uniforms::new(camera, width as f32 / height as f32, style);
-        self.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        self.gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
         let targets = self.targets.as_ref().expect("made just above");
         let [r, g, b, a] = style.background;
         // Linear, and premultiplied, as canvases composite.
@@ -566,11 +467,11 @@ impl Renderer {
             }
         };
         let (view, resolve_target) = match &targets.color {
-            Some(msaa) => (msaa, Some(output)),
+            Some((_, msaa)) => (msaa, Some(output)),
             None => (output, None),
         };
         let mut encoder =
-            self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("pde-face frame") });
+            self.gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("pde-face frame") });
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("pde-face pass"),
@@ -581,7 +482,7 @@ impl Renderer {
                     ops: wgpu::Operations { load: wgpu::LoadOp::Clear(clear), store: wgpu::StoreOp::Store },
                 })],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &targets.depth,
+                    view: &targets.depth.1,
                     depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
                     stencil_ops: None,
                 }),
@@ -590,7 +491,7 @@ impl Renderer {
                 multiview_mask: None,
             });
             if let Some(mesh) = &self.mesh {
-                pass.set_pipeline(&self.pipeline);
+                pass.set_pipeline(&self.gpu.pipeline);
                 pass.set_bind_group(0, &self.bind_group, &[]);
                 pass.set_vertex_buffer(0, mesh.positions.slice(..));
                 pass.set_vertex_buffer(1, mesh.normals.slice(..));
@@ -599,7 +500,7 @@ impl Renderer {
                 pass.draw_indexed(0..mesh.index_count, 0, 0..1);
                 let mut sets = self.lines.iter().filter(|set| set.ends > 0).peekable();
                 if sets.peek().is_some() {
-                    pass.set_pipeline(&self.line_pipeline);
+                    pass.set_pipeline(&self.gpu.line_pipeline);
                 }
                 for set in sets {
                     let points = set.points.as_ref().map_or(&mesh.positions, |p| &p.0);
@@ -614,7 +515,7 @@ impl Renderer {
             let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
             encoder.copy_texture_to_texture(staging.as_image_copy(), target.as_image_copy(), size);
         }
-        self.queue.submit([encoder.finish()]);
+        self.gpu.queue.submit([encoder.finish()]);
     }
 
     /// The multisampled colour, depth and (for a plain target) staging
@@ -627,7 +528,7 @@ impl Renderer {
         }
         let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
         let make = |label, format, samples, usage| {
-            let texture = self.device.create_texture(&wgpu::TextureDescriptor {
+            let texture = self.gpu.device.create_texture(&wgpu::TextureDescriptor {
                 label: Some(label),
                 size,
                 mip_level_count: 1,
@@ -641,60 +542,12 @@ impl Renderer {
             (texture, view)
         };
         let none = wgpu::TextureUsages::empty();
-        let color = (self.samples > 1).then(|| make("pde-face msaa colour", self.format, self.samples, none).1);
-        let depth = make("pde-face depth", DEPTH_FORMAT, self.samples, none).1;
-        let staging = staged.then(|| make("pde-face staging", self.format, 1, wgpu::TextureUsages::COPY_SRC));
+        let color =
+            (self.gpu.samples > 1).then(|| make("pde-face msaa colour", self.gpu.format, self.gpu.samples, none));
+        let depth = make("pde-face depth", DEPTH_FORMAT, self.gpu.samples, none);
+        let staging = staged.then(|| make("pde-face staging", self.gpu.format, 1, wgpu::TextureUsages::COPY_SRC));
         self.targets = Some(Targets { size: (width, height), color, depth, staging });
     }
-}
-
-fn bind(
-    device: &wgpu::Device,
-    layout: &wgpu::BindGroupLayout,
-    uniforms: &wgpu::Buffer,
-    texture: &wgpu::Texture,
-    sampler: &wgpu::Sampler,
-) -> wgpu::BindGroup {
-    let view = texture.create_view(&Default::default());
-    device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("pde-face bind group"),
-        layout,
-        entries: &[
-            wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&view) },
-            wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::Sampler(sampler) },
-        ],
-    })
-}
-
-/// An `Rgba8UnormSrgb` texture with every mip level, each level the 2 × 2
-/// box average of the one above ([`mip_chain`]).
-fn upload_texture(device: &wgpu::Device, queue: &wgpu::Queue, width: u32, height: u32, rgba: &[u8]) -> wgpu::Texture {
-    let levels = mip_chain(width, height, rgba);
-    let texture = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("pde-face texture"),
-        size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
-        mip_level_count: levels.len() as u32,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: wgpu::TextureFormat::Rgba8UnormSrgb,
-        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-        view_formats: &[],
-    });
-    for (level, (w, h, pixels)) in levels.iter().enumerate() {
-        queue.write_texture(
-            wgpu::TexelCopyTextureInfo {
-                texture: &texture,
-                mip_level: level as u32,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            pixels,
-            wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(4 * w), rows_per_image: Some(*h) },
-            wgpu::Extent3d { width: *w, height: *h, depth_or_array_layers: 1 },
-        );
-    }
-    texture
 }
 
 /// The mip chain of an RGBA image, level 0 first, down to 1 × 1: level k+1
@@ -702,10 +555,19 @@ fn upload_texture(device: &wgpu::Device, queue: &wgpu::Queue, width: u32, height
 /// texels above it, averaged in linear light so that the small levels do
 /// not darken.
 pub fn mip_chain(width: u32, height: u32, rgba: &[u8]) -> Vec<(u32, u32, Vec<u8>)> {
-    let to_linear: Vec<f32> = (0..256).map(|v| srgb_to_linear(v as f32 / 255.0)).collect();
     let mut levels = vec![(width, height, rgba.to_vec())];
-    while let Some((w, h, above)) = levels.last().filter(|(w, h, _)| *w > 1 || *h > 1) {
-        let (w, h) = (*w as usize, *h as usize);
+    levels.extend(mip_levels(width, height, rgba));
+    levels
+}
+
+/// The levels of [`mip_chain`] below level 0 (which is `rgba` itself).
+pub(crate) fn mip_levels(width: u32, height: u32, rgba: &[u8]) -> Vec<(u32, u32, Vec<u8>)> {
+    let to_linear: Vec<f32> = (0..256).map(|v| srgb_to_linear(v as f32 / 255.0)).collect();
+    let encode = SrgbEncoder::new();
+    let mut levels: Vec<(u32, u32, Vec<u8>)> = Vec::new();
+    let (mut w, mut h) = (width as usize, height as usize);
+    while w > 1 || h > 1 {
+        let above = levels.last().map_or(rgba, |l| &l.2);
         let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
         let mut out = vec![0u8; 4 * nw * nh];
         for y in 0..nh {
@@ -721,14 +583,50 @@ pub fn mip_chain(width: u32, height: u32, rgba: &[u8]) -> Vec<(u32, u32, Vec<u8>
                         }
                     }
                     let mean = sum / 4.0;
-                    let encoded = if c == 3 { mean } else { linear_to_srgb(mean) };
-                    out[4 * (y * nw + x) + c] = (encoded * 255.0).round() as u8;
+                    out[4 * (y * nw + x) + c] = if c == 3 { (mean * 255.0).round() as u8 } else { encode.byte(mean) };
                 }
             }
         }
         levels.push((nw as u32, nh as u32, out));
+        (w, h) = (nw, nh);
     }
     levels
+}
+
+/// Linear light to an sRGB byte, `round(255 · linear_to_srgb(c))`, by
+/// looking the answer up among the 255 values of `c` where it steps up (a
+/// binary search), not by a `powf` per channel: a mip chain of a 1024²
+/// texture encodes a million values.
+struct SrgbEncoder {
+    /// `steps[v]`: the least `c` whose byte is more than `v`.
+    steps: [f32; 255],
+}
+
+impl SrgbEncoder {
+    fn new() -> SrgbEncoder {
+        let exact = |c: f32| (linear_to_srgb(c) * 255.0).round();
+        let mut steps = [0.0; 255];
+        for (v, step) in steps.iter_mut().enumerate() {
+            // The least f32 in [0, 1] whose byte exceeds v: a bisection on
+            // the bit patterns, which for non-negative floats order as the
+            // values do.
+            let (mut lo, mut hi) = (0u32, 1f32.to_bits());
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if exact(f32::from_bits(mid)) > v as f32 {
+                    hi = mid;
+                } else {
+                    lo = mid + 1;
+                }
+            }
+            *step = f32::from_bits(lo);
+        }
+        SrgbEncoder { steps }
+    }
+
+    fn byte(&self, c: f32) -> u8 {
+        self.steps.partition_point(|&step| step <= c) as u8
+    }
 }
 
 /// The sRGB transfer function (IEC 61966-2-1), linear in, encoded out.
@@ -753,6 +651,23 @@ mod tests {
             let c = i as f32 / 255.0;
             assert!((linear_to_srgb(srgb_to_linear(c)) - c).abs() < 1e-5, "{c}");
         }
+    }
+
+    #[test]
+    fn the_srgb_encoder_gives_the_bytes_the_formula_gives() {
+        let encode = SrgbEncoder::new();
+        let exact = |c: f32| (linear_to_srgb(c) * 255.0).round() as u8;
+        // A dense sweep, and each step's two neighbouring floats.
+        for i in 0..=200_000 {
+            let c = i as f32 / 200_000.0;
+            assert_eq!(encode.byte(c), exact(c), "{c}");
+        }
+        for &step in &encode.steps {
+            for c in [f32::from_bits(step.to_bits() - 1), step] {
+                assert_eq!(encode.byte(c), exact(c), "{c}");
+            }
+        }
+        assert_eq!((encode.byte(0.0), encode.byte(0.5), encode.byte(1.0)), (0, 188, 255));
     }
 
     #[test]

@@ -19,7 +19,7 @@ pub struct Readback {
 impl Renderer {
     /// Whether this device can draw a `width × height` frame.
     pub fn check_frame_size(&self, width: u32, height: u32) -> Result<(), RenderError> {
-        let max = self.device.limits().max_texture_dimension_2d;
+        let max = self.gpu.device.limits().max_texture_dimension_2d;
         if width == 0 || height == 0 || width > max || height > max {
             return Err(RenderError::TextureSize { width, height, max });
         }
@@ -37,26 +37,28 @@ impl Renderer {
     ) -> Result<Readback, RenderError> {
         self.check_frame_size(width, height)?;
         let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
-        let target = self.device.create_texture(&wgpu::TextureDescriptor {
+        let target = self.gpu.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("pde-face readback target"),
             size,
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
-            format: self.format,
+            format: self.gpu.format,
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
             view_formats: &[],
         });
         self.draw(&target, camera, style);
         let padded = (4 * width).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
+        let buffer = self.gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("pde-face readback"),
             size: padded as u64 * height as u64,
             usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
             mapped_at_creation: false,
         });
-        let mut encoder =
-            self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("pde-face readback") });
+        let mut encoder = self
+            .gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("pde-face readback") });
         encoder.copy_texture_to_buffer(
             target.as_image_copy(),
             wgpu::TexelCopyBufferInfo {
@@ -69,9 +71,17 @@ impl Renderer {
             },
             size,
         );
-        self.queue.submit([encoder.finish()]);
-        let bgra = matches!(self.format, wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb);
+        self.gpu.queue.submit([encoder.finish()]);
+        // Freed once the copy is done, not when the JS collector finds it.
+        target.destroy();
+        let bgra = matches!(self.gpu.format, wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb);
         Ok(Readback { buffer, width, height, padded, bgra })
+    }
+}
+
+impl Drop for Readback {
+    fn drop(&mut self) {
+        self.buffer.destroy();
     }
 }
 

@@ -13,11 +13,15 @@
 mod catalogue;
 mod face;
 #[cfg(feature = "widget")]
+mod gpu;
+#[cfg(feature = "widget")]
 mod view;
 
 #[cfg(feature = "gltf-export")]
 pub use face::mesh_to_glb;
 pub use face::Face;
+#[cfg(feature = "widget")]
+pub use gpu::Gpu;
 #[cfg(feature = "widget")]
 pub use view::View;
 

@@ -2,26 +2,30 @@
 //!
 //! Which backend a view gets is fixed when the wasm is built: the `webgpu`
 //! variant asks the browser for WebGPU, the `webgl` variant for WebGL2 (the
-//! JS entry loads the second only where the first has no adapter). Either
-//! way the device is asked for WebGL2's limits ([`render::required_limits`]).
+//! JS entry loads the second only where the first has no adapter). A view
+//! draws with a [`Gpu`], its own (`View.create`) or one that many views
+//! share (`View.on`); see `gpu.rs`.
 
-use std::sync::{Arc, Mutex};
+use std::rc::Rc;
 
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
+#[cfg(feature = "webgl")]
+use {wasm_bindgen::JsCast, web_sys::CanvasRenderingContext2d};
 
 use super::face::Face;
+use super::gpu::{err, Gpu, Stage};
 use crate::expr::{Overlay, OverlayOptions};
-use crate::render::{self, Bounds, Camera, Lines, MeshData, Renderer, Style};
+use crate::render::{Bounds, Camera, Lines, MeshData, Renderer, Style};
 
 /// A canvas, the renderer drawing on it, and the camera.
 #[wasm_bindgen]
 pub struct View {
-    surface: wgpu::Surface<'static>,
-    config: wgpu::SurfaceConfiguration,
+    stage: Rc<Stage>,
+    target: Target,
+    /// The drawing size in device pixels.
+    size: (u32, u32),
     renderer: Renderer,
-    backend: &'static str,
-    adapter: String,
     camera: Option<Camera>,
     /// Angles and zoom asked for before the first mesh framed the camera.
     pending: (f32, f32, f32),
@@ -33,110 +37,89 @@ pub struct View {
     /// The lines over the face, and the face versions they were made for.
     overlay: Overlay,
     overlaid: Option<(u64, u64, u64)>,
-    /// The first GPU error or device loss since the last draw, reported by
-    /// wgpu's callbacks (whose default would panic, aborting the wasm).
-    gpu_error: Arc<Mutex<Option<String>>>,
 }
 
-fn backends() -> wgpu::Backends {
-    if cfg!(feature = "webgl") {
-        wgpu::Backends::GL
-    } else {
-        wgpu::Backends::BROWSER_WEBGPU
+/// Where a view's frames go: on WebGPU the canvas's own context,
+/// configured on the shared device.
+#[cfg(not(feature = "webgl"))]
+struct Target {
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+}
+
+/// Where a view's frames go: on WebGL2 they are drawn on the `Gpu`'s
+/// canvas, then copied into this canvas's 2D context.
+#[cfg(feature = "webgl")]
+struct Target(CanvasRenderingContext2d);
+
+/// The frame to draw into, or none when the browser skips this one.
+fn frame(
+    surface: &wgpu::Surface<'static>,
+    device: &wgpu::Device,
+    config: &wgpu::SurfaceConfiguration,
+) -> Result<Option<wgpu::SurfaceTexture>, JsError> {
+    match surface.get_current_texture() {
+        wgpu::CurrentSurfaceTexture::Success(frame) | wgpu::CurrentSurfaceTexture::Suboptimal(frame) => Ok(Some(frame)),
+        wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => Ok(None),
+        wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+            surface.configure(device, config);
+            Err(JsError::new("context-lost: the canvas's surface was lost; reconfigured"))
+        }
+        wgpu::CurrentSurfaceTexture::Validation => {
+            Err(JsError::new("the canvas's surface reported a validation error"))
+        }
     }
-}
-
-fn err(what: &str, e: impl std::fmt::Display) -> JsError {
-    JsError::new(&format!("{what}: {e}"))
 }
 
 #[wasm_bindgen]
 impl View {
-    /// Opens the GPU on `canvas` (its size in device pixels is taken as it
-    /// is; call `resize` when it changes). Rejects with an `Error` whose
-    /// message starts "webgl-unsupported:" or "webgpu-unsupported:" when the
-    /// browser has no such adapter.
+    /// Opens a GPU of its own for `canvas` (see `Gpu.open`, whose errors it
+    /// gives) and puts a view on it. Many views on one page should share a
+    /// `Gpu` instead (`View.on`): browsers cap WebGL contexts at about 16.
     pub async fn create(canvas: HtmlCanvasElement) -> Result<View, JsError> {
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
-            backends: backends(),
-            ..wgpu::InstanceDescriptor::new_without_display_handle()
-        });
-        let (width, height) = (canvas.width().max(1), canvas.height().max(1));
-        let unsupported = if cfg!(feature = "webgl") { "webgl-unsupported" } else { "webgpu-unsupported" };
-        let surface = instance.create_surface(wgpu::SurfaceTarget::Canvas(canvas)).map_err(|e| err(unsupported, e))?;
-        let adapter = instance
-            .request_adapter(&wgpu::RequestAdapterOptions { compatible_surface: Some(&surface), ..Default::default() })
-            .await
-            .map_err(|e| err(unsupported, e))?;
-        let (device, queue) = adapter
-            .request_device(&wgpu::DeviceDescriptor {
-                label: Some("pde-face"),
-                required_limits: render::required_limits(&adapter),
-                ..Default::default()
-            })
-            .await
-            .map_err(|e| err("the GPU device could not be created", e))?;
-        let gpu_error = Arc::new(Mutex::new(None));
-        let record = |slot: &Arc<Mutex<Option<String>>>, message: String| {
-            let mut slot = slot.lock().unwrap_or_else(|e| e.into_inner());
-            slot.get_or_insert(message);
+        let gpu = Gpu::open().await?;
+        View::on(&gpu, canvas)
+    }
+
+    /// A view of `canvas` on a shared `gpu`. The canvas's size in device
+    /// pixels is taken as it is; call `resize` when it changes. On WebGL2
+    /// the canvas gets a 2D context (the frames are copied into it), so it
+    /// must have no other.
+    pub fn on(gpu: &Gpu, canvas: HtmlCanvasElement) -> Result<View, JsError> {
+        let stage = gpu.stage().clone();
+        if let Some(why) = stage.lost() {
+            return Err(JsError::new(&why));
+        }
+        let size = (canvas.width().max(1), canvas.height().max(1));
+        #[cfg(feature = "webgl")]
+        let target = Target(
+            canvas
+                .get_context("2d")
+                .ok()
+                .flatten()
+                .and_then(|c| c.dyn_into::<CanvasRenderingContext2d>().ok())
+                .ok_or_else(|| JsError::new("the canvas has a context of another kind; a view needs a fresh one"))?,
+        );
+        #[cfg(not(feature = "webgl"))]
+        let target = {
+            let canvases = &stage.canvases;
+            let surface = canvases
+                .instance
+                .create_surface(wgpu::SurfaceTarget::Canvas(canvas))
+                .map_err(|e| err("webgpu-unsupported", e))?;
+            let format = canvases.config.format;
+            if !surface.get_capabilities(&canvases.adapter).formats.contains(&format) {
+                return Err(JsError::new("the canvas does not offer the format the GPU draws in"));
+            }
+            let config = wgpu::SurfaceConfiguration { width: size.0, height: size.1, ..canvases.config.clone() };
+            surface.configure(stage.gpu.device(), &config);
+            Target { surface, config }
         };
-        let slot = gpu_error.clone();
-        device.on_uncaptured_error(Arc::new(move |e| record(&slot, format!("render: the GPU reported: {e}"))));
-        let slot = gpu_error.clone();
-        device.set_device_lost_callback(move |reason, message| {
-            record(&slot, format!("context-lost: the GPU device was lost ({reason:?}): {message}"))
-        });
-        let caps = surface.get_capabilities(&adapter);
-        // The renderer draws in sRGB: WebGL2 offers an sRGB canvas, a WebGPU
-        // canvas only plain formats, into which the renderer copies its
-        // sRGB frame (so the canvas needs COPY_DST).
-        let format = caps
-            .formats
-            .iter()
-            .copied()
-            .find(|f| f.is_srgb())
-            .or_else(|| caps.formats.first().copied())
-            .ok_or_else(|| JsError::new("the canvas offers no format to draw in"))?;
-        let srgb = format.add_srgb_suffix();
-        let usage = if srgb == format {
-            wgpu::TextureUsages::RENDER_ATTACHMENT
-        } else if caps.usages.contains(wgpu::TextureUsages::COPY_DST)
-            // A WebGPU canvas takes any copy usage (GPUCanvasConfiguration),
-            // though wgpu 30 reports only RENDER_ATTACHMENT for it.
-            || adapter.get_info().backend == wgpu::Backend::BrowserWebGpu
-        {
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST
-        } else {
-            return Err(JsError::new("the canvas offers neither an sRGB format nor copies into it"));
-        };
-        // Premultiplied, so a transparent background shows the page.
-        let alpha_mode = if caps.alpha_modes.contains(&wgpu::CompositeAlphaMode::PreMultiplied) {
-            wgpu::CompositeAlphaMode::PreMultiplied
-        } else {
-            caps.alpha_modes[0]
-        };
-        let config = wgpu::SurfaceConfiguration {
-            usage,
-            format,
-            color_space: Default::default(),
-            width,
-            height,
-            present_mode: wgpu::PresentMode::Fifo,
-            desired_maximum_frame_latency: 2,
-            alpha_mode,
-            view_formats: vec![],
-        };
-        surface.configure(&device, &config);
-        let samples = render::sample_count(&adapter, srgb);
-        let info = adapter.get_info();
-        let backend = if info.backend == wgpu::Backend::BrowserWebGpu { "webgpu" } else { "webgl2" };
         Ok(View {
-            surface,
-            config,
-            renderer: Renderer::new(device, queue, srgb, samples),
-            backend,
-            adapter: info.name,
+            renderer: Renderer::on(stage.gpu.clone()),
+            stage,
+            target,
+            size,
             camera: None,
             pending: (0.0, 0.0, 1.0),
             style: Style::default(),
@@ -144,20 +127,19 @@ impl View {
             uploaded: None,
             overlay: Overlay::default(),
             overlaid: None,
-            gpu_error,
         })
     }
 
     /// "webgpu" or "webgl2".
     #[wasm_bindgen(getter)]
     pub fn backend(&self) -> String {
-        self.backend.to_string()
+        self.stage.backend.to_string()
     }
 
     /// The adapter's name, as the browser reports it (may be empty).
     #[wasm_bindgen(getter)]
     pub fn adapter(&self) -> String {
-        self.adapter.clone()
+        self.stage.adapter_name.clone()
     }
 
     /// Samples per pixel: 4 with multisampling, else 1.
@@ -169,18 +151,43 @@ impl View {
     /// The drawing size in device pixels (CSS size × devicePixelRatio).
     pub fn resize(&mut self, width: u32, height: u32) {
         let max = self.renderer.device().limits().max_texture_dimension_2d;
-        let (width, height) = (width.clamp(1, max), height.clamp(1, max));
-        if (width, height) != (self.config.width, self.config.height) {
-            self.config.width = width;
-            self.config.height = height;
-            self.surface.configure(self.renderer.device(), &self.config);
+        let size = (width.clamp(1, max), height.clamp(1, max));
+        if size == self.size {
+            return;
+        }
+        self.size = size;
+        #[cfg(not(feature = "webgl"))]
+        if self.stage.lost().is_none() {
+            let Target { surface, config } = &mut self.target;
+            (config.width, config.height) = size;
+            surface.configure(self.renderer.device(), config);
         }
     }
 
     /// Sets the texture: `width × height` RGBA pixels, rows from the top.
+    /// Given a `key` (its URL, say), the texture is kept on the `Gpu` under
+    /// it for other views to share (`shareTexture`) while any shows it.
     #[wasm_bindgen(js_name = setTexture)]
-    pub fn set_texture(&mut self, width: u32, height: u32, rgba: &[u8]) -> Result<(), JsError> {
-        self.renderer.set_texture(width, height, rgba).map_err(|e| err("the texture", e))
+    pub fn set_texture(&mut self, width: u32, height: u32, rgba: &[u8], key: Option<String>) -> Result<(), JsError> {
+        self.usable()?;
+        self.renderer.set_texture(width, height, rgba).map_err(|e| err("the texture", e))?;
+        if let (Some(key), Some(texture)) = (key, self.renderer.texture()) {
+            self.stage.keep_texture(key, texture);
+        }
+        Ok(())
+    }
+
+    /// Shows the texture another view on this `Gpu` set under `key`, if one
+    /// still shows it: true then, and no pixels need decoding.
+    #[wasm_bindgen(js_name = shareTexture)]
+    pub fn share_texture(&mut self, key: &str) -> bool {
+        match self.stage.texture(key) {
+            Some(texture) if self.stage.lost().is_none() => {
+                self.renderer.use_texture(texture);
+                true
+            }
+            _ => false,
+        }
     }
 
     /// The background, sRGB components and straight alpha, each in [0, 1]
@@ -260,26 +267,46 @@ impl View {
 
     /// Draws `face` (uploading its mesh, and its overlay, if they changed
     /// since the last draw).
+    ///
+    /// Once the GPU is lost it refuses, with a message starting
+    /// "context-lost:", and touches nothing.
     pub fn draw(&mut self, face: &Face) -> Result<(), JsError> {
+        self.usable()?;
         self.upload(face)?;
         self.lay_over(face)?;
-        let frame = match self.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(frame) | wgpu::CurrentSurfaceTexture::Suboptimal(frame) => frame,
-            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => return Ok(()),
-            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
-                self.surface.configure(self.renderer.device(), &self.config);
-                return Err(JsError::new("context-lost: the canvas's surface was lost; reconfigured"));
-            }
-            wgpu::CurrentSurfaceTexture::Validation => {
-                return Err(JsError::new("the canvas's surface reported a validation error"))
-            }
-        };
         let mut camera = self.camera.expect("framed by upload");
         camera.target.y += self.breath * camera.framing * 0.3;
-        self.renderer.draw(&frame.texture, &camera, &self.style);
-        self.renderer.queue().present(frame);
-        let error = self.gpu_error.lock().unwrap_or_else(|e| e.into_inner()).take();
-        match error {
+        let device = self.renderer.device().clone();
+        #[cfg(not(feature = "webgl"))]
+        {
+            let Target { surface, config } = &self.target;
+            if let Some(frame) = frame(surface, &device, config)? {
+                self.renderer.draw(&frame.texture, &camera, &self.style);
+                self.renderer.queue().present(frame);
+            }
+        }
+        #[cfg(feature = "webgl")]
+        {
+            let canvases = &self.stage.canvases;
+            let mut config = canvases.config.borrow_mut();
+            if (config.width, config.height) != self.size {
+                (config.width, config.height) = self.size;
+                canvases.surface.configure(&device, &config);
+            }
+            if let Some(frame) = frame(&canvases.surface, &device, &config)? {
+                self.renderer.draw(&frame.texture, &camera, &self.style);
+                self.renderer.queue().present(frame);
+                // In the same task, before the browser composites the
+                // offscreen canvas's frame away.
+                let (w, h) = self.size;
+                let Target(context) = &self.target;
+                context.clear_rect(0.0, 0.0, w as f64, h as f64);
+                context
+                    .draw_image_with_offscreen_canvas(&canvases.canvas, 0.0, 0.0)
+                    .map_err(|e| err("render: copying the frame", format!("{e:?}")))?;
+            }
+        }
+        match self.stage.take_error() {
             Some(message) => Err(JsError::new(&message)),
             None => Ok(()),
         }
@@ -287,6 +314,14 @@ impl View {
 }
 
 impl View {
+    /// Refuses when the GPU is lost, so that nothing reaches a dead device.
+    fn usable(&self) -> Result<(), JsError> {
+        match self.stage.lost() {
+            Some(why) => Err(JsError::new(&why)),
+            None => Ok(()),
+        }
+    }
+
     /// Remakes the overlay's lines for a new face version or new options.
     fn lay_over(&mut self, face: &Face) -> Result<(), JsError> {
         let versions = face.versions();

@@ -8,15 +8,10 @@
 // browser has an adapter, else WebGL2 (a larger wasm, fetched only then);
 // `backend="webgl2"` or `"webgpu"` forces one. See pde-face.d.ts.
 
-const BACKENDS = {
-  // Literal paths, so that bundlers see and copy them.
-  webgpu: () => import('./wasm/webgpu/pde_face.js'),
-  webgl2: () => import('./wasm/webgl2/pde_face.js'),
-};
-const WASM_URLS = {
-  webgpu: () => new URL('./wasm/webgpu/pde_face_bg.wasm', import.meta.url),
-  webgl2: () => new URL('./wasm/webgl2/pde_face_bg.wasm', import.meta.url),
-};
+import { GPU_LOST, decodeImage, loadBackend, stageFor } from './stage.js';
+
+export { loadBackend };
+
 const TEXTURES = {
   james: () => new URL('./assets/james.jpg', import.meta.url),
   'mediapipe-canonical': () => new URL('./assets/mediapipe-canonical.jpg', import.meta.url),
@@ -26,8 +21,6 @@ const TEXTURES = {
 const MODEL_FILES = {
   'mediapipe-canonical': () => new URL('./assets/mediapipe-canonical.json', import.meta.url),
 };
-
-const loaded = new Map();
 
 /** Adds `[now, now − t0]` to `list`, keeping about the last second (and at least one entry). */
 function record(list, t0) {
@@ -45,34 +38,6 @@ function recentMedian(list) {
   return recent[recent.length >> 1];
 }
 
-/** Whether this browser gives a WebGPU adapter. */
-async function hasWebGPU() {
-  try {
-    return !!(globalThis.navigator?.gpu && (await navigator.gpu.requestAdapter()));
-  } catch {
-    return false;
-  }
-}
-
-/**
- * Loads a renderer's wasm once per page: "webgpu", "webgl2", or "auto"
- * (WebGPU where it has an adapter). Resolves to `{ backend, api }`.
- */
-export async function loadBackend(preference = 'auto') {
-  let name = preference;
-  if (name === 'auto' || !BACKENDS[name]) name = (await hasWebGPU()) ? 'webgpu' : 'webgl2';
-  if (!loaded.has(name)) {
-    loaded.set(
-      name,
-      BACKENDS[name]().then(async (api) => {
-        await api.default({ module_or_path: WASM_URLS[name]() });
-        return { backend: name, api };
-      }),
-    );
-  }
-  return loaded.get(name);
-}
-
 /** An error with the element's `detail.type`. */
 class FaceError extends Error {
   constructor(type, message, cause) {
@@ -85,18 +50,6 @@ class FaceError extends Error {
 function typeOf(error, fallback) {
   const m = /^(webgl-unsupported|webgpu-unsupported|context-lost|render):/.exec(error?.message ?? '');
   return m ? (m[1] === 'webgpu-unsupported' ? 'webgl-unsupported' : m[1]) : fallback;
-}
-
-/** RGBA pixels of an image URL, decoded by the browser. */
-async function decodeImage(url) {
-  const response = await fetch(url);
-  if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
-  const bitmap = await createImageBitmap(await response.blob());
-  const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
-  const ctx = canvas.getContext('2d');
-  ctx.drawImage(bitmap, 0, 0);
-  const { data } = ctx.getImageData(0, 0, bitmap.width, bitmap.height);
-  return { width: bitmap.width, height: bitmap.height, rgba: new Uint8Array(data.buffer) };
 }
 
 /**
@@ -168,13 +121,20 @@ export class PdeFaceElement extends HTMLElement {
   #canvas;
   #poster;
   #message;
-  #backend = null; // { backend, api }
+  #backend = null; // { backend, api, memory }
+  #stage = null; // the page's shared GPU for that backend (stage.js)
+  #gpu = null; // the Gpu #view is on
   #face = null;
   #view = null;
-  #textureUrl = null; // the texture shown, for toGlb
+  #textureUrl = null; // the texture shown, for toGlb and after a lost GPU
   #started = null;
+  #token = 0; // bumped when the element lets its face go: work begun before stops
+  #releasing = 0; // the timer that lets the face go after a disconnect
+  #kept = null; // { expression, camera } kept from a face let go, for a reconnect
+  #lostAt = null; // performance.now() when the GPU was lost, until it is back
   #frame = 0;
   #dirty = true;
+  #visible = true; // in or near the viewport (an IntersectionObserver says)
   #observer = null;
   #resize = null;
   #pointers = new Map();
@@ -244,24 +204,32 @@ export class PdeFaceElement extends HTMLElement {
   }
 
   connectedCallback() {
+    // Moved within the page (a disconnect and a connect in one task): the face stays.
+    clearTimeout(this.#releasing);
+    this.#releasing = 0;
     if (!this.hasAttribute('role')) this.setAttribute('role', 'img');
     this.#label();
     if (this.hasAttribute('camera-controls') && !this.hasAttribute('tabindex')) this.tabIndex = 0;
     this.#showPoster();
-    if (this.getAttribute('loading') === 'lazy' && 'IntersectionObserver' in globalThis) {
+    const lazy = this.getAttribute('loading') === 'lazy';
+    if ('IntersectionObserver' in globalThis) {
+      // Off-screen, a face draws nothing and asks for no frames (but its
+      // first, on load); lazy, it does not load until it is first on screen.
+      // Until the observer first reports, it counts as off-screen.
+      this.#visible = false;
       this.#observer = new IntersectionObserver((entries) => {
-        if (entries.some((e) => e.isIntersecting)) {
-          this.#observer.disconnect();
-          this.#observer = null;
-          this.#start();
-        }
+        this.#visible = entries[entries.length - 1].isIntersecting;
+        if (!this.#visible) return;
+        this.#start();
+        this.#dirty = true;
+        this.#wake();
       });
       this.#observer.observe(this);
-    } else {
-      this.#start();
     }
+    if (!lazy || !this.#observer) this.#start();
     this.#resize = new ResizeObserver(() => this.#fit());
     this.#resize.observe(this);
+    this.#wake();
   }
 
   disconnectedCallback() {
@@ -269,6 +237,8 @@ export class PdeFaceElement extends HTMLElement {
     this.#resize?.disconnect();
     cancelAnimationFrame(this.#frame);
     this.#frame = 0;
+    // Let the face and its GPU resources go, unless it comes back at once.
+    this.#releasing = setTimeout(() => this.#release(), 0);
   }
 
   attributeChangedCallback(name, old, value) {
@@ -285,6 +255,7 @@ export class PdeFaceElement extends HTMLElement {
         break;
       case 'expression':
         if (this.#face) this.#applyExpression(value ?? '');
+        else if (this.#kept) this.#kept.expression = null;
         break;
       case 'src':
       case 'model':
@@ -337,6 +308,7 @@ export class PdeFaceElement extends HTMLElement {
   /** The current frame as an image Blob (PNG by default). */
   async toBlob(type = 'image/png', quality) {
     this.#requireFace();
+    if (!this.#view) throw new Error('<pde-face>: the GPU is being restored; try again after "context-restored"');
     this.#draw();
     // Read in the same task as the draw, before the canvas is presented.
     return new Promise((resolve, reject) =>
@@ -384,6 +356,7 @@ export class PdeFaceElement extends HTMLElement {
   }
 
   async #load() {
+    const token = this.#token;
     // One task later: attributes a page's scripts set right after adding
     // the element (its backend, its model) count from the start.
     await new Promise((resolve) => setTimeout(resolve));
@@ -393,21 +366,67 @@ export class PdeFaceElement extends HTMLElement {
     } catch (e) {
       throw new FaceError('webgl-unsupported', `the renderer could not be loaded: ${e.message}`, e);
     }
+    if (token !== this.#token) return;
     this.#backend = backend;
+    this.#stage = stageFor(backend);
+    this.#stage.join(this);
     this.#fit();
     try {
-      this.#view = await backend.api.View.create(this.#canvas);
+      await this.#attach(token);
     } catch (e) {
       throw new FaceError(typeOf(e, 'webgl-unsupported'), e.message, e);
     }
+    if (token === this.#token) await this.#reloadModel();
+  }
+
+  /**
+   * Puts a view of the canvas on the page's shared GPU, with the settings
+   * the element has (background, overlay, the camera a lost view had, the
+   * texture shown). Throws as `Gpu.open` does.
+   */
+  async #attach(token) {
+    const gpu = await this.#stage.gpu();
+    if (token !== this.#token || this.#view) return;
+    const view = this.#backend.api.View.on(gpu, this.#canvas);
+    this.#gpu = gpu;
+    this.#view = view;
+    if (this.#kept?.camera) view.setCamera(...this.#kept.camera);
     this.#fit();
     this.#applyBackground();
     this.#applyOverlay();
-    await this.#reloadModel();
+    if (this.#face) await this.#showTexture(this.#textureUrl);
+  }
+
+  /**
+   * Shows the texture at `url` (none for plain skin): shared with another
+   * face on the same GPU that shows it, else decoded and uploaded. Throws
+   * when it cannot be had; the view then shows plain skin.
+   */
+  async #showTexture(url) {
+    const view = this.#view;
+    if (!url) {
+      view.setTextured(false);
+      return;
+    }
+    const key = String(url);
+    if (!view.shareTexture(key)) {
+      let image;
+      try {
+        image = await decodeImage(url);
+      } catch (e) {
+        if (view === this.#view) view.setTextured(false);
+        throw e;
+      }
+      // Another face may have uploaded it meanwhile; a lost GPU, taken the view.
+      if (view !== this.#view) return;
+      if (!view.shareTexture(key)) view.setTexture(image.width, image.height, image.rgba, key);
+    }
+    view.setTextured(true);
   }
 
   /** Loads `src` (or the built-in `model`), keeping the current face on failure. */
   async #reloadModel() {
+    const token = this.#token;
     const api = this.#backend?.api;
     if (!api || !this.#view) return;
     const src = this.getAttribute('src');
@@ -434,37 +453,99 @@ export class PdeFaceElement extends HTMLElement {
     } catch (e) {
       throw new FaceError('model-load', `the model ${src ?? this.getAttribute('model')} could not be loaded: ${e.message}`, e);
     }
-    const expression = this.getAttribute('expression') ?? '';
+    if (token !== this.#token) {
+      face.free();
+      return;
+    }
+    // A face let go and connected again comes back as it was.
+    const expression = this.#kept?.expression ?? this.getAttribute('expression') ?? '';
     try {
       face.setExpression(expression);
     } catch (e) {
       this.#report('expression', e);
     }
     let shownTexture = null;
-    if (textureUrl) {
+    if (this.#view) {
       try {
-        const { width, height, rgba } = await decodeImage(textureUrl);
-        this.#view.setTexture(width, height, rgba);
-        this.#view.setTextured(true);
+        await this.#showTexture(textureUrl);
         shownTexture = textureUrl;
       } catch (e) {
-        this.#view.setTextured(false);
         this.#report('texture-load', e);
       }
-    } else {
-      this.#view.setTextured(false);
+    }
+    if (token !== this.#token) {
+      face.free();
+      return;
     }
     this.#face?.free();
     this.#face = face;
+    this.#kept = null;
     this.#textureUrl = shownTexture;
     face.setBlinking(this.#idle(), 1);
     this.#message.textContent = '';
     this.#dirty = true;
-    this.#draw();
+    if (this.#view) this.#draw();
     this.#poster.classList.add('gone');
     this.#loadedOnce = true;
-    this.dispatchEvent(new CustomEvent('load', { detail: { renderer: this.#backend.backend, adapter: this.#view.adapter } }));
+    this.dispatchEvent(new CustomEvent('load', { detail: { renderer: this.#backend.backend, adapter: this.#gpu?.adapter ?? '' } }));
     this.#wake();
+  }
+
+  /**
+   * The shared GPU was lost (`gpu`, or this view found it so when it drew):
+   * tells the page, keeps the face and the camera, and puts the view on a
+   * new GPU as soon as one opens, retrying while there is none.
+   */
+  [GPU_LOST](gpu, message) {
+    if (!this.#view || gpu !== this.#gpu) return;
+    const camera = this.#view.cameraState();
+    this.#kept = { ...this.#kept, camera: [...camera] };
+    this.#view.free();
+    this.#view = null;
+    this.#gpu = null;
+    this.#lostAt = performance.now();
+    this.#report('context-lost', new FaceError('context-lost', message));
+    this.#restore(this.#token);
+  }
+
+  async #restore(token) {
+    for (let wait = 50; token === this.#token && !this.#view; wait = Math.min(2 * wait, 2000)) {
+      try {
+        await this.#attach(token);
+      } catch {
+        await new Promise((resolve) => setTimeout(resolve, wait));
+      }
+    }
+    if (token !== this.#token || !this.#view) return;
+    // The face has the expression and the view the camera now.
+    if (this.#face) this.#kept = null;
+    this.#dirty = true;
+    if (this.#face) this.#draw();
+    const ms = performance.now() - this.#lostAt;
+    this.#lostAt = null;
+    this.dispatchEvent(new CustomEvent('context-restored', { detail: { renderer: this.#backend.backend, ms } }));
+    this.#wake();
+  }
+
+  /**
+   * Lets the face go, after a disconnect that no connect followed: the
+   * wasm memory and the GPU resources are freed now, not when the
+   * collector gets to them. Connected again, it loads anew, with the
+   * expression and camera it had.
+   */
+  #release() {
+    this.#releasing = 0;
+    this.#token++;
+    if (this.#face) this.#kept = { expression: this.#face.expression, camera: this.#view ? [...this.#view.cameraState()] : null };
+    this.#settle();
+    this.#stage?.leave(this);
+    this.#view?.free();
+    this.#face?.free();
+    this.#view = this.#face = this.#gpu = null;
+    this.#started = null;
+    this.#loadedOnce = false;
+    this.#lostAt = null;
+    this.#poster.classList.remove('gone');
   }
 
   #fail(type, error) {
@@ -568,19 +649,21 @@ export class PdeFaceElement extends HTMLElement {
     this.#dirty = true;
     // A resized canvas is blank: draw it now (a ResizeObserver runs before
     // the paint), so that no empty frame shows while the page resizes.
-    if (resized && this.#view && this.#face) this.#draw();
+    if (resized && this.#view && this.#face && this.#visible) this.#draw();
     this.#wake();
   }
 
   // ---- frames ---------------------------------------------------------------------------------
 
   #wake() {
-    if (!this.#frame && this.isConnected && this.#face) this.#frame = requestAnimationFrame(() => this.#tick());
+    if (!this.#frame && this.isConnected && this.#face && this.#view && this.#visible) {
+      this.#frame = requestAnimationFrame(() => this.#tick());
+    }
   }
 
   #tick() {
     this.#frame = 0;
-    if (!this.#face || !this.isConnected) return;
+    if (!this.#face || !this.#view || !this.isConnected || !this.#visible) return;
     const now = this.#now();
     const wasAnimating = this.#face.animating;
     try {
@@ -615,7 +698,9 @@ export class PdeFaceElement extends HTMLElement {
     try {
       this.#view.draw(this.#face);
     } catch (e) {
-      this.#report(typeOf(e, 'render'), e);
+      const type = typeOf(e, 'render');
+      if (type === 'context-lost') this[GPU_LOST](this.#gpu, e.message);
+      else this.#report(type, e);
       return;
     }
     this.#dirty = false;

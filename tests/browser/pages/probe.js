@@ -1,6 +1,7 @@
 // Helpers the browser tests call with page.evaluate: make an element and
 // wait for its first event, and measure its pixels.
-import '../../../pkg/pde-face.js';
+import { loadBackend } from '../../../pkg/pde-face.js';
+import { stageFor } from '../../../pkg/stage.js';
 
 /** Appends a <pde-face> with `attrs`; resolves to its first load or error event. */
 window.makeFace = (attrs, size = 320) =>
@@ -90,4 +91,48 @@ window.timeFrames = async (frames = 60) => {
   }
   const median = (v) => [...v].sort((a, b) => a - b)[v.length >> 1];
   return { update_and_draw_ms: median(work), frame_ms: median(gaps.slice(1)) };
+};
+
+/** Mean absolute difference (0–255) of two same-sized PNG screenshots, given as base64. */
+window.meanDiff = async (first, second) => {
+  const decode = async (png) => {
+    const bytes = Uint8Array.from(atob(png), (c) => c.charCodeAt(0));
+    const bitmap = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
+    const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+    const ctx = canvas.getContext('2d');
+    ctx.drawImage(bitmap, 0, 0);
+    return ctx.getImageData(0, 0, bitmap.width, bitmap.height).data;
+  };
+  const [a, b] = [await decode(first), await decode(second)];
+  let sum = 0;
+  for (let i = 0; i < a.length; i += 4) sum += Math.abs(a[i] - b[i]) + Math.abs(a[i + 1] - b[i + 1]) + Math.abs(a[i + 2] - b[i + 2]);
+  return sum / (0.75 * a.length);
+};
+
+/**
+ * `rounds` times: makes `batch` faces with `attrs`, waits for them all to
+ * load, removes them and lets them go. Resolves to the first failure, if
+ * any, and the median ms of a round.
+ */
+window.cycle = async (rounds, batch, attrs) => {
+  const times = [];
+  for (let i = 0; i < rounds; i++) {
+    const t0 = performance.now();
+    const made = await Promise.all(Array.from({ length: batch }, () => makeFace(attrs, 160)));
+    const failed = made.find((m) => m.event !== 'load');
+    if (failed) return { round: i, ...failed };
+    for (const el of document.querySelectorAll('pde-face')) el.remove();
+    // An element lets its face go a task after it leaves the page.
+    await new Promise((resolve) => setTimeout(resolve, 0));
+    times.push(performance.now() - t0);
+  }
+  times.sort((a, b) => a - b);
+  return { event: 'done', roundMs: times[times.length >> 1] };
+};
+
+/** What a page of faces holds: the wasm instance's memory for `backend`, the faces on its shared GPU and their textures there. */
+window.holdings = async (backend) => {
+  const loaded = await loadBackend(backend);
+  const stage = stageFor(loaded);
+  return { wasmBytes: loaded.memory.buffer.byteLength, members: stage.size, textures: (await stage.gpu()).textureCount };
 };

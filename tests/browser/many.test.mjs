@@ -1,0 +1,92 @@
+// Many faces on one page (issue 7, point 1): 32 <pde-face> elements, on
+// WebGPU and on WebGL2, each showing and animating its face. Browsers cap
+// live WebGL contexts (Chromium at 16, losing the oldest), so the faces
+// share one device, and on WebGL2 one context. A face out of view draws
+// nothing. Needs the package built (tools/build.py).
+import { after, before, test } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdirSync } from 'node:fs';
+import { join } from 'node:path';
+import { ARTIFACTS, ROOT, browser, serve } from './harness.mjs';
+
+const FACES = 32;
+const CELL = 120;
+const COLUMNS = 8;
+
+let server, chrome;
+before(async () => {
+  server = await serve();
+  chrome = await browser();
+});
+after(async () => {
+  await chrome?.close();
+  await server?.close();
+});
+
+for (const backend of ['webgpu', 'webgl2']) {
+  test(`${FACES} faces on one page on ${backend}: all shown, all animating, one GPU; a face out of view draws nothing`, async (t) => {
+    const page = await chrome.page();
+    await page.setViewportSize({ width: 1024, height: 700 });
+    await page.addInitScript({ path: join(ROOT, 'tests/browser/pages/gpu-census.js') });
+    await page.goto(`${server.url}/tests/browser/pages/many.html`);
+    await page.waitForFunction(() => typeof window.crowd === 'function');
+    const attrs = { backend, background: '#ffffff', 'auto-rotate': '', animate: '' };
+    const t0 = Date.now();
+    const events = await page.evaluate(([n, a]) => crowd(n, a), [FACES, attrs]);
+    if (backend === 'webgpu' && events[0].type === 'webgl-unsupported') {
+      t.skip(`WebGPU is not available in this Chromium (${events[0].message})`);
+      return;
+    }
+    t.diagnostic(`${FACES} faces loaded in ${Date.now() - t0} ms`);
+    assert.deepEqual(events.filter((e) => e.event !== 'load'), [], 'every face loads');
+    assert.ok(events.every((e) => e.renderer === backend));
+
+    // Shown and moving: two shots of the grid, 1.5 s apart.
+    const grid = page.locator('#grid');
+    const first = await grid.screenshot();
+    await page.waitForTimeout(1500);
+    mkdirSync(ARTIFACTS, { recursive: true });
+    const second = await grid.screenshot({ path: join(ARTIFACTS, `many-${backend}.png`) });
+    const frame = await page.evaluate(() => frameInterval(10));
+    t.diagnostic(`a frame of ${FACES} faces: ${frame.toFixed(0)} ms, median of 10 (SwiftShader, no GPU)`);
+    const stats = await page.evaluate(
+      ([a, b, cell, columns, n]) => cellStats(a, b, cell, columns, n),
+      [first.toString('base64'), second.toString('base64'), CELL, COLUMNS, FACES],
+    );
+    const coverage = stats.map((s) => s.coverage);
+    const moved = stats.map((s) => s.diff);
+    t.diagnostic(`coverage min ${Math.min(...coverage).toFixed(2)} max ${Math.max(...coverage).toFixed(2)}; change over 1.5 s min ${Math.min(...moved).toFixed(1)}`);
+    coverage.forEach((c, k) => assert.ok(c > 0.2 && c < 0.9, `face ${k} covers ${c.toFixed(2)} of its box`));
+    moved.forEach((d, k) => assert.ok(d > 1, `face ${k} did not move (mean change ${d.toFixed(2)})`));
+
+    // One device (WebGPU) or one context (WebGL2) for all of them.
+    const census = await page.evaluate(() => ({ devices: gpuCensus.devices.length, contexts: gpuCensus.contexts.length, lost: gpuCensus.contexts.filter((c) => c.isContextLost()).length }));
+    t.diagnostic(`GPU devices ${census.devices}, WebGL contexts ${census.contexts} (${census.lost} lost)`);
+    if (backend === 'webgpu') assert.equal(census.devices, 1, 'the faces share one GPU device');
+    else assert.deepEqual([census.contexts, census.lost], [1, 0], 'the faces share one WebGL2 context, never lost');
+
+    // A face far below the fold draws nothing until it is scrolled to.
+    // (A frame of 33 faces takes SwiftShader a second or more: the
+    // counts start when the page itself sees the face go in or out of view.)
+    const below = await page.evaluate((a) => below(a), attrs);
+    assert.equal(below.event, 'load');
+    await page.evaluate(() => countDraws());
+    await page.evaluate(() => seen(false));
+    await page.waitForTimeout(2000);
+    const hidden = await page.evaluate(() => window.draws);
+    await page.locator('#below pde-face').scrollIntoViewIfNeeded();
+    await page.evaluate(() => seen(true));
+    await page.waitForFunction(() => window.draws >= 2, null, { timeout: 20000 });
+    const shown = await page.evaluate(() => window.draws);
+    await page.evaluate(() => window.scrollTo(0, 0));
+    const away = await page.evaluate(() => seen(false));
+    await page.waitForTimeout(2000);
+    const later = await page.evaluate(() => window.draws);
+    t.diagnostic(`the face below drew ${hidden} times in 2 s out of view, then ${shown - hidden} in view, then ${later - away} in 2 s after scrolling away`);
+    assert.equal(hidden, 0, 'out of view, it draws nothing');
+    assert.equal(later - away, 0, 'scrolled away, it stops again');
+    assert.deepEqual(await page.evaluate(() => window.errors), []);
+    assert.deepEqual(page.problems, []);
+    await page.close();
+  });
+}
