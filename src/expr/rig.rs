@@ -3,7 +3,7 @@
 
 use crate::expr::{add_scaled, moved, zero, Control, Displacement, ExprError, Expression};
 use crate::face::{FaceModel, CURVES, SAMPLES};
-use crate::pde::{CurveFit, Mesh, MeshOptions, Mesher, SolveError, SolverOptions};
+use crate::pde::{CurveFit, Mesh, MeshOptions, Mesher, SolveError, SolverOptions, SparseFit};
 
 /// A neutral face with, for each control c, its displacement `D_c` and the
 /// fit of that displacement `ΔF_c = F(neutral + D_c) − F(neutral)`.
@@ -21,7 +21,8 @@ pub struct Rig {
     mesher: Mesher,
     neutral_fit: CurveFit,
     displacements: Vec<Displacement>,
-    deltas: Vec<CurveFit>,
+    /// Each control's fit, without the curves it leaves at rest.
+    deltas: Vec<SparseFit>,
     blend: CurveFit,
 }
 
@@ -34,7 +35,7 @@ impl Rig {
         for control in Control::all() {
             let d = control.displacement(neutral);
             // By linearity, F(neutral + D) − F(neutral) = F(D's own curves).
-            deltas.push(mesher.fit(&FaceModel::displacement_curves(&d))?);
+            deltas.push(mesher.fit(&FaceModel::displacement_curves(&d))?.sparse());
             displacements.push(d);
         }
         let blend = neutral_fit.clone();
@@ -93,7 +94,7 @@ impl Rig {
         self.face_of(&weights)?;
         self.blend.assign(&self.neutral_fit);
         for &(control, w) in &weights {
-            self.blend.add_scaled(w, &self.deltas[control.index()]);
+            self.blend.add_sparse(w, &self.deltas[control.index()]);
         }
         self.mesher.update_fitted(&self.blend, mesh).expect("the rig's fits match its mesher");
         Ok(())

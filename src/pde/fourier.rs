@@ -180,6 +180,71 @@ impl CurveFit {
         self.coefficients.clone_from(&other.coefficients);
         self.residual.clone_from(&other.residual);
     }
+
+    /// The fit with its all-zero curves left out (a displacement that moves
+    /// a few curves fits to zero on the others): [`SparseFit`].
+    pub fn sparse(&self) -> SparseFit {
+        let width = 3 * self.curves;
+        let tables = [&self.coefficients, &self.residual];
+        let moved =
+            |c: usize| tables.iter().any(|t| t.chunks_exact(width).any(|row| row[3 * c..3 * c + 3] != [0.0; 3]));
+        let curves: Vec<usize> = (0..self.curves).filter(|&c| moved(c)).collect();
+        let [coefficients, residual] = tables.map(|table| {
+            let mut kept = Vec::with_capacity(table.len() / width * 3 * curves.len());
+            for row in table.chunks_exact(width) {
+                for &c in &curves {
+                    kept.extend_from_slice(&row[3 * c..3 * c + 3]);
+                }
+            }
+            kept
+        });
+        SparseFit { shape: (self.curves, self.samples, self.modes), curves, coefficients, residual }
+    }
+
+    /// `self += t · other`, as [`CurveFit::add_scaled`] with the fit
+    /// `other` was made from (the same sums: the curves it leaves out would
+    /// add `t · 0`).
+    ///
+    /// # Panics
+    /// If the fits differ in shape.
+    pub fn add_sparse(&mut self, t: f64, other: &SparseFit) {
+        assert_eq!((self.curves, self.samples, self.modes), other.shape, "blending fits of different shapes");
+        let (width, kept) = (3 * self.curves, 3 * other.curves.len());
+        if kept == 0 {
+            return;
+        }
+        for (table, theirs) in [(&mut self.coefficients, &other.coefficients), (&mut self.residual, &other.residual)] {
+            for (row, their_row) in table.chunks_exact_mut(width).zip(theirs.chunks_exact(kept)) {
+                for (&c, b) in other.curves.iter().zip(their_row.chunks_exact(3)) {
+                    for (a, b) in row[3 * c..3 * c + 3].iter_mut().zip(b) {
+                        *a += t * b;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// A [`CurveFit`] stored only for the curves it does not leave at zero:
+/// what an expression rig keeps per control, most of which move a few of a
+/// face's curves (a face's rig is a tenth of the memory so).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SparseFit {
+    /// `(curves, samples, modes)` of the whole fit.
+    shape: (usize, usize, usize),
+    /// The curves kept, ascending.
+    curves: Vec<usize>,
+    /// The kept curves' columns of the coefficients, `(2N + 1) × 3K`.
+    coefficients: Vec<f64>,
+    /// The kept curves' columns of the residual, `S × 3K`.
+    residual: Vec<f64>,
+}
+
+impl SparseFit {
+    /// The curves it holds (the others are zero).
+    pub fn curves(&self) -> &[usize] {
+        &self.curves
+    }
 }
 
 /// The discrete Fourier transform of closed curves of `S` samples, truncated
@@ -285,6 +350,30 @@ mod tests {
         {
             assert!((x - y).abs() < 1e-14);
         }
+    }
+
+    #[test]
+    fn a_sparse_fit_keeps_the_moved_curves_and_blends_as_the_whole_fit() {
+        let still = curve(|_| DVec3::ZERO, 46);
+        let a = curve(|v| DVec3::new(v.cos(), (3.0 * v).sin().abs(), v.sin()), 46);
+        let b = curve(|v| DVec3::new((5.0 * v).cos(), 1.0, (2.0 * v).sin().powi(3)), 46);
+        let plan = SeriesPlan::new(46, 3);
+        let delta = plan.fit(&[still.clone(), a.clone(), still.clone(), b.clone(), still.clone()]);
+        let sparse = delta.sparse();
+        assert_eq!(sparse.curves(), &[1, 3]);
+        let base = plan.fit(&[b.clone(), b.clone(), a.clone(), a.clone(), b.clone()]);
+        let (mut dense_blend, mut sparse_blend) = (base.clone(), base.clone());
+        dense_blend.add_scaled(-0.7, &delta);
+        sparse_blend.add_sparse(-0.7, &sparse);
+        assert_eq!(sparse_blend, dense_blend, "the same sums");
+        assert_ne!(sparse_blend, base);
+        // A fit of nothing but still curves keeps none, and adds nothing.
+        let none = plan.fit(&[still.clone(), still]).sparse();
+        assert!(none.curves().is_empty());
+        let mut unmoved = plan.fit(&[a, b]);
+        let copy = unmoved.clone();
+        unmoved.add_sparse(2.0, &none);
+        assert_eq!(unmoved, copy);
     }
 
     #[test]

@@ -26,7 +26,7 @@ pub(crate) mod test_curves;
 pub use basis::{Group, GroupKind, UBasis};
 pub use error::SolveError;
 pub use export::{write_obj, MeshDocument};
-pub use fourier::{sample_parameter, BoundaryCurve, CurveFit, CurveSeries, SeriesPlan};
+pub use fourier::{sample_parameter, BoundaryCurve, CurveFit, CurveSeries, SeriesPlan, SparseFit};
 #[cfg(feature = "gltf-export")]
 pub use glb::{write_glb, GlbTexture, GltfError, MeshArrays};
 pub use mesh::{push_run, Mesh, Mesher};

@@ -49,17 +49,47 @@ export declare class Face {
   free(): void;
 }
 
+/**
+ * A GPU device with the renderer's pipelines, which many views share
+ * (widget builds only). Browsers cap a page's live WebGL contexts at about
+ * 16: a page with many faces opens one `Gpu` and puts each view on it. On
+ * WebGL2 it draws on one offscreen canvas, and each view copies its frames
+ * into its own canvas's 2D context.
+ */
+export declare class Gpu {
+  /** Opens one; rejects with "webgl-unsupported: …" (or "webgpu-unsupported: …") when there is no adapter. */
+  static open(): Promise<Gpu>;
+  readonly backend: 'webgpu' | 'webgl2';
+  readonly adapter: string;
+  /** Samples per pixel: 4 with multisampling. */
+  readonly samples: number;
+  /** Resolves with a message starting "context-lost:" when the device or context is lost; its views are dead then: open a new Gpu. */
+  readonly lost: Promise<string>;
+  /** Whether it is lost (at once, where `lost` waits for the browser's event). */
+  readonly isLost: boolean;
+  /** Face textures alive on it (shared by key, see `View.setTexture`). */
+  readonly textureCount: number;
+  /** Frees what views let go of and the GPU has finished with (WebGL2 frees such buffers at a later poll). */
+  collect(): void;
+  free(): void;
+}
+
 /** A canvas with the renderer on it (widget builds only). */
 export declare class View {
-  /** Opens the GPU on `canvas`; rejects with "webgl-unsupported: …" when there is no adapter. */
+  /** Opens a Gpu of its own for `canvas` (see `Gpu.open`); many views should share one with `View.on`. */
   static create(canvas: HTMLCanvasElement): Promise<View>;
+  /** A view of `canvas` on a shared `gpu`. On WebGL2 the canvas gets a 2D context, so it must have no other. Throws "context-lost: …" on a lost Gpu. */
+  static on(gpu: Gpu, canvas: HTMLCanvasElement): View;
   /** "webgpu" or "webgl2". */
   readonly backend: 'webgpu' | 'webgl2';
   readonly adapter: string;
   /** Samples per pixel: 4 with multisampling. */
   readonly samples: number;
   resize(width: number, height: number): void;
-  setTexture(width: number, height: number, rgba: Uint8Array): void;
+  /** RGBA pixels, rows from the top. With a `key` (its URL, say) other views on the same Gpu can share it (`shareTexture`) while any shows it. */
+  setTexture(width: number, height: number, rgba: Uint8Array, key?: string): void;
+  /** Shows the texture another view on this Gpu set under `key`, if any still shows it; false otherwise. */
+  shareTexture(key: string): boolean;
   setBackground(r: number, g: number, b: number, a: number): void;
   setTextured(on: boolean): void;
   /** Lines over the face: any of "curves" (the 28 generating curves; those the expression moves in orange), "patches", "wireframe"; "" for none. Throws for an unknown name. */
@@ -69,6 +99,7 @@ export declare class View {
   setCamera(yawDeg: number, pitchDeg: number, zoom: number): void;
   cameraState(): Float32Array;
   setBreath(lift: number): void;
+  /** Draws the face; throws "context-lost: …" once the Gpu is lost, touching nothing. */
   draw(face: Face): void;
   free(): void;
 }
@@ -97,7 +128,7 @@ export declare function loadSolver(): Promise<{ Face: typeof Face; buildInfo: ty
 /** Loads a renderer's wasm ("auto": WebGPU where it has an adapter, else WebGL2). */
 export declare function loadBackend(
   preference?: 'auto' | 'webgpu' | 'webgl2',
-): Promise<{ backend: 'webgpu' | 'webgl2'; api: { Face: typeof Face; View: typeof View } }>;
+): Promise<{ backend: 'webgpu' | 'webgl2'; api: { Face: typeof Face; View: typeof View; Gpu: typeof Gpu }; memory: WebAssembly.Memory }>;
 
 export type PdeFaceErrorType =
   | 'webgl-unsupported'
@@ -182,6 +213,8 @@ export declare class PdeFaceElement extends HTMLElement {
   addEventListener(type: 'error', listener: (e: CustomEvent<PdeFaceErrorDetail>) => void, options?: boolean | AddEventListenerOptions): void;
   addEventListener(type: 'load', listener: (e: CustomEvent<{ renderer: 'webgpu' | 'webgl2'; adapter: string }>) => void, options?: boolean | AddEventListenerOptions): void;
   addEventListener(type: 'expression-change', listener: (e: CustomEvent<{ expression: string }>) => void, options?: boolean | AddEventListenerOptions): void;
+  /** After an `error` of type "context-lost": the face is drawn again, as it was, on a new GPU; `ms` since the loss. */
+  addEventListener(type: 'context-restored', listener: (e: CustomEvent<{ renderer: 'webgpu' | 'webgl2'; ms: number }>) => void, options?: boolean | AddEventListenerOptions): void;
   addEventListener(type: string, listener: EventListenerOrEventListenerObject, options?: boolean | AddEventListenerOptions): void;
 }
 
