@@ -43,7 +43,7 @@ impl Bounds {
 pub struct Camera {
     /// The point it circles and looks at.
     pub target: Vec3,
-    /// Radians about +y; 0 = in front.
+    /// Radians about +y, in [−π, π); 0 = in front.
     pub yaw: f32,
     /// Radians above level, within ±[`MAX_PITCH_DEG`].
     pub pitch: f32,
@@ -68,10 +68,13 @@ impl Camera {
         Camera { target: bounds.centre, yaw: 0.0, pitch: 0.0, distance: framing, fov_y, framing, radius: bounds.radius }
     }
 
-    /// Turns by `yaw` and `pitch` radians (a drag), keeping the pitch in range.
+    /// Turns by `yaw` and `pitch` radians (a drag), keeping the pitch in
+    /// range and the yaw in [−π, π) (so that a turn to the right reads as
+    /// a negative angle, not as nearly a full turn).
     pub fn orbit(&mut self, yaw: f32, pitch: f32) {
+        use std::f32::consts::{PI, TAU};
         let max = MAX_PITCH_DEG.to_radians();
-        self.yaw = (self.yaw + yaw).rem_euclid(std::f32::consts::TAU);
+        self.yaw = (self.yaw + yaw + PI).rem_euclid(TAU) - PI;
         self.pitch = (self.pitch + pitch).clamp(-max, max);
     }
 
@@ -150,7 +153,9 @@ mod tests {
         cam.orbit(0.0, 10.0);
         assert!((cam.pitch - MAX_PITCH_DEG.to_radians()).abs() < 1e-6);
         cam.set_angles_deg(-30.0, 0.0);
-        assert!((cam.yaw - (330f32).to_radians()).abs() < 1e-5 && cam.eye().x < 0.0);
+        assert!((cam.yaw - (-30f32).to_radians()).abs() < 1e-5 && cam.eye().x < 0.0);
+        cam.set_angles_deg(200.0, 0.0);
+        assert!((cam.yaw - (-160f32).to_radians()).abs() < 1e-5);
     }
 
     #[test]

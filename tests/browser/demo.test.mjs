@@ -185,7 +185,8 @@ for (const backend of ['webgpu', 'webgl2']) {
       stage.dispatchEvent(new DragEvent('dragover', { dataTransfer: files, bubbles: true, cancelable: true }));
       document.getElementById('face').dispatchEvent(new DragEvent('drop', { dataTransfer: files, bubbles: true, cancelable: true }));
     });
-    await page.waitForFunction(() => /dropped\.json/.test(document.getElementById('status').textContent));
+    // (It says "Loading dropped.json…" first.)
+    await page.waitForFunction(() => /^model-load: .*dropped\.json/.test(document.getElementById('status').textContent));
     const dropped = await page.evaluate(() => ({ message: document.getElementById('status').textContent, name: document.getElementById('face').face.name }));
     t.diagnostic(`a bad dropped file says: ${dropped.message}`);
     assert.match(dropped.message, /^model-load: .*dropped\.json.*version 7/);

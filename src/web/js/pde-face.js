@@ -134,7 +134,7 @@ export class PdeFaceElement extends HTMLElement {
   #lostAt = null; // performance.now() when the GPU was lost, until it is back
   #frame = 0;
   #dirty = true;
-  #visible = true; // in or near the viewport (an IntersectionObserver says)
+  #visible = true; // in the viewport, as an IntersectionObserver last said (true without one)
   #observer = null;
   #resize = null;
   #pointers = new Map();
@@ -385,7 +385,9 @@ export class PdeFaceElement extends HTMLElement {
    * texture shown). Throws as `Gpu.open` does.
    */
   async #attach(token) {
-    const gpu = await this.#stage.gpu();
+    let gpu = await this.#stage.gpu();
+    // Lost while this waited (its views are gone): the next one.
+    while (!this.#stage.holds(gpu)) gpu = await this.#stage.gpu();
     if (token !== this.#token || this.#view) return;
     const view = this.#backend.api.View.on(gpu, this.#canvas);
     this.#gpu = gpu;
@@ -403,25 +405,27 @@ export class PdeFaceElement extends HTMLElement {
    * when it cannot be had; the view then shows plain skin.
    */
   async #showTexture(url) {
-    const view = this.#view;
     if (!url) {
-      view.setTextured(false);
+      this.#view?.setTextured(false);
       return;
     }
     const key = String(url);
-    if (!view.shareTexture(key)) {
+    if (!this.#view?.shareTexture(key)) {
       let image;
       try {
         image = await decodeImage(url);
       } catch (e) {
-        if (view === this.#view) view.setTextured(false);
+        this.#view?.setTextured(false);
         throw e;
       }
-      // Another face may have uploaded it meanwhile; a lost GPU, taken the view.
-      if (view !== this.#view) return;
+      // Meanwhile another face may have uploaded it, or a lost GPU taken
+      // the view (the new one, if any, is the one to show it; with none
+      // yet, restoring puts it on).
+      const view = this.#view;
+      if (!view) return;
       if (!view.shareTexture(key)) view.setTexture(image.width, image.height, image.rgba, key);
     }
-    view.setTextured(true);
+    this.#view?.setTextured(true);
   }
 
   /** Loads `src` (or the built-in `model`), keeping the current face on failure. */
@@ -503,6 +507,8 @@ export class PdeFaceElement extends HTMLElement {
     this.#view.free();
     this.#view = null;
     this.#gpu = null;
+    cancelAnimationFrame(this.#frame);
+    this.#frame = 0;
     this.#lostAt = performance.now();
     this.#report('context-lost', new FaceError('context-lost', message));
     this.#restore(this.#token);
@@ -649,14 +655,15 @@ export class PdeFaceElement extends HTMLElement {
     this.#dirty = true;
     // A resized canvas is blank: draw it now (a ResizeObserver runs before
     // the paint), so that no empty frame shows while the page resizes.
-    if (resized && this.#view && this.#face && this.#visible) this.#draw();
+    if (resized && this.#view && this.#face && this.#visible && this.#lostAt === null) this.#draw();
     this.#wake();
   }
 
   // ---- frames ---------------------------------------------------------------------------------
 
   #wake() {
-    if (!this.#frame && this.isConnected && this.#face && this.#view && this.#visible) {
+    // (While a lost GPU is restored, the view waits for its texture.)
+    if (!this.#frame && this.isConnected && this.#face && this.#view && this.#visible && this.#lostAt === null) {
       this.#frame = requestAnimationFrame(() => this.#tick());
     }
   }

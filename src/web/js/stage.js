@@ -80,6 +80,11 @@ class Stage {
     return this.#opening;
   }
 
+  /** Whether `gpu` is the one in use (not lost). */
+  holds(gpu) {
+    return this.#current === gpu;
+  }
+
   join(member) {
     this.#members.add(member);
   }
