@@ -2,10 +2,12 @@
 //! through wgpu. It never solves: meshes come in as slices (positions,
 //! normals, texture coordinates, triangles) and are drawn as they are.
 //!
-//! One [`Renderer`] holds a device's pipeline, the mesh's buffers, the
-//! texture and the per-size targets (multisampled colour, depth). It draws
-//! into any colour view of its [`Renderer::format`]: a canvas's current
-//! texture in the browser (the web layer's view), an offscreen texture natively
+//! A [`Gpu`] holds a device with the pipelines, compiled once; any number
+//! of [`Renderer`]s draw on it, each with its mesh's buffers, its uniforms,
+//! the [`Texture`] it shows (which renderers may share) and its per-size
+//! targets (multisampled colour, depth). A renderer draws into any colour
+//! view of its [`Renderer::format`]: a canvas's current texture in the
+//! browser (the web layer's views), an offscreen texture natively
 //! ([`offscreen`]). The shader is `face.wgsl` beside this file.
 //!
 //! Colour: the texture is uploaded as `Rgba8UnormSrgb`, so sampling decodes
