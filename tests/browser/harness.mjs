@@ -4,6 +4,7 @@
 import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
+import { after, before } from 'node:test';
 import { chromium } from 'playwright-core';
 import { DEMO_MOUNTS, ROOT, serve } from '../../tools/serve.mjs';
 
@@ -48,4 +49,21 @@ export async function browser(extraFlags = []) {
       rmSync(profile, { recursive: true, force: true });
     },
   };
+}
+
+/**
+ * The static server and a browser for one test file: started before its
+ * tests, closed after them. Read `.server` and `.chrome` in the tests.
+ */
+export function session(flags = []) {
+  const started = {};
+  before(async () => {
+    started.server = await serve();
+    started.chrome = await browser(flags);
+  });
+  after(async () => {
+    await started.chrome?.close();
+    await started.server?.close();
+  });
+  return started;
 }

@@ -5,28 +5,20 @@
 // back to where they were. And a face moved within the page keeps its
 // state; one removed and put back comes back as it was.
 // Needs the package built (tools/build.py).
-import { after, before, test } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
-import { ROOT, browser, serve } from './harness.mjs';
+import { ROOT, session } from './harness.mjs';
 
 const BATCH = 10;
 const MiB = 1024 * 1024;
 
-let server, chrome;
-before(async () => {
-  server = await serve();
-  chrome = await browser();
-});
-after(async () => {
-  await chrome?.close();
-  await server?.close();
-});
+const started = session();
 
 async function open() {
-  const page = await chrome.page();
+  const page = await started.chrome.page();
   await page.addInitScript({ path: join(ROOT, 'tests/browser/pages/gpu-census.js') });
-  await page.goto(`${server.url}/tests/browser/pages/element.html`);
+  await page.goto(`${started.server.url}/tests/browser/pages/element.html`);
   await page.waitForFunction(() => typeof window.cycle === 'function');
   return page;
 }

@@ -4,27 +4,19 @@
 // (`error`, detail.type "context-lost"), keep its state, and draw the same
 // face again by itself within a second, with no exception escaping.
 // Needs the package built (tools/build.py).
-import { after, before, test } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
-import { ARTIFACTS, ROOT, browser, serve } from './harness.mjs';
+import { ARTIFACTS, ROOT, session } from './harness.mjs';
 
-let server, chrome;
-before(async () => {
-  server = await serve();
-  chrome = await browser();
-});
-after(async () => {
-  await chrome?.close();
-  await server?.close();
-});
+const started = session();
 
 for (const backend of ['webgpu', 'webgl2']) {
   test(`a lost GPU on ${backend}: context-lost, the same face drawn again within a second, twice over`, async (t) => {
-    const page = await chrome.page();
+    const page = await started.chrome.page();
     await page.addInitScript({ path: join(ROOT, 'tests/browser/pages/gpu-census.js') });
-    await page.goto(`${server.url}/tests/browser/pages/element.html`);
+    await page.goto(`${started.server.url}/tests/browser/pages/element.html`);
     await page.waitForFunction(() => typeof window.makeFace === 'function');
     const first = await page.evaluate((b) => makeFace({ backend: b, background: '#ffffff', expression: 'smile:0.7, au2:0.5', 'camera-controls': '' }), backend);
     if (backend === 'webgpu' && first.event === 'error' && first.detail.type === 'webgl-unsupported') {

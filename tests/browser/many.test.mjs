@@ -3,32 +3,24 @@
 // live WebGL contexts (Chromium at 16, losing the oldest), so the faces
 // share one device, and on WebGL2 one context. A face out of view draws
 // nothing. Needs the package built (tools/build.py).
-import { after, before, test } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
-import { ARTIFACTS, ROOT, browser, serve } from './harness.mjs';
+import { ARTIFACTS, ROOT, session } from './harness.mjs';
 
 const FACES = 32;
 const CELL = 120;
 const COLUMNS = 8;
 
-let server, chrome;
-before(async () => {
-  server = await serve();
-  chrome = await browser();
-});
-after(async () => {
-  await chrome?.close();
-  await server?.close();
-});
+const started = session();
 
 for (const backend of ['webgpu', 'webgl2']) {
   test(`${FACES} faces on one page on ${backend}: all shown, all animating, one GPU; a face out of view draws nothing`, async (t) => {
-    const page = await chrome.page();
+    const page = await started.chrome.page();
     await page.setViewportSize({ width: 1024, height: 700 });
     await page.addInitScript({ path: join(ROOT, 'tests/browser/pages/gpu-census.js') });
-    await page.goto(`${server.url}/tests/browser/pages/many.html`);
+    await page.goto(`${started.server.url}/tests/browser/pages/many.html`);
     await page.waitForFunction(() => typeof window.crowd === 'function');
     const attrs = { backend, background: '#ffffff', 'auto-rotate': '', animate: '' };
     const t0 = Date.now();

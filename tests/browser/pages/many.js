@@ -2,6 +2,7 @@
 // far below it, each resolving to its first load or error event; every
 // error any of them fires afterwards is kept.
 import '../../../pkg/pde-face.js';
+import { decodePng } from './pixels.js';
 
 window.errors = [];
 
@@ -52,23 +53,13 @@ window.countDraws = () => {
   };
 };
 
-/** RGBA of a PNG given as base64 (a Playwright screenshot). */
-async function decode(png) {
-  const bytes = Uint8Array.from(atob(png), (c) => c.charCodeAt(0));
-  const bitmap = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
-  const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
-  const ctx = canvas.getContext('2d');
-  ctx.drawImage(bitmap, 0, 0);
-  return ctx.getImageData(0, 0, bitmap.width, bitmap.height);
-}
-
 /**
  * Two screenshots of the grid (`cell` px squares, `columns` to a row), cell
  * by cell: the share of the first's pixels that are face (not the white
  * background), and the mean absolute difference (0–255) between the two.
  */
 window.cellStats = async (first, second, cell, columns, count) => {
-  const [a, b] = [await decode(first), await decode(second)];
+  const [a, b] = [await decodePng(first), await decodePng(second)];
   const stats = [];
   for (let k = 0; k < count; k++) {
     const [x0, y0] = [(k % columns) * cell, Math.floor(k / columns) * cell];

@@ -2,6 +2,7 @@
 // wait for its first event, and measure its pixels.
 import { loadBackend } from '../../../pkg/pde-face.js';
 import { stageFor } from '../../../pkg/stage.js';
+import { decodePng } from './pixels.js';
 
 /** Appends a <pde-face> with `attrs`; resolves to its first load or error event. */
 window.makeFace = (attrs, size = 320) =>
@@ -95,15 +96,7 @@ window.timeFrames = async (frames = 60) => {
 
 /** Mean absolute difference (0–255) of two same-sized PNG screenshots, given as base64. */
 window.meanDiff = async (first, second) => {
-  const decode = async (png) => {
-    const bytes = Uint8Array.from(atob(png), (c) => c.charCodeAt(0));
-    const bitmap = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
-    const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
-    const ctx = canvas.getContext('2d');
-    ctx.drawImage(bitmap, 0, 0);
-    return ctx.getImageData(0, 0, bitmap.width, bitmap.height).data;
-  };
-  const [a, b] = [await decode(first), await decode(second)];
+  const [a, b] = [(await decodePng(first)).data, (await decodePng(second)).data];
   let sum = 0;
   for (let i = 0; i < a.length; i += 4) sum += Math.abs(a[i] - b[i]) + Math.abs(a[i + 1] - b[i + 1]) + Math.abs(a[i + 2] - b[i + 2]);
   return sum / (0.75 * a.length);
