@@ -1,6 +1,7 @@
 //! One full update of a face: fit the 28 curves, solve the 9 patches, and
-//! write the mesh's positions and exact normals. The target (issue 2) is
-//! under 100 µs at the default 31 × 41 on one core.
+//! write the mesh's positions and exact normals, at both orders of the PDE
+//! (issue 16: the default update stays under 100 µs at the default 31 × 41
+//! on one core).
 //!
 //! And one expression change on james, both ways (issue 4): moving the curves
 //! and re-solving, against blending the rig's precomputed fits.
@@ -8,29 +9,44 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use pde_face::expr::{Expression, Rig};
 use pde_face::face::{self, analytic_test_face, FaceMesher};
-use pde_face::pde::{MeshOptions, SolverOptions};
+use pde_face::pde::{MeshOptions, Order, SolverOptions};
+
+/// The defaults at each order.
+fn orders() -> [(u32, SolverOptions); 2] {
+    [Order::Fourth, Order::Sixth].map(|o| (o.number(), SolverOptions::default().with_order(o)))
+}
 
 fn update(c: &mut Criterion) {
     let face = analytic_test_face();
-    for (nu, nv) in [(31, 41), (121, 161)] {
-        let mut mesher = FaceMesher::new(&SolverOptions::default(), &MeshOptions::default().with_grid(nu, nv)).unwrap();
-        let mut mesh = mesher.mesh(&face).unwrap();
-        c.bench_function(&format!("update {nu}x{nv}"), |b| b.iter(|| mesher.update(&face, &mut mesh).unwrap()));
+    for (order, options) in orders() {
+        for (nu, nv) in [(31, 41), (121, 161)] {
+            let mut mesher = FaceMesher::new(&options, &MeshOptions::default().with_grid(nu, nv)).unwrap();
+            let mut mesh = mesher.mesh(&face).unwrap();
+            c.bench_function(&format!("update order {order} {nu}x{nv}"), |b| {
+                b.iter(|| mesher.update(&face, &mut mesh).unwrap())
+            });
+        }
     }
 }
 
 fn expression(c: &mut Criterion) {
     let james = face::builtin("james").unwrap();
-    let (options, mesh_options) = (SolverOptions::default(), MeshOptions::default());
     let state = Expression::parse("smile:0.8, au2-left:0.5, blink:0.3").unwrap();
-    let mut solver = FaceMesher::new(&options, &mesh_options).unwrap();
-    let mut mesh = solver.mesh(&james).unwrap();
-    c.bench_function("expression re-solve 31x41", |b| {
-        b.iter(|| solver.update(&state.apply(&james).unwrap(), &mut mesh).unwrap())
-    });
-    let mut rig = Rig::new(&james, &options, &mesh_options).unwrap();
-    c.bench_function("expression blend 31x41", |b| b.iter(|| rig.update(&state, &mut mesh).unwrap()));
-    c.bench_function("rig new", |b| b.iter(|| Rig::new(&james, &options, &mesh_options).unwrap()));
+    let mesh_options = MeshOptions::default();
+    for (order, options) in orders() {
+        let mut solver = FaceMesher::new(&options, &mesh_options).unwrap();
+        let mut mesh = solver.mesh(&james).unwrap();
+        c.bench_function(&format!("expression re-solve order {order} 31x41"), |b| {
+            b.iter(|| solver.update(&state.apply(&james).unwrap(), &mut mesh).unwrap())
+        });
+        let mut rig = Rig::new(&james, &options, &mesh_options).unwrap();
+        c.bench_function(&format!("expression blend order {order} 31x41"), |b| {
+            b.iter(|| rig.update(&state, &mut mesh).unwrap())
+        });
+        c.bench_function(&format!("rig new order {order}"), |b| {
+            b.iter(|| Rig::new(&james, &options, &mesh_options).unwrap())
+        });
+    }
 }
 
 criterion_group!(benches, update, expression);

@@ -86,6 +86,42 @@ fn bad_options_are_refused_with_a_reason() {
     assert!(err.contains("1 × 41"), "{err}");
     let err = stderr(&pdeface(&["mesh", "--format", "stl"]));
     assert!(err.contains("stl"), "{err}");
+    let err = stderr(&pdeface(&["render", "--order", "5", "-o", "x.png"]));
+    assert!(err.contains("\"5\" is not an order") && err.contains("4 (eq. 1 as printed) or 6"), "{err}");
+    let err = stderr(&pdeface(&["curves", "--tangents", "linear"]));
+    assert!(err.contains("\"linear\" is not a tangent scheme"), "{err}");
+}
+
+#[test]
+fn the_order_is_an_option_and_the_papers_configuration_is_its_own_mesh() {
+    let mesh = |args: &[&str]| {
+        let doc = json(&pdeface(&[&["mesh", "--nu", "7", "--nv", "9"], args].concat()));
+        doc["positions"].as_array().unwrap().clone()
+    };
+    let (default, six, paper) = (mesh(&[]), mesh(&["--order", "6", "--a", "0.5"]), mesh(&["--order", "4", "--a", "1"]));
+    assert_eq!(default, six, "the default is order 6 at a = 0.5");
+    assert_ne!(default, paper);
+    // The same through the library: SolverOptions::paper().
+    let james = pde_face::face::builtin("james").unwrap();
+    let options = pde_face::pde::MeshOptions::default().with_grid(7, 9);
+    let want = pde_face::face::FaceMesher::new(&pde_face::pde::SolverOptions::paper(), &options)
+        .unwrap()
+        .mesh(&james)
+        .unwrap();
+    let got: Vec<f32> =
+        paper.iter().flat_map(|p| p.as_array().unwrap().iter().map(|x| x.as_f64().unwrap() as f32)).collect();
+    let want: Vec<f32> = want.unwelded().flat_map(|k| want.positions()[k]).collect();
+    assert_eq!(got.len(), want.len());
+    let differ = got.iter().zip(&want).filter(|(a, b)| a != b).count();
+    assert_eq!(differ, 0, "{differ} of {} coordinates differ from SolverOptions::paper()'s mesh", got.len());
+    // Curves at order 6 come with the tangents on the shared curves, and
+    // the spline's differ from the central ones.
+    let tangents = |scheme: &str| json(&pdeface(&["curves", "--order", "6", "--tangents", scheme]))["tangents"].clone();
+    let central = tangents("central");
+    assert_eq!(central.as_array().unwrap().len(), 10);
+    assert!(central.as_array().unwrap().iter().all(|t| t.as_array().unwrap().len() == 23));
+    assert_ne!(central, tangents("spline"));
+    assert!(json(&pdeface(&["curves", "--order", "4"])).get("tangents").is_none());
 }
 
 #[test]

@@ -35,6 +35,51 @@ fn the_surface_meets_every_sample_of_every_curve() {
 }
 
 #[test]
+fn james_meets_every_sample_at_the_default_and_the_papers_options() {
+    let james = face::builtin("james").unwrap();
+    let tolerance = 1e-9 * james.size();
+    for options in [SolverOptions::default(), SolverOptions::paper()] {
+        let surface = face::surface(&james, &options).unwrap();
+        for (j, curve) in james.boundary_curves().iter().enumerate() {
+            let (patch, u) = patch_and_u(j);
+            for (m, &sample) in curve.samples().iter().enumerate() {
+                let miss = (surface.eval(patch, u, sample_parameter(m, SAMPLES)).position - sample).length();
+                assert!(miss <= tolerance, "{options:?}: curve {}, sample {}: {miss:e}", j + 1, m + 1);
+            }
+        }
+    }
+}
+
+/// The sixth order's promise on the default face: the two patches at a
+/// join have the same `X_u` on it (analytically, to 1e-9 of the face's
+/// size), and the mesh shows no fold there (from its positions alone,
+/// `Mesh::join_creases`: median at most 4°, 95th percentile at most 15°;
+/// the paper's configuration folds by 37° and 116°).
+#[test]
+fn the_default_face_is_smooth_across_its_joins() {
+    let james = face::builtin("james").unwrap();
+    let surface = face::surface(&james, &SolverOptions::default()).unwrap();
+    for p in 0..8 {
+        for k in 0..=200 {
+            let v = std::f64::consts::TAU * k as f64 / 200.0;
+            let gap = (surface.eval(p, 1.0, v).du - surface.eval(p + 1, 0.0, v).du).length();
+            assert!(gap <= 1e-9 * james.size(), "X_u at the join of patches {} and {}, v = {v}: {gap:e}", p + 1, p + 2);
+        }
+    }
+    let percentiles = |options: &SolverOptions| {
+        let mut creases =
+            FaceMesher::new(options, &MeshOptions::default()).unwrap().mesh(&james).unwrap().join_creases();
+        creases.sort_by(f32::total_cmp);
+        let at = |q: f64| creases[((creases.len() - 1) as f64 * q).round() as usize];
+        (at(0.5), at(0.95))
+    };
+    let (p50, p95) = percentiles(&SolverOptions::default());
+    assert!(p50 <= 4.0 && p95 <= 15.0, "creases at the joins: median {p50}°, 95th percentile {p95}°");
+    let (p50, p95) = percentiles(&SolverOptions::paper());
+    assert!(p50 > 30.0 && p95 > 100.0, "the measure tells the paper's folds apart: {p50}°, {p95}°");
+}
+
+#[test]
 fn neighbouring_patches_agree_on_their_shared_curve() {
     let face = analytic_test_face();
     let surface = face::surface(&face, &SolverOptions::default()).unwrap();
@@ -50,15 +95,21 @@ fn neighbouring_patches_agree_on_their_shared_curve() {
 #[test]
 fn partial_derivatives_match_finite_differences_on_the_face() {
     let face = analytic_test_face();
-    let surface = face::surface(&face, &SolverOptions::default()).unwrap();
-    let h = 1e-6;
-    for p in 0..9 {
-        for (u, v) in [(0.1, 0.4), (0.5, 1.3), (0.85, 2.6)] {
-            let point = surface.eval(p, u, v);
-            let fu = (surface.eval(p, u + h, v).position - surface.eval(p, u - h, v).position) / (2.0 * h);
-            let fv = (surface.eval(p, u, v + h).position - surface.eval(p, u, v - h).position) / (2.0 * h);
-            assert!((fu - point.du).length() < 1e-6 * (1.0 + point.du.length()), "X_u, patch {}", p + 1);
-            assert!((fv - point.dv).length() < 1e-6 * (1.0 + point.dv.length()), "X_v, patch {}", p + 1);
+    for options in [SolverOptions::paper(), SolverOptions::default()] {
+        let surface = face::surface(&face, &options).unwrap();
+        // Not smaller: at a = 0.5 a position carries ~1e-10 of rounding
+        // (the cardinal functions sum terms of ~1e5), which a difference
+        // quotient divides by 2h.
+        let h = 1e-4;
+        for p in 0..9 {
+            for (u, v) in [(0.1, 0.4), (0.5, 1.3), (0.85, 2.6)] {
+                let point = surface.eval(p, u, v);
+                let fu = (surface.eval(p, u + h, v).position - surface.eval(p, u - h, v).position) / (2.0 * h);
+                let fv = (surface.eval(p, u, v + h).position - surface.eval(p, u, v - h).position) / (2.0 * h);
+                let (eu, ev) = ((fu - point.du).length(), (fv - point.dv).length());
+                assert!(eu < 1e-6 * (1.0 + point.du.length()), "{options:?}: X_u, patch {}: {eu:e}", p + 1);
+                assert!(ev < 1e-6 * (1.0 + point.dv.length()), "{options:?}: X_v, patch {}: {ev:e}", p + 1);
+            }
         }
     }
 }
@@ -122,34 +173,51 @@ fn the_mesh_grid_is_the_surface_on_its_grid() {
 /// 1e-5 for normals (f32 output of f64 sums in another order).
 #[test]
 fn the_mesh_is_the_same_on_every_target() {
+    check_fixture(
+        "james-mesh-samples.json",
+        include_str!("fixtures/james-mesh-samples.json"),
+        &SolverOptions::default(),
+        101,
+    );
+}
+
+/// The paper's configuration (order 4, a = 1) gives the mesh it gave before
+/// the sixth-order option existed: a copy of that mesh, every 17th vertex of
+/// the same mixed state, written before the option was added.
+#[test]
+fn the_papers_configuration_gives_the_mesh_it_always_gave() {
+    check_fixture("james-paper-mesh.json", include_str!("fixtures/james-paper-mesh.json"), &SolverOptions::paper(), 17);
+}
+
+fn check_fixture(name: &str, text: &str, options: &SolverOptions, every: usize) {
     use pde_face::expr::{Expression, Rig};
     const STATE: &str = "smile:0.7, au2-left:0.5, jaw-drop:0.3";
     let neutral = face::builtin("james").unwrap();
-    let mut rig = Rig::new(&neutral, &SolverOptions::default(), &MeshOptions::default()).unwrap();
+    let mut rig = Rig::new(&neutral, options, &MeshOptions::default()).unwrap();
     let mesh = rig.mesh(&Expression::parse(STATE).unwrap()).unwrap();
-    let picked: Vec<usize> = (0..mesh.positions().len()).step_by(101).collect();
+    let picked: Vec<usize> = (0..mesh.positions().len()).step_by(every).collect();
     let sample = |a: &[[f32; 3]]| picked.iter().map(|&i| a[i].to_vec()).collect::<Vec<_>>();
     let (positions, normals) = (sample(mesh.positions()), sample(mesh.normals()));
     #[cfg(not(target_arch = "wasm32"))]
     if std::env::var_os("PDE_FACE_BLESS").is_some() {
-        let doc = serde_json::json!({ "state": STATE, "every": 101, "positions": positions, "normals": normals });
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/james-mesh-samples.json");
+        let doc = serde_json::json!({ "state": STATE, "every": every, "positions": positions, "normals": normals });
+        let path = format!("{}/tests/fixtures/{name}", env!("CARGO_MANIFEST_DIR"));
         std::fs::write(path, serde_json::to_string(&doc).unwrap() + "\n").unwrap();
+        return;
     }
-    let fixture: serde_json::Value =
-        serde_json::from_str(include_str!("fixtures/james-mesh-samples.json")).expect("the fixture is JSON");
-    assert_eq!(fixture["state"], STATE);
+    let fixture: serde_json::Value = serde_json::from_str(text).expect("the fixture is JSON");
+    assert_eq!((fixture["state"].as_str(), fixture["every"].as_u64()), (Some(STATE), Some(every as u64)), "{name}");
     let size = neutral.size() as f32;
     for (key, got, tolerance) in [("positions", &positions, 1e-6 * size), ("normals", &normals, 1e-5)] {
         let want = fixture[key].as_array().unwrap();
-        assert_eq!(want.len(), got.len(), "{key}: sample count");
+        assert_eq!(want.len(), got.len(), "{name}, {key}: sample count");
         for (k, (w, g)) in want.iter().zip(got).enumerate() {
             for c in 0..3 {
                 let w = w[c].as_f64().unwrap() as f32;
                 assert!(
                     (w - g[c]).abs() <= tolerance,
-                    "{key} of vertex {}: {} here, {w} in the fixture",
-                    k * 101,
+                    "{name}, {key} of vertex {}: {} here, {w} in the fixture",
+                    k * every,
                     g[c]
                 );
             }

@@ -12,7 +12,8 @@ const status = document.getElementById('status');
 const unitsBox = document.getElementById('units');
 const backend = new URLSearchParams(location.search).get('backend');
 if (backend) face.setAttribute('backend', backend);
-// The state in the URL's hash: #model=…&expression=…&camera=yaw,pitch,zoom&overlay=….
+// The state in the URL's hash: #model=…&expression=…&camera=yaw,pitch,zoom&overlay=…, and the
+// method's parameters that differ from the defaults (order, tangents, modes, a, nu, nv).
 const shared = new URLSearchParams(location.hash.slice(1));
 if (shared.get('model')) face.setAttribute('model', shared.get('model'));
 if (shared.get('expression')) face.setAttribute('expression', shared.get('expression'));
@@ -223,6 +224,12 @@ face.addEventListener('load', (e) => {
   const emotions = document.getElementById('emotion-presets');
   for (const n of names.values()) if (n.source === 'emfacs') emotions.append(presetButton(n.name, n.name, n.note));
   setSlidersFrom(face.face.expression);
+  defaults = Object.fromEntries(PARAMETERS.map((id) => [id, String(face.face[id])]));
+  showParameters(face.face);
+  if (PARAMETERS.some((id) => shared.has(id))) {
+    for (const id of PARAMETERS) if (shared.has(id)) document.getElementById(id).value = shared.get(id);
+    applyParameters();
+  }
   showMeshSize();
   document.body.dataset.ready = '';
 });
@@ -285,6 +292,7 @@ function state() {
   const round = (x) => Math.round(x * 100) / 100;
   if (yaw || pitch || zoom !== 1) out.set('camera', [yaw, pitch, zoom].map(round).join(','));
   if (face.overlay) out.set('overlay', face.overlay);
+  for (const [key, value] of Object.entries(parameters())) if (defaults && value !== defaults[key]) out.set(key, value);
   return out.toString();
 }
 
@@ -305,7 +313,8 @@ function download(blob, name) {
 
 document.getElementById('copy-expression').addEventListener('click', () => copy(face.face?.expression ?? '', 'expression'));
 document.getElementById('copy-html').addEventListener('click', () => {
-  const attrs = [['model', !face.src && face.model], ['expression', face.face?.expression], ['overlay', face.overlay]]
+  const order = face.face?.order === 4 && 4;
+  const attrs = [['model', !face.src && face.model], ['expression', face.face?.expression], ['overlay', face.overlay], ['order', order]]
     .filter(([, v]) => v)
     .map(([k, v]) => ` ${k}="${escapeAttribute(v)}"`)
     .join('');
@@ -460,19 +469,45 @@ function showMeshSize() {
   document.getElementById('mesh-size').textContent = `${face.face.vertexCount.toLocaleString('en')} vertices in 9 patches`;
 }
 
-/** Re-rigs the face for N, a, nu × nv; a bad set keeps the face and says why. */
+const PARAMETERS = ['order', 'tangents', 'modes', 'a', 'nu', 'nv'];
+/** The method's parameters as the controls show them (strings, as in the hash). */
+function parameters() {
+  return Object.fromEntries(PARAMETERS.map((id) => [id, document.getElementById(id).value]));
+}
+/** The face's parameters when the page opened: the hash records only what differs. */
+let defaults = null;
+
+/** Shows the face's own parameters in the controls. */
+function showParameters(f) {
+  for (const id of PARAMETERS) document.getElementById(id).value = String(f[id]);
+  document.getElementById('tangents').disabled = f.order !== 6;
+}
+
+/** Re-rigs the face for the order, tangents, N, a, nu × nv shown; a bad set keeps the face and says why. */
 function applyParameters() {
-  const [modes, a, nu, nv] = ['modes', 'a', 'nu', 'nv'].map((id) => Number(document.getElementById(id).value));
+  const p = parameters();
   try {
-    face.face.setParameters(modes, a, nu, nv);
+    face.face.setParameters(Number(p.modes), Number(p.a), Number(p.nu), Number(p.nv), Number(p.order), p.tangents);
     face.setExpression(face.face.expression); // draws the new mesh
     showMeshSize();
     status.textContent = '';
   } catch (e) {
-    status.textContent = `The parameters N ${modes}, a ${a}, ${nu} × ${nv}: ${e.message}`;
+    status.textContent = `The parameters order ${p.order}, N ${p.modes}, a ${p.a}, ${p.nu} × ${p.nv}: ${e.message}`;
   }
+  showParameters(face.face);
 }
-for (const id of ['modes', 'a', 'nu', 'nv']) document.getElementById(id).addEventListener('change', applyParameters);
+for (const id of ['tangents', 'modes', 'a', 'nu', 'nv']) document.getElementById(id).addEventListener('change', applyParameters);
+// Another order takes that order's configuration (the paper's a = 1 at order 4), keeping N and the grid.
+document.getElementById('order').addEventListener('change', (e) => {
+  try {
+    face.face.setOrder(Number(e.target.value));
+    document.getElementById('a').value = String(face.face.a);
+    document.getElementById('tangents').value = face.face.tangents;
+  } catch (error) {
+    status.textContent = `order ${e.target.value}: ${error.message}`;
+  }
+  applyParameters();
+});
 
 // ---- overlays: the curves, the patches, the wireframe (the paper's Figures 1–2, live) ----------
 

@@ -11,8 +11,8 @@ use pde_face::expr::{Control, Expression, Name, Overlay, OverlayOptions, Rig, So
 use pde_face::face::{self, FaceMesher, FaceModel, ModelMeta};
 use pde_face::import;
 use pde_face::pde::{
-    write_glb, write_obj, GlbTexture, MeshDocument, MeshOptions, SolverOptions, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU,
-    DEFAULT_NV,
+    sample_parameter, write_glb, write_obj, GlbTexture, MeshDocument, MeshOptions, Order, SolverOptions, Tangents,
+    DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV, DEFAULT_ORDER, DEFAULT_TANGENTS,
 };
 
 #[derive(Parser)]
@@ -24,10 +24,13 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Print the 28 × 23 generating curves as JSON: {"curves": [[[x,y,z], …23], …28], "z_mirror": z}.
+    /// Print the 28 × 23 generating curves as JSON: {"curves": [[[x,y,z], …23], …28], "z_mirror": z};
+    /// at --order 6 also the tangents X_u on curves 1, 4, …, 28: {"tangents": [[[x,y,z], …23], …10]}.
     Curves {
         #[command(flatten)]
         model: ModelArg,
+        #[command(flatten)]
+        method: MethodArgs,
         #[command(flatten)]
         output: OutputArg,
     },
@@ -150,9 +153,42 @@ enum UnitsArg {
     M,
 }
 
+/// The order of the PDE and its tangents, shared by `curves`, `mesh` and `render`.
+#[derive(Args)]
+struct MethodArgs {
+    /// The order of the PDE: 4 (eq. 1 as printed: the paper's, creased at the joins) or 6
+    /// (tangent-continuous joins).
+    #[arg(long, default_value_t = DEFAULT_ORDER.number(), value_parser = parse_order)]
+    order: u32,
+    /// At order 6, how the tangent at each shared curve is estimated: "central" (the parabola
+    /// through the curve and its neighbours) or "spline" (the C2 spline through every curve).
+    #[arg(long, default_value = DEFAULT_TANGENTS.name(), value_parser = parse_tangents)]
+    tangents: Tangents,
+}
+
+impl MethodArgs {
+    fn options(&self) -> SolverOptions {
+        let order = Order::from_number(self.order).expect("checked by parse_order");
+        SolverOptions::default().with_order(order).with_tangents(self.tangents)
+    }
+}
+
+fn parse_order(text: &str) -> Result<u32, String> {
+    text.parse().ok().filter(|&n| Order::from_number(n).is_some()).ok_or_else(|| {
+        format!("{text:?} is not an order of the PDE: it is 4 (eq. 1 as printed) or 6 (tangent-continuous joins)")
+    })
+}
+
+fn parse_tangents(text: &str) -> Result<Tangents, String> {
+    Tangents::from_name(text)
+        .ok_or_else(|| format!("{text:?} is not a tangent scheme: it is \"central\" or \"spline\""))
+}
+
 /// The solver's and the mesh's parameters, shared by `mesh` and `render`.
 #[derive(Args)]
 struct MeshArgs {
+    #[command(flatten)]
+    method: MethodArgs,
     /// Mesh points per patch along u (chin to forehead).
     #[arg(long, default_value_t = DEFAULT_NU)]
     nu: usize,
@@ -170,7 +206,7 @@ struct MeshArgs {
 impl MeshArgs {
     fn options(&self) -> (SolverOptions, MeshOptions) {
         (
-            SolverOptions::default().with_modes(self.modes).with_a(self.a),
+            self.method.options().with_modes(self.modes).with_a(self.a),
             MeshOptions::default().with_grid(self.nu, self.nv),
         )
     }
@@ -469,11 +505,24 @@ fn run(cli: Cli) -> Result<()> {
                 println!("{name}{default}\t{}\t{}", meta.attribution, meta.license);
             }
         }
-        Command::Curves { model, output } => {
+        Command::Curves { model, method, output } => {
             let face = model.load()?;
             let curves: Vec<Vec<[f64; 3]>> =
                 face.curves().iter().map(|c| c.iter().map(|p| p.to_array()).collect()).collect();
-            let doc = serde_json::json!({ "curves": curves, "z_mirror": face.z_mirror() });
+            let mut doc = serde_json::json!({ "curves": curves, "z_mirror": face.z_mirror() });
+            let options = method.options();
+            if options.order == Order::Sixth {
+                let surface = face::surface(&face, &options).context("solving the surface")?;
+                doc["tangents"] = (0..=surface.patch_count())
+                    .map(|q| {
+                        let (patch, u) = if q == 0 { (0, 0.0) } else { (q - 1, 1.0) };
+                        let at =
+                            |i: usize| surface.eval(patch, u, sample_parameter(i - 1, face::SAMPLES)).du.to_array();
+                        (1..=face::POINTS).map(at).collect::<Vec<_>>()
+                    })
+                    .collect::<Vec<_>>()
+                    .into();
+            }
             let mut out = output.open()?;
             serde_json::to_writer(&mut out, &doc)?;
             writeln!(out)?;
@@ -482,7 +531,11 @@ fn run(cli: Cli) -> Result<()> {
         Command::Mesh { model, grid, format, output } => {
             let face = model.load()?;
             let mesh = grid.mesh(&face)?;
-            let MeshArgs { nu, nv, modes, a } = grid;
+            let MeshArgs { nu, nv, modes, a, ref method } = grid;
+            let order = match method.options().order {
+                Order::Fourth => "order 4".to_string(),
+                Order::Sixth => format!("order 6 ({} tangents)", method.tangents.name()),
+            };
             let mut out = output.open()?;
             match format {
                 MeshFormat::Glb => {
@@ -505,7 +558,7 @@ fn run(cli: Cli) -> Result<()> {
                 MeshFormat::Json => serde_json::to_writer(&mut out, &MeshDocument::new(&mesh))?,
                 MeshFormat::Obj => {
                     let header = format!(
-                        "pde-face mesh of model {:?}\nN = {modes}, a = {a}, {nu} × {nv} points per patch, 9 patches, welded",
+                        "pde-face mesh of model {:?}\n{order}, N = {modes}, a = {a}, {nu} × {nv} points per patch, 9 patches, welded",
                         face.meta().name
                     );
                     write_obj(&mesh, &header, &mut out)?;

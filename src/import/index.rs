@@ -7,25 +7,41 @@ use parry3d_f64::shape::{CompositeShapeRef, TriMesh};
 
 use crate::import::Scan;
 
-/// A point on the scan: where, on which triangle, at which texture coordinate.
+/// A point on the scan: where, on which triangle, at which texture
+/// coordinate, and the scan's own normal there.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ScanPoint {
     pub position: DVec3,
     pub triangle: u32,
     pub uv: DVec2,
+    /// The scan's unit normal: its area-weighted vertex normals interpolated
+    /// barycentrically, with the sign of the triangles' winding (zero
+    /// where they cancel).
+    pub normal: DVec3,
 }
 
 /// A scan (already in the face's frame) with its search structure.
 pub struct ScanIndex<'a> {
     scan: &'a Scan,
     mesh: TriMesh,
+    /// Area-weighted vertex normals (not normalised).
+    normals: Vec<DVec3>,
 }
 
 impl<'a> ScanIndex<'a> {
     pub fn new(scan: &'a Scan) -> Self {
         let mesh = TriMesh::new(scan.positions().to_vec(), scan.triangles().to_vec())
             .expect("a Scan is checked to have triangles with valid indices");
-        Self { scan, mesh }
+        let mut normals = vec![DVec3::ZERO; scan.positions().len()];
+        for t in scan.triangles() {
+            let [a, b, c] = t.map(|i| scan.positions()[i as usize]);
+            // Twice the triangle's area, along its normal.
+            let n = (b - a).cross(c - a);
+            for &i in t {
+                normals[i as usize] += n;
+            }
+        }
+        Self { scan, mesh, normals }
     }
 
     /// The first scan point on the ray `origin + t dir`, `0 ≤ t ≤ max`.
@@ -56,6 +72,11 @@ impl<'a> ScanIndex<'a> {
             if det.abs() > 0.0 { ((d22 * d1 - d12 * d2) / det, (d11 * d2 - d12 * d1) / det) } else { (0.0, 0.0) };
         let uvs = self.scan.uvs();
         let uv = uvs[a] * (1.0 - wb - wc) + uvs[b] * wb + uvs[c] * wc;
-        ScanPoint { position: p, triangle: t, uv }
+        let n = &self.normals;
+        let normal = (n[a].normalize_or_zero() * (1.0 - wb - wc)
+            + n[b].normalize_or_zero() * wb
+            + n[c].normalize_or_zero() * wc)
+            .normalize_or_zero();
+        ScanPoint { position: p, triangle: t, uv, normal }
     }
 }

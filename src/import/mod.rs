@@ -20,7 +20,7 @@ use std::path::PathBuf;
 use glam::DVec3;
 
 use crate::face::{self, FaceMesher, FaceModel, ModelMeta};
-use crate::pde::{MeshOptions, SolverOptions};
+use crate::pde::{MeshOptions, SolveError, SolverOptions};
 
 pub use bake::{bake, mouth_strip, patch_at, texel_uv, DEFAULT_TEXTURE_SIZE, MOUTH_INTERIOR};
 pub use index::{ScanIndex, ScanPoint};
@@ -84,13 +84,18 @@ impl Default for ImportOptions {
     }
 }
 
-/// How far the PDE surface lies from the scan (cm), over the mesh points
-/// between the face's edge points, at the default solver and mesh options.
+/// How far the PDE surface lies from the scan (cm), and how far its normals
+/// turn from the scan's own at the nearest scan point (degrees), over the
+/// mesh points between the face's edge points, at the default mesh options.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FitReport {
     pub mean: f64,
     pub p95: f64,
     pub max: f64,
+    /// The median angle between the mesh's normal and the scan's.
+    pub normal_p50: f64,
+    /// Its 95th percentile.
+    pub normal_p95: f64,
     pub points: usize,
 }
 
@@ -98,8 +103,9 @@ impl std::fmt::Display for FitReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "PDE surface to scan over {} mesh points: mean {:.3} cm, 95th percentile {:.3} cm, max {:.3} cm",
-            self.points, self.mean, self.p95, self.max
+            "PDE surface to scan over {} mesh points: mean {:.3} cm, 95th percentile {:.3} cm, max {:.3} cm; \
+             normals to the scan's: median {:.1}°, 95th percentile {:.1}°",
+            self.points, self.mean, self.p95, self.max, self.normal_p50, self.normal_p95
         )
     }
 }
@@ -140,7 +146,7 @@ pub fn import_face(scan: &Scan, landmarks: &LandmarkSet, options: &ImportOptions
         let rearmost = curves.iter().flatten().map(|p| p.z).fold(f64::INFINITY, f64::min);
         let model = FaceModel::new(options.meta.clone(), rearmost - MIRROR_GAP, curves)
             .map_err(|e| ImportError::Options { message: format!("the cut curves do not make a valid model: {e}") })?;
-        let fit = fit_report(&model, &index);
+        let fit = fit_report(&model, &index, &SolverOptions::default()).expect("the default options are valid");
         (model, fit)
     };
     Ok(ImportedFace { model, landmarks: lm, frame, scan, fit })
@@ -194,26 +200,41 @@ pub fn layout_check(model: &FaceModel, lm: &FaceLandmarks) -> Vec<String> {
     found
 }
 
-/// Distances from the default mesh of `model` to the scan, over the points
-/// between the edge points (v from point 1's to point 23's), where the
-/// surface stands for the scan; outside them it bends towards the mirror.
-fn fit_report(model: &FaceModel, index: &ScanIndex) -> FitReport {
-    let options = MeshOptions::default();
-    let mesh = FaceMesher::new(&SolverOptions::default(), &options)
-        .and_then(|mut m| m.mesh(model))
-        .expect("the default options are valid");
+/// Distances from the mesh of `model` (these solver options, the default
+/// mesh options) to the scan, and the angles between its normals and the
+/// scan's at the nearest scan point, over the points between the edge
+/// points (v from point 1's to point 23's), where the surface stands for
+/// the scan; outside them it bends towards the mirror. The scan's normals
+/// take the sign that agrees with most of the mesh's (a scan may wind its
+/// triangles either way).
+pub fn fit_report(model: &FaceModel, index: &ScanIndex, options: &SolverOptions) -> Result<FitReport, SolveError> {
+    let grid = MeshOptions::default();
+    let mesh = FaceMesher::new(options, &grid)?.mesh(model)?;
     let v_edge = std::f64::consts::PI / face::SAMPLES as f64;
-    let mut d: Vec<f64> = (0..options.nv)
-        .filter(|&j| (v_edge..=std::f64::consts::PI - v_edge).contains(&options.v_at(j)))
-        .flat_map(|j| (0..mesh.rows()).map(move |r| r * options.nv + j))
+    let (mut d, mut cosines): (Vec<f64>, Vec<f64>) = (0..grid.nv)
+        .filter(|&j| (v_edge..=std::f64::consts::PI - v_edge).contains(&grid.v_at(j)))
+        .flat_map(|j| (0..mesh.rows()).map(move |r| r * grid.nv + j))
         .map(|k| {
             let p = DVec3::from_array(mesh.positions()[k].map(f64::from));
-            (index.nearest(p).position - p).length()
+            let n = DVec3::from_array(mesh.normals()[k].map(f64::from));
+            let near = index.nearest(p);
+            ((near.position - p).length(), near.normal.dot(n))
         })
-        .collect();
+        .unzip();
+    let sign = if cosines.iter().sum::<f64>() < 0.0 { -1.0 } else { 1.0 };
+    let mut angles: Vec<f64> = cosines.drain(..).map(|c| (sign * c).clamp(-1.0, 1.0).acos().to_degrees()).collect();
     d.sort_by(f64::total_cmp);
+    angles.sort_by(f64::total_cmp);
     let n = d.len();
-    FitReport { mean: d.iter().sum::<f64>() / n as f64, p95: d[(n * 95 / 100).min(n - 1)], max: d[n - 1], points: n }
+    let at = |v: &[f64], q: usize| v[(n * q / 100).min(n - 1)];
+    Ok(FitReport {
+        mean: d.iter().sum::<f64>() / n as f64,
+        p95: at(&d, 95),
+        max: d[n - 1],
+        normal_p50: at(&angles, 50),
+        normal_p95: at(&angles, 95),
+        points: n,
+    })
 }
 
 #[cfg(test)]
@@ -249,6 +270,7 @@ mod tests {
     fn the_surface_stays_close_to_the_scan() {
         let fit = imported().fit;
         assert!(fit.mean < 0.05 && fit.p95 < 0.15 && fit.max < 0.5, "{fit}");
+        assert!(fit.normal_p50 < 5.0 && fit.normal_p95 < 20.0, "{fit}");
     }
 
     #[test]

@@ -174,6 +174,32 @@ impl CurveFit {
         }
     }
 
+    /// Into `out`, the fit of the curves `Σ_c w c` for each list of
+    /// `(c, w)` in `rows` (by linearity, the same sums of this fit's
+    /// columns), reusing `out`'s storage.
+    ///
+    /// # Panics
+    /// If a row names a curve this fit does not have.
+    pub fn combine_into(&self, rows: &[Vec<(usize, f64)>], out: &mut CurveFit) {
+        (out.curves, out.samples, out.modes) = (rows.len(), self.samples, self.modes);
+        let (width, out_width) = (3 * self.curves, 3 * rows.len());
+        for (table, to) in [(&self.coefficients, &mut out.coefficients), (&self.residual, &mut out.residual)] {
+            to.clear();
+            to.resize(table.len() / width.max(1) * out_width, 0.0);
+            for (from, to) in table.chunks_exact(width).zip(to.chunks_exact_mut(out_width)) {
+                for (q, weights) in rows.iter().enumerate() {
+                    let mut sum = [0.0; 3];
+                    for &(c, w) in weights {
+                        for (s, x) in sum.iter_mut().zip(&from[3 * c..3 * c + 3]) {
+                            *s += w * x;
+                        }
+                    }
+                    to[3 * q..3 * q + 3].copy_from_slice(&sum);
+                }
+            }
+        }
+    }
+
     /// Makes `self` a copy of `other`, reusing its storage.
     pub fn assign(&mut self, other: &CurveFit) {
         (self.curves, self.samples, self.modes) = (other.curves, other.samples, other.modes);

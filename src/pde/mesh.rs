@@ -14,13 +14,14 @@ use std::f64::consts::PI;
 
 use glam::{DVec3, Vec3};
 
-use crate::pde::basis::UBasis;
+use crate::pde::basis::{Cardinal, UBasis};
 use crate::pde::fourier::{validate_curves, CurveFit, SeriesPlan};
 use crate::pde::gemm::Gemm;
 use crate::pde::kernels;
 use crate::pde::spline::Stencil;
 use crate::pde::surface::CURVES_PER_PATCH;
-use crate::pde::{BoundaryCurve, MeshOptions, SolveError, SolverOptions};
+use crate::pde::tangent::TangentPlan;
+use crate::pde::{BoundaryCurve, MeshOptions, Order, SolveError, SolverOptions};
 
 /// A triangle mesh of a chain of patches, with shared rows welded.
 ///
@@ -28,7 +29,8 @@ use crate::pde::{BoundaryCurve, MeshOptions, SolveError, SolverOptions};
 /// patches (patch p's point `(u_i, v_j)` is vertex [`Mesh::vertex`]`(p, i, j)`,
 /// and the last row of a patch is the first of the next). Normals there are
 /// the normalised sum of both patches' normals, so they are continuous across
-/// the join. Texture coordinates are `U = (p + u) / P` and `V = v / π`
+/// the join (at sixth order the two are the same normal, to rounding: the
+/// patches share `X_u` and `X_v` there). Texture coordinates are `U = (p + u) / P` and `V = v / π`
 /// (conventions §3, with p from 0). Triangles wind counter-clockwise seen
 /// from the side the normals point to.
 #[derive(Clone, Debug, PartialEq)]
@@ -91,6 +93,32 @@ impl Mesh {
 }
 
 impl Mesh {
+    /// How sharply the surface folds at each join between patches, from the
+    /// positions alone: for each of the `P − 1` joins and each of the `nv`
+    /// columns (join by join), the angle in degrees between the grid's
+    /// normal just below the join and just above it. Each normal is
+    /// `X_v × X_u` of finite differences at the join's vertex: `X_v` from
+    /// its neighbours along the row (one-sided at the ends), `X_u` the last
+    /// u-step of the lower patch or the first of the upper.
+    ///
+    /// A C1 surface gives angles of the order of the curvature times one
+    /// u-step, a C0 one the angle of its fold.
+    pub fn join_creases(&self) -> Vec<f32> {
+        let (nu, nv) = (self.nu, self.nv);
+        let p = |r: usize, j: usize| Vec3::from(self.positions[r * nv + j]);
+        let mut out = Vec::with_capacity((self.patches - 1) * nv);
+        for join in 1..self.patches {
+            let r = join * (nu - 1);
+            for j in 0..nv {
+                let along = p(r, (j + 1).min(nv - 1)) - p(r, j.saturating_sub(1));
+                let below = along.cross(p(r, j) - p(r - 1, j));
+                let above = along.cross(p(r + 1, j) - p(r, j));
+                out.push(below.angle_between(above).to_degrees());
+            }
+        }
+        out
+    }
+
     /// Every edge of the grid, along v then along u, as pairs of vertex
     /// indices (a line list): the wireframe.
     pub fn grid_lines(&self) -> Vec<u32> {
@@ -155,9 +183,14 @@ pub(crate) fn push_grid_triangles(indices: &mut Vec<u32>, first: u32, rows: usiz
 /// product of `nu × K` by `K × 3nv P`, taken in blocks of patches whose
 /// products fit in [`PRODUCT_CACHE_BYTES`].
 ///
-/// Mode 0 (the cubic `A_0`) is constant along v, so its part is added row by
-/// row rather than through the products, which carry the N modes and the
-/// remainder, `K = 4 (N + 1)` columns. Positions are computed in f64 and
+/// At sixth order a patch has six conditions rather than four: its four
+/// curves, then the tangents on its first and last curve (the tangents'
+/// fit is the [`TangentPlan`]'s combination of the curves' fit), which
+/// stand in `H` as two more curves would.
+///
+/// Mode 0 (the polynomial `A_0`) is constant along v, so its part is added
+/// row by row rather than through the products, which carry the N modes and
+/// the remainder, `K = L (N + 1)` columns for L conditions (4 or 6). Positions are computed in f64 and
 /// rounded to f32 at the end. `X_u` and `X_v` serve only the normals, which
 /// need far less than f32's precision, so their products run in f32, at twice
 /// the speed; the f64 derivatives are [`Surface::eval`](crate::pde::Surface::eval)'s.
@@ -172,17 +205,21 @@ pub struct Mesher {
     curves: usize,
     patches: usize,
     plan: SeriesPlan,
-    /// Exponential groups per curve, `N + 1`: modes 1..N, then the remainder.
+    /// Exponential groups per condition, `N + 1`: modes 1..N, then the remainder.
     groups: usize,
+    /// Conditions per patch, L: 4, or 6 at sixth order.
+    conditions: usize,
+    /// At sixth order, the tangents' weights on the curves.
+    tangents: Option<TangentPlan>,
     /// Patches per block of products.
     block: usize,
     /// Rows of the products: `nu` rounded up to a multiple of 8, so that the
     /// matrix kernels work on whole tiles; the extra rows of `B` are zero.
     rows: usize,
-    /// `L_l(u_i)` and `L_l'(u_i)`, the cardinal cubics of mode 0.
-    lagrange: Vec<([f64; 4], [f64; 4])>,
+    /// `L_l(u_i)` and `L_l'(u_i)`, the cardinal polynomials of mode 0.
+    lagrange: Vec<(Cardinal, Cardinal)>,
     /// `B`: `rows × K`, column `l G + g` holding exponential group g's
-    /// cardinal function for curve l at `u_i`.
+    /// cardinal function for condition l at `u_i`.
     basis: Vec<f64>,
     /// `B` in f32.
     basis32: Vec<f32>,
@@ -199,8 +236,14 @@ pub struct Mesher {
     residual: Vec<f64>,
     /// `d'(v_j)`, laid out as `residual`.
     dresidual: Vec<f64>,
+    /// At sixth order, the fit of the tangents (as `P + 1` curves), and
+    /// their `d(v_j)` and `d'(v_j)` laid out as `residual`.
+    tangent_fit: CurveFit,
+    tangent_residual: Vec<f64>,
+    tangent_dresidual: Vec<f64>,
     /// `H`: `K × 3nv P`; patch p's block holds, in row `l G + g`, group g of
-    /// curve `3p + l` as `[x_j…, y_j…, z_j…]`.
+    /// condition l (curve `3p + l`, then the tangents on curves 3p and
+    /// 3p + 3) as `[x_j…, y_j…, z_j…]`.
     h: Vec<f64>,
     /// `H` in f32, for `X_u`.
     h32: Vec<f32>,
@@ -215,7 +258,17 @@ pub struct Mesher {
     normal_row: Vec<f32>,
     /// `normal_row` of the last row of the previous patch.
     seam: Vec<f32>,
+    /// At sixth order, the normals of the row next to a join, inside the
+    /// patch: where a tangent vanishes, the limit of the normal there.
+    inner: Vec<f32>,
 }
+
+/// Where a sixth-order tangent is shorter than this fraction of the longest
+/// on its row, `X_v × X_u` no longer gives a normal (the tangent vanishes
+/// where neighbouring curves meet, as over a closed eye), and the normal
+/// is that of the next row into the patch: the limit of the normal as u
+/// reaches the join, to one step of the grid.
+pub const VANISHING_TANGENT: f32 = 1e-4;
 
 impl Mesher {
     /// Plans meshes of `curves` curves of `samples` samples each.
@@ -233,9 +286,14 @@ impl Mesher {
         }
         options.validate(samples)?;
         mesh_options.validate()?;
-        let ubasis = UBasis::new(options.modes, options.a, options.u_knots)?;
+        let ubasis = UBasis::new(options.order, options.modes, options.a, options.u_knots)?;
         let (nu, nv, groups) = (mesh_options.nu, mesh_options.nv, ubasis.group_count() - 1);
-        let (patches, rows, k) = ((curves - 1) / 3, nu.next_multiple_of(8), CURVES_PER_PATCH * groups);
+        let conditions = options.order.conditions();
+        let (patches, rows, k) = ((curves - 1) / 3, nu.next_multiple_of(8), conditions * groups);
+        let tangents = match options.order {
+            Order::Fourth => None,
+            Order::Sixth => Some(TangentPlan::new(options.tangents, curves, options.u_knots)),
+        };
         let mut lagrange = Vec::with_capacity(nu);
         let (mut basis, mut dbasis) = (vec![0.0; rows * k], vec![0.0; rows * k]);
         for i in 0..nu {
@@ -243,7 +301,7 @@ impl Mesher {
             lagrange.push(ubasis.group(0).eval(u));
             for (g, group) in ubasis.groups()[1..].iter().enumerate() {
                 let (psi, dpsi) = group.eval(u);
-                for l in 0..CURVES_PER_PATCH {
+                for l in 0..conditions {
                     basis[i * k + l * groups + g] = psi[l];
                     dbasis[i * k + l * groups + g] = dpsi[l];
                 }
@@ -269,6 +327,11 @@ impl Mesher {
             block,
             plan: SeriesPlan::new(samples, options.modes),
             groups,
+            conditions,
+            tangent_residual: vec![0.0; nv * 3 * tangents.as_ref().map_or(0, TangentPlan::count)],
+            tangent_dresidual: vec![0.0; nv * 3 * tangents.as_ref().map_or(0, TangentPlan::count)],
+            tangent_fit: CurveFit::default(),
+            tangents,
             rows,
             lagrange,
             basis32: basis.iter().map(|&b| b as f32).collect(),
@@ -288,6 +351,7 @@ impl Mesher {
             xv: vec![0.0; rows * row * block],
             normal_row: vec![0.0; row],
             seam: vec![0.0; row],
+            inner: vec![0.0; row],
         })
     }
 
@@ -412,9 +476,15 @@ impl Mesher {
             (mesh.patches, mesh.nu, mesh.nv, mesh.positions.len()) == (self.patches, nu, nv, mesh.rows() * nv),
             "the mesh was not made by this mesher"
         );
+        if let Some(plan) = &self.tangents {
+            plan.fit_into(&self.fit, &mut self.tangent_fit);
+        }
         self.interpolate_residuals();
         for c in 0..self.curves {
-            self.fill_v_tables(c);
+            self.fill_v_tables(Condition::Curve(c));
+        }
+        for q in 0..self.tangents.as_ref().map_or(0, TangentPlan::count) {
+            self.fill_v_tables(Condition::Tangent(q));
         }
         for first in (0..self.patches).step_by(self.block) {
             let patches = first..(first + self.block).min(self.patches);
@@ -425,54 +495,83 @@ impl Mesher {
         }
     }
 
-    /// The Catmull–Rom residual `d(v_j)` and its slope, for every curve at
-    /// once: each is a combination of four rows of the residual table.
+    /// The Catmull–Rom residual `d(v_j)` and its slope, for every curve (and
+    /// tangent) at once: each is a combination of four rows of the residual
+    /// table.
     fn interpolate_residuals(&mut self) {
-        let width = 3 * self.curves;
-        let rows = self.fit.residual_rows();
-        for (j, stencil) in self.stencils.iter().enumerate() {
-            let span = j * width..(j + 1) * width;
-            let four = stencil.indices.map(|m| &rows[m * width..(m + 1) * width]);
-            kernels::combine_four(
-                four,
-                stencil.weights,
-                stencil.slopes,
-                &mut self.residual[span.clone()],
-                &mut self.dresidual[span],
-            );
+        let tables = [
+            (&self.fit, &mut self.residual, &mut self.dresidual),
+            (&self.tangent_fit, &mut self.tangent_residual, &mut self.tangent_dresidual),
+        ];
+        for (fit, residual, dresidual) in tables {
+            let (width, rows) = (3 * fit.curves(), fit.residual_rows());
+            if width == 0 {
+                continue;
+            }
+            for (j, stencil) in self.stencils.iter().enumerate() {
+                let span = j * width..(j + 1) * width;
+                let four = stencil.indices.map(|m| &rows[m * width..(m + 1) * width]);
+                kernels::combine_four(
+                    four,
+                    stencil.weights,
+                    stencil.slopes,
+                    &mut residual[span.clone()],
+                    &mut dresidual[span],
+                );
+            }
         }
     }
 
-    /// Fills the rows of `H` and `H_v` of curve c from its series, in each
-    /// patch block that uses the curve: group n (from 1)
-    /// `a_n cos nv + b_n sin nv`, the last group the Catmull–Rom residual `d(v)`.
-    fn fill_v_tables(&mut self, c: usize) {
-        let (nv, modes, groups) = (self.mesh_options.nv, self.options.modes, self.groups);
-        let (row, wide) = (3 * nv, 3 * nv * self.patches);
-        // (patch, l) of every patch that meets curve c.
-        let mut places = (c.div_ceil(3).saturating_sub(1)..=(c / 3).min(self.patches - 1)).map(|p| (p, c - 3 * p));
-        let (p, l) = places.next().expect("every curve is in a patch");
+    /// Fills the rows of `H` and `H_v` of a condition (a curve, or a
+    /// tangent) from its series, in each patch block that uses it: group n
+    /// (from 1) `a_n cos nv + b_n sin nv`, the last group the Catmull–Rom
+    /// residual `d(v)`.
+    fn fill_v_tables(&mut self, condition: Condition) {
+        let (nv, modes, groups, patches) = (self.mesh_options.nv, self.options.modes, self.groups, self.patches);
+        let (row, wide) = (3 * nv, 3 * nv * patches);
+        // (patch, l) of every patch that has the condition.
+        let (fit, residual, dresidual, c, mut places): (_, _, _, _, Box<dyn Iterator<Item = (usize, usize)>>) =
+            match condition {
+                Condition::Curve(c) => (
+                    &self.fit,
+                    &self.residual,
+                    &self.dresidual,
+                    c,
+                    Box::new((c.div_ceil(3).saturating_sub(1)..=(c / 3).min(patches - 1)).map(move |p| (p, c - 3 * p))),
+                ),
+                Condition::Tangent(q) => (
+                    &self.tangent_fit,
+                    &self.tangent_residual,
+                    &self.tangent_dresidual,
+                    q,
+                    Box::new(
+                        (q.saturating_sub(1)..=q.min(patches - 1))
+                            .map(move |p| (p, CURVES_PER_PATCH + usize::from(p < q))),
+                    ),
+                ),
+            };
+        let (p, l) = places.next().expect("every condition is in a patch");
         let at = |g: usize, axis: usize| (l * groups + g) * wide + p * row + axis * nv;
         let (h, h32, hv32) = (&mut self.h, &mut self.h32, &mut self.hv32);
         for n in 1..=modes {
             let (cos, sin) = (&self.cos[(n - 1) * nv..n * nv], &self.sin[(n - 1) * nv..n * nv]);
-            let (a, b) = self.fit.mode(c, n);
+            let (a, b) = fit.mode(c, n);
             for axis in 0..3 {
                 let span = at(n - 1, axis)..at(n - 1, axis) + nv;
                 let (h, h32, hv32) = (&mut h[span.clone()], &mut h32[span.clone()], &mut hv32[span]);
                 kernels::trig_row(a[axis], b[axis], n as f64, cos, sin, h, h32, hv32);
             }
         }
-        let width = 3 * self.curves;
+        let width = 3 * fit.curves();
         for axis in 0..3 {
             let span = at(modes, axis)..at(modes, axis) + nv;
             let (h, h32, hv32) = (&mut h[span.clone()], &mut h32[span.clone()], &mut hv32[span]);
             for j in 0..nv {
-                let (d, dd) = (self.residual[j * width + 3 * c + axis], self.dresidual[j * width + 3 * c + axis]);
+                let (d, dd) = (residual[j * width + 3 * c + axis], dresidual[j * width + 3 * c + axis]);
                 (h[j], h32[j], hv32[j]) = (d, d as f32, dd as f32);
             }
         }
-        // The curve's copy in the other patch that shares it.
+        // The copy in the other patch that shares it.
         for (p2, l2) in places {
             for g in 0..groups {
                 let from = (l * groups + g) * wide + p * row;
@@ -488,7 +587,7 @@ impl Mesher {
     /// of patches.
     fn products(&mut self, patches: std::ops::Range<usize>) {
         let row = 3 * self.mesh_options.nv;
-        let (m, k, n, wide) = (self.rows, CURVES_PER_PATCH * self.groups, row * patches.len(), row * self.patches);
+        let (m, k, n, wide) = (self.rows, self.conditions * self.groups, row * patches.len(), row * self.patches);
         let (x, xu, xv) = (&mut self.x[..m * n], &mut self.xu[..m * n], &mut self.xv[..m * n]);
         let from = patches.start * row;
         f64::gemm_strided(m, k, n, 1.0, &self.basis, &self.h[from..], wide, 0.0, x);
@@ -498,24 +597,46 @@ impl Mesher {
 
     /// Copies patch p's products (at place `b` of its block) into the welded
     /// mesh, adding mode 0, with unit normals `X_v × X_u`, averaged with the
-    /// previous patch's on the shared row.
+    /// previous patch's on the shared row. At sixth order, where a tangent
+    /// vanishes on a join row ([`VANISHING_TANGENT`]) the normal there is
+    /// the next row's, inside the patch.
     fn write_patch(&mut self, p: usize, b: usize, mesh: &mut Mesh) {
         let (nu, nv) = (self.mesh_options.nu, self.mesh_options.nv);
         let row = 3 * nv;
         let wide = row * (self.patches - (p - b)).min(self.block);
         let last_patch = p + 1 == self.patches;
-        let means: [DVec3; 4] = std::array::from_fn(|l| self.fit.mean(3 * p + l));
-        for i in 0..nu {
+        let means: [DVec3; 6] = std::array::from_fn(|l| match l {
+            0..4 => self.fit.mean(3 * p + l),
+            _ if l < self.conditions => self.tangent_fit.mean(p + l - CURVES_PER_PATCH),
+            _ => DVec3::ZERO,
+        });
+        let mode0_at = |i: usize| {
             let (lagrange, dlagrange) = self.lagrange[i];
-            let mode0 = (0..4).fold(DVec3::ZERO, |s, l| s + means[l] * lagrange[l]);
-            let dmode0 = (0..4).fold(DVec3::ZERO, |s, l| s + means[l] * dlagrange[l]).as_vec3();
+            let conditions = 0..self.conditions;
+            let mode0 = conditions.clone().fold(DVec3::ZERO, |s, l| s + means[l] * lagrange[l]);
+            (mode0, conditions.fold(DVec3::ZERO, |s, l| s + means[l] * dlagrange[l]).as_vec3().to_array())
+        };
+        let sixth = self.tangents.is_some();
+        for i in 0..nu {
+            let (mode0, dmode0) = mode0_at(i);
             let span = i * wide + b * row..i * wide + (b + 1) * row;
-            kernels::unit_normals(
-                &self.xu[span.clone()],
-                dmode0.to_array(),
-                &self.xv[span.clone()],
-                &mut self.normal_row,
-            );
+            kernels::unit_normals(&self.xu[span.clone()], dmode0, &self.xv[span.clone()], &mut self.normal_row);
+            if sixth && nu > 2 {
+                if i == nu - 2 {
+                    self.inner.copy_from_slice(&self.normal_row);
+                } else if i == 0 || i == nu - 1 {
+                    if i == 0 {
+                        let next = (i + 1) * wide + b * row..(i + 1) * wide + (b + 1) * row;
+                        kernels::unit_normals(&self.xu[next.clone()], mode0_at(1).1, &self.xv[next], &mut self.inner);
+                    }
+                    replace_where_the_tangent_vanishes(
+                        &self.xu[span.clone()],
+                        dmode0,
+                        &self.inner,
+                        &mut self.normal_row,
+                    );
+                }
+            }
             if i == nu - 1 && !last_patch {
                 // The shared row: written with the next patch's first row.
                 self.seam.copy_from_slice(&self.normal_row);
@@ -542,6 +663,28 @@ impl Mesher {
     }
 }
 
+/// A condition of a patch whose v-part fills rows of `H`: a curve, or (at
+/// sixth order) the tangent on shared curve 3q.
+#[derive(Clone, Copy, Debug)]
+enum Condition {
+    Curve(usize),
+    Tangent(usize),
+}
+
+/// Where `X_u` (the coordinate-major row `xu` plus `du0`) is shorter than
+/// [`VANISHING_TANGENT`] of the row's longest, the normal becomes `inner`'s.
+fn replace_where_the_tangent_vanishes(xu: &[f32], du0: [f32; 3], inner: &[f32], normals: &mut [f32]) {
+    let (ux, uy, uz) = kernels::split3(xu);
+    let length2 = |j: usize| (ux[j] + du0[0]).powi(2) + (uy[j] + du0[1]).powi(2) + (uz[j] + du0[2]).powi(2);
+    let nv = ux.len();
+    let limit = (0..nv).map(length2).fold(0.0f32, f32::max) * VANISHING_TANGENT * VANISHING_TANGENT;
+    for j in (0..nv).filter(|&j| length2(j) <= limit) {
+        for axis in 0..3 {
+            normals[axis * nv + j] = inner[axis * nv + j];
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     #[cfg(target_arch = "wasm32")]
@@ -552,31 +695,46 @@ mod tests {
     use crate::pde::Surface;
 
     fn mesh_of(curves: &[BoundaryCurve], mesh_options: &MeshOptions) -> (Mesh, Surface) {
-        let options = SolverOptions::default();
-        let mut mesher = Mesher::new(curves.len(), 46, &options, mesh_options).unwrap();
-        (mesher.mesh(curves).unwrap(), Surface::new(curves, &options).unwrap())
+        mesh_with(curves, &SolverOptions::default(), mesh_options)
+    }
+
+    fn mesh_with(curves: &[BoundaryCurve], options: &SolverOptions, mesh_options: &MeshOptions) -> (Mesh, Surface) {
+        let mut mesher = Mesher::new(curves.len(), 46, options, mesh_options).unwrap();
+        (mesher.mesh(curves).unwrap(), Surface::new(curves, options).unwrap())
+    }
+
+    /// The paper's configuration, and the sixth order with each tangent scheme.
+    fn every_order() -> [SolverOptions; 3] {
+        let sixth = SolverOptions::paper().with_order(Order::Sixth);
+        [SolverOptions::paper(), sixth.clone(), sixth.with_tangents(crate::pde::Tangents::Spline)]
+    }
+
+    fn angle(a: [f32; 3], b: DVec3) -> f64 {
+        Vec3::from(a).as_dvec3().angle_between(b).to_degrees()
     }
 
     #[test]
     fn the_grid_products_match_point_evaluation() {
         let curves = smooth_chain(28, 46, CurveShape::Wavy);
         let mo = MeshOptions::default().with_grid(13, 17);
-        let (mesh, surface) = mesh_of(&curves, &mo);
-        assert_eq!(mesh.positions().len(), (9 * 12 + 1) * 17);
-        for p in 0..9 {
-            for i in 0..13 {
-                for j in 0..17 {
-                    let point = surface.eval(p, mo.u_at(i), mo.v_at(j));
-                    let got = mesh.positions()[mesh.vertex(p, i, j)];
-                    let want = point.position.as_vec3().to_array();
-                    let err = (0..3).map(|a| (got[a] - want[a]).abs()).fold(0.0, f32::max);
-                    assert!(err < 1e-5, "p{p} ({i},{j}): {got:?} vs {want:?}");
-                    let inner = i != 0 && i != 12;
-                    if inner {
-                        let n = mesh.normals()[mesh.vertex(p, i, j)];
-                        let want = point.normal().as_vec3().to_array();
-                        let err = (0..3).map(|a| (n[a] - want[a]).abs()).fold(0.0, f32::max);
-                        assert!(err < 1e-5, "normal p{p} ({i},{j}): {n:?} vs {want:?}");
+        for options in every_order() {
+            let (mesh, surface) = mesh_with(&curves, &options, &mo);
+            assert_eq!(mesh.positions().len(), (9 * 12 + 1) * 17);
+            for p in 0..9 {
+                for i in 0..13 {
+                    for j in 0..17 {
+                        let point = surface.eval(p, mo.u_at(i), mo.v_at(j));
+                        let got = mesh.positions()[mesh.vertex(p, i, j)];
+                        let want = point.position.as_vec3().to_array();
+                        let err = (0..3).map(|a| (got[a] - want[a]).abs()).fold(0.0, f32::max);
+                        assert!(err < 1e-5, "{:?} p{p} ({i},{j}): {got:?} vs {want:?}", options.order);
+                        let inner = i != 0 && i != 12;
+                        if inner || options.order == Order::Sixth {
+                            let n = mesh.normals()[mesh.vertex(p, i, j)];
+                            let want = point.normal().as_vec3().to_array();
+                            let err = (0..3).map(|a| (n[a] - want[a]).abs()).fold(0.0, f32::max);
+                            assert!(err < 1e-5, "{:?} normal p{p} ({i},{j}): {n:?} vs {want:?}", options.order);
+                        }
                     }
                 }
             }
@@ -638,23 +796,94 @@ mod tests {
     #[test]
     fn normals_are_unit_and_continuous_across_joins() {
         let curves = smooth_chain(28, 46, CurveShape::Wavy);
-        let (mesh, surface) = mesh_of(&curves, &MeshOptions::default());
-        for n in mesh.normals() {
-            let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
-            assert!((len - 1.0).abs() < 1e-5, "normal length {len}");
-        }
-        // At a join the normal is the normalised sum of the two patches' own.
         let mo = MeshOptions::default();
-        for p in 0..8 {
-            for j in [0, 20, 40] {
-                let v = mo.v_at(j);
-                let want = (surface.eval(p, 1.0, v).normal() + surface.eval(p + 1, 0.0, v).normal()).normalize();
-                let got = mesh.normals()[mesh.vertex(p + 1, 0, j)];
-                assert_eq!(mesh.vertex(p + 1, 0, j), mesh.vertex(p, 30, j), "the shared row is welded");
-                let err = (0..3).map(|a| (got[a] - want.as_vec3()[a]).abs()).fold(0.0, f32::max);
-                assert!(err < 1e-5, "join {p}: {got:?} vs {want}");
+        for options in every_order() {
+            let (mesh, surface) = mesh_with(&curves, &options, &mo);
+            for n in mesh.normals() {
+                let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+                assert!((len - 1.0).abs() < 1e-5, "normal length {len}");
+            }
+            // At a join the normal is the normalised sum of the two patches'
+            // own; at sixth order the two are one.
+            let mut fold = 0.0f64;
+            for p in 0..8 {
+                for j in [0, 20, 40] {
+                    let v = mo.v_at(j);
+                    let (below, above) = (surface.eval(p, 1.0, v).normal(), surface.eval(p + 1, 0.0, v).normal());
+                    let got = mesh.normals()[mesh.vertex(p + 1, 0, j)];
+                    assert_eq!(mesh.vertex(p + 1, 0, j), mesh.vertex(p, 30, j), "the shared row is welded");
+                    assert!(angle(got, (below + above).normalize()) < 1e-3, "{options:?} join {p}: {got:?}");
+                    fold = fold.max(below.angle_between(above).to_degrees());
+                }
+            }
+            match options.order {
+                Order::Fourth => assert!(fold > 5.0, "the wavy chain creases at fourth order ({fold}°)"),
+                Order::Sixth => assert!(fold < 1e-6, "{options:?}: the two sides' normals part by {fold}°"),
             }
         }
+    }
+
+    #[test]
+    fn join_creases_are_the_angle_of_the_fold() {
+        let mut mesh =
+            Mesher::new(7, 8, &SolverOptions::default(), &MeshOptions::default().with_grid(3, 3)).unwrap().new_mesh();
+        // Hand-worked: a plane does not fold; two planes meeting at a right
+        // angle along the join fold by 90°.
+        for r in 0..5 {
+            for j in 0..3 {
+                mesh.positions[r * 3 + j] = [j as f32, r as f32, 0.0];
+            }
+        }
+        assert_eq!(mesh.join_creases(), vec![0.0; 3]);
+        let mut bent = mesh;
+        for r in 0..5 {
+            for j in 0..3 {
+                let (y, z) = if r <= 2 { (r as f32, 0.0) } else { (2.0, (r - 2) as f32) };
+                bent.positions[r * 3 + j] = [j as f32, y, z];
+            }
+        }
+        assert!(bent.join_creases().iter().all(|&a| (a - 90.0).abs() < 1e-4), "{:?}", bent.join_creases());
+    }
+
+    #[test]
+    fn where_a_tangent_vanishes_the_normal_is_the_next_rows() {
+        // Curves 18 and 20 laid onto 19 (from 1) over a span of samples, as
+        // a closed eye lays its lids onto each other: the central tangent on
+        // curve 19 vanishes there, and X_v × X_u with it.
+        let mut curves = smooth_chain(28, 46, CurveShape::Wavy);
+        let on = curves[18].samples().to_vec();
+        for c in [17, 19] {
+            let mut samples = curves[c].samples().to_vec();
+            samples[4..14].copy_from_slice(&on[4..14]);
+            curves[c] = BoundaryCurve::new(samples);
+        }
+        let mo = MeshOptions::default();
+        let (mesh, surface) = mesh_with(&curves, &SolverOptions::default(), &mo);
+        let (p, nu) = (6, mo.nu);
+        let tangents: Vec<f64> = (0..mo.nv).map(|j| surface.eval(p, 0.0, mo.v_at(j)).du.length()).collect();
+        let longest = tangents.iter().fold(0.0f64, |a, &b| a.max(b));
+        let mut replaced = 0;
+        for (j, tangent) in tangents.into_iter().enumerate() {
+            let v = mo.v_at(j);
+            let n = mesh.normals()[mesh.vertex(p, 0, j)];
+            let len = Vec3::from(n).length();
+            assert!((len - 1.0).abs() < 1e-5, "column {j}: |n| = {len}");
+            if tangent < VANISHING_TANGENT as f64 * longest {
+                replaced += 1;
+                // The one-sided limits, one grid step in on either side.
+                let limit = (surface.eval(p, mo.u_at(1), v).normal()
+                    + surface.eval(p - 1, mo.u_at(nu - 2), v).normal())
+                .normalize();
+                assert!(angle(n, limit) < 1e-3, "column {j}: {n:?} vs {limit}");
+            } else {
+                // A short X_u carries the f32 products' rounding: 0.03° at 2e-4 of the longest.
+                let own = surface.eval(p, 0.0, v).normal();
+                assert!(angle(n, own) < 0.05, "column {j} keeps its own normal: {n:?} vs {own}");
+            }
+        }
+        // The difference vanishes at the laid samples; between them, the
+        // series and spline leave a little of it.
+        assert!(replaced >= 2, "the test lays curves onto each other over {replaced} columns");
     }
 
     #[test]

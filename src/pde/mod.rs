@@ -4,6 +4,9 @@
 //! four closed boundary curves, approximated by the spectral series of eq. 2
 //! with a remainder term (eq. 6) that makes it meet every curve sample exactly.
 //! A chain of `3 P + 1` curves gives P patches that share their end curves.
+//! At [`Order::Sixth`] the PDE is `(∂²/∂u² + a² ∂²/∂v²)³ X = 0`, whose two
+//! further conditions, `X_u` on the patch's first and last curve, come from
+//! one tangent per shared curve ([`Tangents`]): the joins are C1.
 //!
 //! This module knows nothing of faces, GPUs or JavaScript: it takes closed
 //! curves as samples and gives surfaces and meshes.
@@ -20,10 +23,11 @@ mod mesh;
 mod options;
 mod spline;
 mod surface;
+mod tangent;
 #[cfg(test)]
 pub(crate) mod test_curves;
 
-pub use basis::{Group, GroupKind, UBasis};
+pub use basis::{Cardinal, Group, GroupKind, UBasis, MAX_CONDITIONS};
 pub use error::SolveError;
 pub use export::{write_obj, MeshDocument};
 pub use fourier::{sample_parameter, BoundaryCurve, CurveFit, CurveSeries, SeriesPlan, SparseFit};
@@ -31,8 +35,9 @@ pub use fourier::{sample_parameter, BoundaryCurve, CurveFit, CurveSeries, Series
 pub use glb::{write_glb, GlbTexture, GltfError, MeshArrays};
 pub use mesh::{push_run, Mesh, Mesher};
 pub use options::{
-    MeshOptions, SolverOptions, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV, DEFAULT_U_KNOTS, DEFAULT_V_RANGE,
-    MAX_GRID,
+    MeshOptions, Order, SolverOptions, Tangents, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV, DEFAULT_ORDER,
+    DEFAULT_TANGENTS, DEFAULT_U_KNOTS, DEFAULT_V_RANGE, MAX_GRID,
 };
 pub use spline::Stencil;
 pub use surface::{PatchCoefficients, Surface, SurfacePoint, CURVES_PER_PATCH};
+pub use tangent::TangentPlan;

@@ -4,10 +4,18 @@ use std::f64::consts::PI;
 
 use crate::pde::SolveError;
 
+/// Default order of the PDE: the sixth, whose joins are tangent-continuous
+/// (chosen by measurement: README, "Choosing the method's options"). The
+/// paper's fourth order is [`SolverOptions::paper`].
+pub const DEFAULT_ORDER: Order = Order::Sixth;
+/// Default way of estimating the tangents of the sixth order: the local
+/// three-point difference (chosen by measurement, as [`DEFAULT_ORDER`]).
+pub const DEFAULT_TANGENTS: Tangents = Tangents::Central;
 /// Default number of Fourier modes N in eq. 2 (the paper's N = 3).
 pub const DEFAULT_MODES: usize = 3;
-/// Default smoothing parameter a of eq. 1 (the paper: a ≥ 1).
-pub const DEFAULT_A: f64 = 1.0;
+/// Default smoothing parameter a of eq. 1: 0.5 (chosen by measurement, as
+/// [`DEFAULT_ORDER`]; the paper uses a ≥ 1, and its configuration a = 1).
+pub const DEFAULT_A: f64 = 0.5;
 /// Default u-positions at which a patch meets its four curves (conventions §3).
 pub const DEFAULT_U_KNOTS: [f64; 4] = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0];
 /// Default mesh points per patch along u (the paper's 31).
@@ -20,16 +28,101 @@ pub const DEFAULT_V_RANGE: [f64; 2] = [0.0, PI];
 /// gigabytes; 4097² points per patch is already far past any display.
 pub const MAX_GRID: usize = 4097;
 
+/// The order of the PDE of every patch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Order {
+    /// Eq. 1 as printed, `(∂²/∂u² + a² ∂²/∂v²)² X = 0`: four conditions
+    /// per patch, its four curves as positions. Neighbouring patches share
+    /// a curve, so the surface is continuous (C0), but nothing ties the
+    /// slope of one patch to the next: it creases at every join.
+    Fourth,
+    /// The sixth-order form `(∂²/∂u² + a² ∂²/∂v²)³ X = 0` (conventions §3,
+    /// "Smooth joins"; Zhang & You 2004, cited by the paper): six
+    /// conditions per patch, its four curves as positions and `X_u` at
+    /// u = 0 and u = 1 from one tangent per shared curve ([`Tangents`]),
+    /// so that neighbouring patches have the same `X_u` on their shared
+    /// curve: tangent-continuous (C1) joins.
+    Sixth,
+}
+
+impl Order {
+    /// The order as a number: 4 or 6.
+    pub fn number(self) -> u32 {
+        match self {
+            Order::Fourth => 4,
+            Order::Sixth => 6,
+        }
+    }
+
+    /// The order of number `n`, if it is 4 or 6.
+    pub fn from_number(n: u32) -> Option<Self> {
+        match n {
+            4 => Some(Order::Fourth),
+            6 => Some(Order::Sixth),
+            _ => None,
+        }
+    }
+
+    /// Conditions per patch, which is the number of u-functions per term
+    /// of eq. 2: four or six.
+    pub fn conditions(self) -> usize {
+        self.number() as usize
+    }
+}
+
+/// How the sixth order's tangent `X_u` at each shared curve is estimated
+/// from the curves (ours: the paper's method has no tangents). Every
+/// scheme is linear in the curves, so the fit of a blend of faces is
+/// still the blend of their fits. The tangent is taken in the chain's
+/// parameter, in which curve c of patch p sits at `t = p + u_k` (so it is
+/// `X_u` in the u of either patch that shares the curve).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Tangents {
+    /// The derivative of the parabola through the curve and its two
+    /// neighbours (a central difference for even knots), and at the first
+    /// and last curve through the curve and the next two inwards.
+    Central,
+    /// The derivative of the natural C2 cubic spline, in t, through all
+    /// the curves of the chain.
+    Spline,
+}
+
+impl Tangents {
+    /// The scheme's name, as the CLI and the JS API spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Tangents::Central => "central",
+            Tangents::Spline => "spline",
+        }
+    }
+
+    /// The scheme called `name`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        [Tangents::Central, Tangents::Spline].into_iter().find(|t| t.name() == name)
+    }
+}
+
 /// Options of the Bloor–Wilson solve (conventions §3, eqs. 1–6).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SolverOptions {
+    /// The order of the PDE: [`Order::Fourth`] (eq. 1 as printed) or
+    /// [`Order::Sixth`] (tangent-continuous joins). Default [`DEFAULT_ORDER`]
+    /// (sixth).
+    pub order: Order,
+    /// At sixth order, how the tangent at each shared curve is estimated.
+    /// Default [`DEFAULT_TANGENTS`] (central). The fourth order has no
+    /// tangents and ignores it.
+    pub tangents: Tangents,
     /// Fourier modes N of eq. 2. Default [`DEFAULT_MODES`] (3). Must satisfy
     /// `N < S / 2` for curves of `S` samples, so that every mode is resolved
     /// below the Nyquist frequency of the samples.
     pub modes: usize,
     /// The parameter a of eq. 1, which sets the decay rate `a n` of mode n in
-    /// eqs. 4–5 and `w = a (N + 1)` of eq. 6. Default [`DEFAULT_A`] (1). Any
-    /// finite a > 0 is accepted; the paper uses a ≥ 1.
+    /// eqs. 4–5 and `w = a (N + 1)` of eq. 6. Default [`DEFAULT_A`] (0.5). Any
+    /// finite a > 0 is accepted; the paper uses a ≥ 1. Small a costs
+    /// digits: as `a n → 0` a group's exponentials merge and its system
+    /// grows ill-conditioned (at sixth order its conditions are met to 2e-11
+    /// at `a n` = 0.5, 4e-10 at 0.25, 6e-8 at 0.1).
     pub a: f64,
     /// The u-positions at which a patch meets its four curves. Default
     /// [`DEFAULT_U_KNOTS`] (0, 1/3, 2/3, 1). The first must be 0 and the last 1,
@@ -40,11 +133,36 @@ pub struct SolverOptions {
 
 impl Default for SolverOptions {
     fn default() -> Self {
-        Self { modes: DEFAULT_MODES, a: DEFAULT_A, u_knots: DEFAULT_U_KNOTS }
+        Self {
+            order: DEFAULT_ORDER,
+            tangents: DEFAULT_TANGENTS,
+            modes: DEFAULT_MODES,
+            a: DEFAULT_A,
+            u_knots: DEFAULT_U_KNOTS,
+        }
     }
 }
 
 impl SolverOptions {
+    /// The paper's configuration (conventions §3): eq. 1 as printed, at
+    /// order 4, with a = 1, N = 3 and the default knots. Always reachable,
+    /// whatever the defaults are.
+    pub fn paper() -> Self {
+        Self { order: Order::Fourth, a: 1.0, ..Self::default() }
+    }
+
+    /// These options at `order`.
+    pub fn with_order(mut self, order: Order) -> Self {
+        self.order = order;
+        self
+    }
+
+    /// These options with the sixth order's tangents estimated by `tangents`.
+    pub fn with_tangents(mut self, tangents: Tangents) -> Self {
+        self.tangents = tangents;
+        self
+    }
+
     /// These options with `modes` Fourier modes.
     pub fn with_modes(mut self, modes: usize) -> Self {
         self.modes = modes;
@@ -155,13 +273,28 @@ mod tests {
     use super::*;
 
     #[test]
-    fn defaults_are_the_papers() {
+    fn the_defaults_and_the_papers_configuration() {
         let o = SolverOptions::default();
-        assert_eq!((o.modes, o.a, o.u_knots), (3, 1.0, [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0]));
-        assert_eq!(o.w(), 4.0);
+        assert_eq!((o.order, o.tangents, o.modes, o.a), (Order::Sixth, Tangents::Central, 3, 0.5));
+        assert_eq!(o.u_knots, [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0]);
+        assert_eq!(o.w(), 2.0);
+        let paper = SolverOptions::paper();
+        assert_eq!((paper.order, paper.modes, paper.a, paper.u_knots), (Order::Fourth, 3, 1.0, o.u_knots));
+        assert_eq!(paper.w(), 4.0);
         let m = MeshOptions::default();
         assert_eq!((m.nu, m.nv, m.v_range), (31, 41, [0.0, PI]));
-        assert!(o.validate(46).is_ok() && m.validate().is_ok());
+        assert!(o.validate(46).is_ok() && paper.validate(46).is_ok() && m.validate().is_ok());
+    }
+
+    #[test]
+    fn orders_and_tangent_schemes_have_names() {
+        assert_eq!([Order::Fourth, Order::Sixth].map(Order::number), [4, 6]);
+        assert_eq!((Order::from_number(6), Order::from_number(5)), (Some(Order::Sixth), None));
+        assert_eq!(Order::Fourth.conditions(), 4);
+        for t in [Tangents::Central, Tangents::Spline] {
+            assert_eq!(Tangents::from_name(t.name()), Some(t));
+        }
+        assert_eq!(Tangents::from_name("Central"), None, "names are exact");
     }
 
     #[test]

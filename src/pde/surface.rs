@@ -4,9 +4,10 @@
 use glam::DVec3;
 
 use crate::pde::basis::{GroupKind, UBasis};
-use crate::pde::fourier::{validate_curves, CurveSeries, SeriesPlan};
+use crate::pde::fourier::{validate_curves, CurveFit, CurveSeries, SeriesPlan};
 use crate::pde::spline::Stencil;
-use crate::pde::{sample_parameter, BoundaryCurve, SolveError, SolverOptions};
+use crate::pde::tangent::TangentPlan;
+use crate::pde::{sample_parameter, BoundaryCurve, Order, SolveError, SolverOptions};
 
 /// Curves per patch: each patch meets four consecutive curves.
 pub const CURVES_PER_PATCH: usize = 4;
@@ -32,19 +33,20 @@ impl SurfacePoint {
     }
 }
 
-/// The paper's coefficients of one patch, as solved from its four curves.
+/// The paper's coefficients of one patch, as solved from its conditions.
 ///
-/// Each coefficient is a vector in x, y, z. See [`Surface::coefficients`].
+/// Each coefficient is a vector in x, y, z; each term has four (order 4)
+/// or six (order 6). See [`Surface::coefficients`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct PatchCoefficients {
-    /// `a00, a01, a02, a03` of eq. 3.
-    pub a0: [DVec3; 4],
-    /// For n = 1..N (index n − 1), the scaled `(c1, c2, c3, c4)` of `A_n` (eq. 4).
-    pub a: Vec<[DVec3; 4]>,
+    /// `a00, a01, a02, a03` of eq. 3 (at sixth order, the quintic's `a00..a05`).
+    pub a0: Vec<DVec3>,
+    /// For n = 1..N (index n − 1), the scaled `(c1, c2, c3, c4[, c5, c6])` of `A_n` (eq. 4).
+    pub a: Vec<Vec<DVec3>>,
     /// For n = 1..N, the scaled coefficients of `B_n` (eq. 5).
-    pub b: Vec<[DVec3; 4]>,
-    /// At each sample `v_m`, the scaled `r_1..r_4(v_m)` of eq. 6.
-    pub r: Vec<[DVec3; 4]>,
+    pub b: Vec<Vec<DVec3>>,
+    /// At each sample `v_m`, the scaled `r_1..r_4(v_m)` of eq. 6 (at sixth order `r_1..r_6`).
+    pub r: Vec<Vec<DVec3>>,
     /// The decay rates `a n` for n = 1..N, then `w`.
     pub rates: Vec<f64>,
 }
@@ -58,12 +60,22 @@ pub struct PatchCoefficients {
 /// conditions: the paper's modified formulation), and the remainder
 /// `R = r_1 e^{wu} + r_2 e^{−wu} + r_3 u e^{wu} + r_4 u e^{−wu}` (eq. 6) solved at
 /// each sample so that the surface meets every sample of every curve.
+///
+/// At [`Order::Sixth`](crate::pde::Order::Sixth) each u-function has two
+/// more terms (see [`basis`](crate::pde::basis)) and two more conditions,
+/// `X_u(0, v)` and `X_u(1, v)`: the tangents of the patch's first and last
+/// curve ([`TangentPlan`]), each a series with a residual like a curve's.
+/// The neighbour that shares the curve takes the same tangent, so the
+/// surface is C1 across every join, and still meets every sample.
 #[derive(Clone, Debug)]
 pub struct Surface {
     options: SolverOptions,
     samples: usize,
     basis: UBasis,
     series: Vec<CurveSeries>,
+    /// At sixth order, the tangent on curve 3q (q = 0..P), as a series with
+    /// its residual; empty at fourth order.
+    tangents: Vec<CurveSeries>,
 }
 
 impl Surface {
@@ -71,9 +83,19 @@ impl Surface {
     pub fn new(curves: &[BoundaryCurve], options: &SolverOptions) -> Result<Self, SolveError> {
         let samples = validate_curves(curves)?;
         options.validate(samples)?;
-        let basis = UBasis::new(options.modes, options.a, options.u_knots)?;
-        let series = SeriesPlan::new(samples, options.modes).fit_all(curves);
-        Ok(Self { options: options.clone(), samples, basis, series })
+        let basis = UBasis::new(options.order, options.modes, options.a, options.u_knots)?;
+        let fit = SeriesPlan::new(samples, options.modes).fit(curves);
+        let series = (0..curves.len()).map(|c| fit.series(c)).collect();
+        let tangents = match options.order {
+            Order::Fourth => Vec::new(),
+            Order::Sixth => {
+                let plan = TangentPlan::new(options.tangents, curves.len(), options.u_knots);
+                let mut tangents = CurveFit::default();
+                plan.fit_into(&fit, &mut tangents);
+                (0..plan.count()).map(|q| tangents.series(q)).collect()
+            }
+        };
+        Ok(Self { options: options.clone(), samples, basis, series, tangents })
     }
 
     pub fn options(&self) -> &SolverOptions {
@@ -90,15 +112,22 @@ impl Surface {
         self.samples
     }
 
+    /// At sixth order, the tangent `X_u` on curve 3q (q = 0..P) as a series
+    /// with its residual; `None` at fourth order or past the chain.
+    pub fn tangent(&self, q: usize) -> Option<&CurveSeries> {
+        self.tangents.get(q)
+    }
+
     /// `X(u, v)` of patch `patch` (from 0) with its exact partial derivatives.
     ///
     /// Writing each u-function in the cardinal basis of its group (see
     /// [`basis`](crate::pde::basis)), eq. 2 becomes
     /// `X(u, v) = Σ_l [ψ_{0,l}(u) a_{0,l} + Σ_n ψ_{n,l}(u) (a_{n,l} cos nv + b_{n,l} sin nv) + ψ_{w,l}(u) d_l(v)]`
-    /// over the patch's four curves l, where `a_{n,l}, b_{n,l}` are curve l's
-    /// Fourier coefficients and `d_l(v)` its residual, carried between samples
-    /// by the periodic Catmull–Rom spline. `X_u` and `X_v` differentiate this
-    /// term by term.
+    /// over the patch's conditions l: its four curves, and at sixth order
+    /// the tangents on its first and last curve. `a_{n,l}, b_{n,l}` are the
+    /// condition's Fourier coefficients and `d_l(v)` its residual, carried
+    /// between samples by the periodic Catmull–Rom spline. `X_u` and `X_v`
+    /// differentiate this term by term.
     ///
     /// # Panics
     /// If `patch >= self.patch_count()`.
@@ -108,8 +137,8 @@ impl Surface {
         let mut point = SurfacePoint { position: DVec3::ZERO, du: DVec3::ZERO, dv: DVec3::ZERO };
         for (g, group) in self.basis.groups().iter().enumerate() {
             let (psi, dpsi) = group.eval(u);
-            for l in 0..CURVES_PER_PATCH {
-                let (h, hv) = self.v_term(3 * patch + l, g, v, &stencil);
+            for l in 0..self.options.order.conditions() {
+                let (h, hv) = self.v_term(self.condition(patch, l), g, v, &stencil);
                 point.position += h * psi[l];
                 point.du += h * dpsi[l];
                 point.dv += hv * psi[l];
@@ -118,9 +147,18 @@ impl Surface {
         point
     }
 
-    /// The v-part of group g of curve c at v, and its v-derivative.
-    fn v_term(&self, c: usize, g: usize, v: f64, stencil: &Stencil) -> (DVec3, DVec3) {
-        let s = &self.series[c];
+    /// The series of condition l of patch p: curve `3p + l` for l < 4, then
+    /// the tangents on curves 3p and 3p + 3.
+    fn condition(&self, patch: usize, l: usize) -> &CurveSeries {
+        if l < CURVES_PER_PATCH {
+            &self.series[3 * patch + l]
+        } else {
+            &self.tangents[patch + l - CURVES_PER_PATCH]
+        }
+    }
+
+    /// The v-part of group g of a series at v, and its v-derivative.
+    fn v_term(&self, s: &CurveSeries, g: usize, v: f64, stencil: &Stencil) -> (DVec3, DVec3) {
         let modes = self.options.modes;
         if g == 0 {
             (s.mean, DVec3::ZERO)
@@ -135,27 +173,30 @@ impl Surface {
     }
 
     /// The paper's coefficients of patch `patch`: the solutions of its 4×4
-    /// systems for `A_0` (eq. 3), `A_n`, `B_n` (eqs. 4–5) and, at every sample,
-    /// `r_k` (eq. 6), with the exponential ones in the scaled form of
+    /// systems (6×6 at sixth order) for `A_0` (eq. 3), `A_n`, `B_n`
+    /// (eqs. 4–5) and, at every sample, `r_k` (eq. 6), with the exponential
+    /// ones in the scaled form of
     /// [`Group::coefficients`](crate::pde::basis::Group::coefficients).
     ///
     /// # Panics
     /// If `patch >= self.patch_count()`.
     pub fn coefficients(&self, patch: usize) -> PatchCoefficients {
         assert!(patch < self.patch_count(), "patch {patch} of {}", self.patch_count());
-        let curves = &self.series[3 * patch..3 * patch + 4];
-        let knot_values = |f: &dyn Fn(&CurveSeries) -> DVec3| -> [DVec3; 4] { std::array::from_fn(|l| f(&curves[l])) };
+        let conditions = self.options.order.conditions();
+        let values = |f: &dyn Fn(&CurveSeries) -> DVec3| -> Vec<DVec3> {
+            (0..conditions).map(|l| f(self.condition(patch, l))).collect()
+        };
         let groups = self.basis.groups();
         let modes = self.options.modes;
-        let a0 = groups[0].coefficients(knot_values(&|s| s.mean));
-        let a = (1..=modes).map(|n| groups[n].coefficients(knot_values(&|s| s.cos[n - 1]))).collect();
-        let b = (1..=modes).map(|n| groups[n].coefficients(knot_values(&|s| s.sin[n - 1]))).collect();
-        let r = (0..self.samples).map(|m| groups[modes + 1].coefficients(knot_values(&|s| s.residual[m]))).collect();
+        let a0 = groups[0].coefficients(&values(&|s| s.mean));
+        let a = (1..=modes).map(|n| groups[n].coefficients(&values(&|s| s.cos[n - 1]))).collect();
+        let b = (1..=modes).map(|n| groups[n].coefficients(&values(&|s| s.sin[n - 1]))).collect();
+        let r = (0..self.samples).map(|m| groups[modes + 1].coefficients(&values(&|s| s.residual[m]))).collect();
         let rates = groups[1..]
             .iter()
             .map(|g| match g.kind() {
                 GroupKind::Exponential { rate } => rate,
-                GroupKind::Cubic => unreachable!("only group 0 is cubic"),
+                GroupKind::Polynomial => unreachable!("only group 0 is polynomial"),
             })
             .collect();
         PatchCoefficients { a0, a, b, r, rates }
@@ -174,64 +215,84 @@ mod tests {
 
     use super::*;
     use crate::pde::test_curves::{smooth_chain, CurveShape};
+    use crate::pde::Tangents;
+
+    /// The paper's configuration, and the sixth order with each tangent scheme.
+    fn every_order() -> [SolverOptions; 3] {
+        let sixth = SolverOptions::paper().with_order(Order::Sixth);
+        [SolverOptions::paper(), sixth.clone().with_tangents(Tangents::Central), sixth.with_tangents(Tangents::Spline)]
+    }
 
     #[test]
     fn meets_every_sample_of_every_curve() {
         let curves = smooth_chain(28, 46, CurveShape::Wavy);
-        let s = Surface::new(&curves, &SolverOptions::default()).unwrap();
-        for (c, curve) in curves.iter().enumerate() {
-            let (patch, u) = if c == 27 { (8, 1.0) } else { (c / 3, (c % 3) as f64 / 3.0) };
-            for (m, &p) in curve.samples().iter().enumerate() {
-                let got = s.eval(patch, u, s.sample_parameter(m)).position;
-                assert!((got - p).length() < 1e-12, "curve {} sample {m}: {got} vs {p}", c + 1);
+        for options in every_order() {
+            let s = Surface::new(&curves, &options).unwrap();
+            for (c, curve) in curves.iter().enumerate() {
+                let (patch, u) = if c == 27 { (8, 1.0) } else { (c / 3, (c % 3) as f64 / 3.0) };
+                for (m, &p) in curve.samples().iter().enumerate() {
+                    let got = s.eval(patch, u, s.sample_parameter(m)).position;
+                    assert!((got - p).length() < 1e-12, "{options:?} curve {} sample {m}: {got} vs {p}", c + 1);
+                }
             }
         }
     }
 
     #[test]
     fn the_papers_formula_with_the_solved_coefficients_gives_the_same_surface() {
-        // Evaluate eq. 2 literally, with the coefficients from `coefficients`,
-        // and compare with the cardinal-basis evaluation.
+        // Evaluate eq. 2 literally (at sixth order its six-term form), with
+        // the coefficients from `coefficients`, and compare with the
+        // cardinal-basis evaluation.
         let curves = smooth_chain(7, 46, CurveShape::Wavy);
-        let options = SolverOptions::default().with_modes(4).with_a(1.3);
-        let s = Surface::new(&curves, &options).unwrap();
-        for patch in 0..2 {
-            let k = s.coefficients(patch);
-            for (u, m) in [(0.1, 3), (0.5, 20), (0.9, 40)] {
-                let v = s.sample_parameter(m);
-                let a0 = k.a0[0] + k.a0[1] * u + k.a0[2] * u * u + k.a0[3] * u * u * u;
-                let exp_term = |c: &[DVec3; 4], rate: f64| {
-                    // Scaled form: (c1 + c3 u) e^{λ(u−1)} + (c2 + c4 u) e^{−λu}.
-                    (c[0] + c[2] * u) * (rate * (u - 1.0)).exp() + (c[1] + c[3] * u) * (-rate * u).exp()
-                };
-                let mut x = a0;
-                for n in 1..=4 {
-                    let nv = n as f64 * v;
-                    x += exp_term(&k.a[n - 1], k.rates[n - 1]) * nv.cos()
-                        + exp_term(&k.b[n - 1], k.rates[n - 1]) * nv.sin();
+        for order in [Order::Fourth, Order::Sixth] {
+            let options = SolverOptions::paper().with_order(order).with_modes(4).with_a(1.3);
+            let s = Surface::new(&curves, &options).unwrap();
+            for patch in 0..2 {
+                let k = s.coefficients(patch);
+                assert_eq!(k.a0.len(), order.conditions());
+                for (u, m) in [(0.1, 3), (0.5, 20), (0.9, 40)] {
+                    let v = s.sample_parameter(m);
+                    let a0 = k.a0.iter().rev().fold(DVec3::ZERO, |sum, c| sum * u + *c);
+                    let exp_term = |c: &[DVec3], rate: f64| {
+                        // Scaled form: (c1 + c3 u + c5 u²) e^{λ(u−1)} + (c2 + c4 u + c6 u²) e^{−λu}.
+                        let (mut p, mut q) = (c[0] + c[2] * u, c[1] + c[3] * u);
+                        if c.len() == 6 {
+                            (p, q) = (p + c[4] * u * u, q + c[5] * u * u);
+                        }
+                        p * (rate * (u - 1.0)).exp() + q * (-rate * u).exp()
+                    };
+                    let mut x = a0;
+                    for n in 1..=4 {
+                        let nv = n as f64 * v;
+                        x += exp_term(&k.a[n - 1], k.rates[n - 1]) * nv.cos()
+                            + exp_term(&k.b[n - 1], k.rates[n - 1]) * nv.sin();
+                    }
+                    x += exp_term(&k.r[m], k.rates[4]);
+                    let got = s.eval(patch, u, v).position;
+                    assert!((x - got).length() < 1e-10, "{order:?} patch {patch} u {u} m {m}: {x} vs {got}");
                 }
-                x += exp_term(&k.r[m], k.rates[4]);
-                let got = s.eval(patch, u, v).position;
-                assert!((x - got).length() < 1e-10, "patch {patch} u {u} m {m}: {x} vs {got}");
             }
+            let rates = s.coefficients(0).rates;
+            let want = [1.3, 2.6, 3.9, 5.2, 6.5];
+            assert!(rates.iter().zip(want).all(|(r, want)| (r - want).abs() < 1e-12), "{rates:?}");
         }
-        let rates = s.coefficients(0).rates;
-        assert!(rates.iter().zip([1.3, 2.6, 3.9, 5.2, 6.5]).all(|(r, want)| (r - want).abs() < 1e-12), "{rates:?}");
     }
 
     #[test]
     fn partial_derivatives_match_finite_differences() {
         let curves = smooth_chain(28, 46, CurveShape::Wavy);
-        let s = Surface::new(&curves, &SolverOptions::default()).unwrap();
-        let h = 1e-6;
-        for patch in [0, 4, 8] {
-            for (u, v) in [(0.05, 0.3), (0.5, 1.57), (0.77, 2.9), (0.33, 4.4)] {
-                let p = s.eval(patch, u, v);
-                let fu = (s.eval(patch, u + h, v).position - s.eval(patch, u - h, v).position) / (2.0 * h);
-                let fv = (s.eval(patch, u, v + h).position - s.eval(patch, u, v - h).position) / (2.0 * h);
-                let scale = 1.0 + p.du.length() + p.dv.length();
-                assert!((fu - p.du).length() < 1e-6 * scale, "X_u at p{patch} ({u},{v}): {fu} vs {}", p.du);
-                assert!((fv - p.dv).length() < 1e-6 * scale, "X_v at p{patch} ({u},{v}): {fv} vs {}", p.dv);
+        for options in every_order() {
+            let s = Surface::new(&curves, &options).unwrap();
+            let h = 1e-6;
+            for patch in [0, 4, 8] {
+                for (u, v) in [(0.05, 0.3), (0.5, 1.57), (0.77, 2.9), (0.33, 4.4)] {
+                    let p = s.eval(patch, u, v);
+                    let fu = (s.eval(patch, u + h, v).position - s.eval(patch, u - h, v).position) / (2.0 * h);
+                    let fv = (s.eval(patch, u, v + h).position - s.eval(patch, u, v - h).position) / (2.0 * h);
+                    let scale = 1.0 + p.du.length() + p.dv.length();
+                    assert!((fu - p.du).length() < 1e-6 * scale, "X_u at p{patch} ({u},{v}): {fu} vs {}", p.du);
+                    assert!((fv - p.dv).length() < 1e-6 * scale, "X_v at p{patch} ({u},{v}): {fv} vs {}", p.dv);
+                }
             }
         }
     }
@@ -239,15 +300,43 @@ mod tests {
     #[test]
     fn neighbouring_patches_agree_on_their_shared_curve() {
         let curves = smooth_chain(28, 46, CurveShape::Wavy);
-        let s = Surface::new(&curves, &SolverOptions::default()).unwrap();
+        for options in every_order() {
+            let s = Surface::new(&curves, &options).unwrap();
+            for p in 0..8 {
+                for k in 0..=60 {
+                    let v = std::f64::consts::TAU * k as f64 / 60.0;
+                    let (a, b) = (s.eval(p, 1.0, v), s.eval(p + 1, 0.0, v));
+                    assert!((a.position - b.position).length() < 1e-12, "join {p}/{} at v {v}", p + 1);
+                    assert!((a.dv - b.dv).length() < 1e-10, "X_v along the shared curve at join {p}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn at_sixth_order_the_joins_are_tangent_continuous_and_the_tangent_is_the_schemes() {
+        let curves = smooth_chain(28, 46, CurveShape::Wavy);
+        let (paper, sixth) = (SolverOptions::paper(), SolverOptions::paper().with_order(Order::Sixth));
+        let (four, six) = (Surface::new(&curves, &paper).unwrap(), Surface::new(&curves, &sixth).unwrap());
+        let plan = TangentPlan::new(sixth.tangents, 28, sixth.u_knots);
+        let mut worst_four = 0.0f64;
         for p in 0..8 {
             for k in 0..=60 {
                 let v = std::f64::consts::TAU * k as f64 / 60.0;
-                let (a, b) = (s.eval(p, 1.0, v), s.eval(p + 1, 0.0, v));
-                assert!((a.position - b.position).length() < 1e-12, "join {p}/{} at v {v}", p + 1);
-                assert!((a.dv - b.dv).length() < 1e-10, "X_v along the shared curve at join {p}");
+                let (a, b) = (six.eval(p, 1.0, v), six.eval(p + 1, 0.0, v));
+                assert!((a.du - b.du).length() < 1e-12, "X_u at join {p}/{} at v {v}: {} vs {}", p + 1, a.du, b.du);
+                worst_four = worst_four.max((four.eval(p, 1.0, v).du - four.eval(p + 1, 0.0, v).du).length());
+                // And it is the scheme's combination of the curves' own series, at v.
+                let series = |c: usize| {
+                    let s = &four.series[c];
+                    s.eval(v).0 + Stencil::at(v, 46).apply(&s.residual).0
+                };
+                let want = plan.weights(p + 1).iter().fold(DVec3::ZERO, |sum, &(c, w)| sum + series(c) * w);
+                assert!((a.du - want).length() < 1e-10, "tangent {} at v {v}: {} vs {want}", p + 1, a.du);
             }
         }
+        assert!(worst_four > 0.1, "the fourth order is not C1 ({worst_four}), so the test can tell them apart");
+        assert!(four.tangent(0).is_none() && six.tangent(9).is_some() && six.tangent(10).is_none());
     }
 
     #[test]
@@ -256,7 +345,9 @@ mod tests {
         // zero (a circle is mode 1 exactly), so every ring of the surface is an
         // exact circle about the axis. Its radius is eq. 4's interpolant of the
         // constant 2, which the exponential basis reproduces only to its
-        // interpolation error, about 2 · 5e-4 at a = 1.
+        // interpolation error, about 2 · 5e-4 at a = 1. At sixth order the
+        // tangents of the heights are exact (1 per unit of u) and those of
+        // the radius zero.
         let radius = 2.0;
         let curves: Vec<BoundaryCurve> = (0..10)
             .map(|k| {
@@ -271,17 +362,19 @@ mod tests {
                 )
             })
             .collect();
-        let s = Surface::new(&curves, &SolverOptions::default()).unwrap();
-        for p in 0..3 {
-            for u in [0.0, 0.1, 0.25, 0.5, 0.9] {
-                let ring: Vec<DVec3> = (0..24).map(|k| s.eval(p, u, k as f64 * 0.26).position).collect();
-                let r0 = ring[0].x.hypot(ring[0].z);
-                for q in &ring {
-                    let r = q.x.hypot(q.z);
-                    assert!((r - r0).abs() < 1e-12, "ring p{p} u {u} is not round: {r} vs {r0}");
-                    assert!((q.y - (3 * p) as f64 - 3.0 * u).abs() < 1e-12, "height is linear in u");
+        for options in every_order() {
+            let s = Surface::new(&curves, &options).unwrap();
+            for p in 0..3 {
+                for u in [0.0, 0.1, 0.25, 0.5, 0.9] {
+                    let ring: Vec<DVec3> = (0..24).map(|k| s.eval(p, u, k as f64 * 0.26).position).collect();
+                    let r0 = ring[0].x.hypot(ring[0].z);
+                    for q in &ring {
+                        let r = q.x.hypot(q.z);
+                        assert!((r - r0).abs() < 1e-12, "ring p{p} u {u} is not round: {r} vs {r0}");
+                        assert!((q.y - (3 * p) as f64 - 3.0 * u).abs() < 1e-12, "height is linear in u");
+                    }
+                    assert!((r0 - radius).abs() < 2e-3 * radius, "{options:?}: radius {r0} at p{p} u {u}");
                 }
-                assert!((r0 - radius).abs() < 2e-3 * radius, "radius {r0} at p{p} u {u}");
             }
         }
     }
@@ -291,14 +384,13 @@ mod tests {
         let curves = smooth_chain(10, 46, CurveShape::Wavy);
         let offset = DVec3::new(3.0, -7.5, 0.25);
         let moved: Vec<_> = curves.iter().map(|c| c.translated(offset)).collect();
-        let (a, b) = (
-            Surface::new(&curves, &SolverOptions::default()).unwrap(),
-            Surface::new(&moved, &SolverOptions::default()).unwrap(),
-        );
-        for (p, u, v) in [(0, 0.2, 0.4), (1, 0.6, 2.0), (2, 0.95, 5.0)] {
-            let (pa, pb) = (a.eval(p, u, v), b.eval(p, u, v));
-            assert!((pb.position - pa.position - offset).length() < 1e-12);
-            assert!((pb.du - pa.du).length() < 1e-11 && (pb.dv - pa.dv).length() < 1e-11);
+        for options in every_order() {
+            let (a, b) = (Surface::new(&curves, &options).unwrap(), Surface::new(&moved, &options).unwrap());
+            for (p, u, v) in [(0, 0.2, 0.4), (1, 0.6, 2.0), (2, 0.95, 5.0)] {
+                let (pa, pb) = (a.eval(p, u, v), b.eval(p, u, v));
+                assert!((pb.position - pa.position - offset).length() < 1e-12);
+                assert!((pb.du - pa.du).length() < 1e-11 && (pb.dv - pa.dv).length() < 1e-11);
+            }
         }
     }
 }

@@ -9,7 +9,7 @@ use crate::expr::{Blinker, Easing, ExprError, Expression, Rig, Timeline};
 use crate::face::{self, FaceMesher, FaceModel};
 #[cfg(feature = "gltf-export")]
 use crate::pde::{write_glb, GlbTexture, MeshArrays};
-use crate::pde::{write_obj, Mesh, MeshOptions, SolverOptions};
+use crate::pde::{write_obj, Mesh, MeshOptions, Order, SolverOptions, Tangents, DEFAULT_ORDER, DEFAULT_TANGENTS};
 
 /// A distinct number for each face made, so that a view can tell faces apart.
 fn next_id() -> u64 {
@@ -159,20 +159,91 @@ impl Face {
     }
 
     /// Re-rigs the face for other solver and mesh parameters (Fourier modes
-    /// N, the PDE's a, points per patch nu × nv), keeping the expression.
-    /// On an error nothing changes.
+    /// N, the PDE's a, points per patch nu × nv, and the PDE's order, 4 or
+    /// 6, default 6, with at order 6 its tangent scheme, "central" by
+    /// default or "spline"), keeping the expression. On an error nothing
+    /// changes.
     #[wasm_bindgen(js_name = setParameters)]
-    pub fn set_parameters(&mut self, modes: usize, a: f64, nu: usize, nv: usize) -> Result<(), JsError> {
-        let options = SolverOptions::default().with_modes(modes).with_a(a);
-        let mesh_options = MeshOptions::default().with_grid(nu, nv);
-        let mut rig = Rig::new(self.rig.neutral(), &options, &mesh_options).map_err(js_error)?;
-        let mesh = rig.mesh(&self.shown).map_err(js_error)?;
-        self.rig = rig;
-        self.mesh = mesh;
-        self.solver = None;
-        self.generation += 1;
-        self.topology += 1;
-        Ok(())
+    pub fn set_parameters(
+        &mut self,
+        modes: usize,
+        a: f64,
+        nu: usize,
+        nv: usize,
+        order: Option<u32>,
+        tangents: Option<String>,
+    ) -> Result<(), JsError> {
+        let order = match order {
+            None => DEFAULT_ORDER,
+            Some(n) => Order::from_number(n).ok_or_else(|| {
+                JsError::new(&format!(
+                    "the order {n} is not an order of the PDE: it is 4 (eq. 1 as printed) or 6 (tangent-continuous joins)"
+                ))
+            })?,
+        };
+        let tangents = match tangents.as_deref() {
+            None => DEFAULT_TANGENTS,
+            Some(name) => Tangents::from_name(name).ok_or_else(|| {
+                JsError::new(&format!("{name:?} is not a tangent scheme: it is \"central\" or \"spline\""))
+            })?,
+        };
+        let options = SolverOptions::default().with_order(order).with_tangents(tangents).with_modes(modes).with_a(a);
+        self.rerig(&options, &MeshOptions::default().with_grid(nu, nv))
+    }
+
+    /// Re-rigs the face at order 4 or 6 with that order's configuration:
+    /// at 4 the paper's (eq. 1 as printed, a = 1), at 6 the default (a =
+    /// 0.5, central tangents); keeping N, nu × nv and the expression. On an
+    /// error nothing changes.
+    #[wasm_bindgen(js_name = setOrder)]
+    pub fn set_order(&mut self, order: u32) -> Result<(), JsError> {
+        let (modes, mesh_options) = (self.rig.mesher().options().modes, self.rig.mesher().mesh_options().clone());
+        let options = match Order::from_number(order) {
+            Some(Order::Fourth) => SolverOptions::paper(),
+            Some(Order::Sixth) => SolverOptions::default().with_order(Order::Sixth),
+            None => {
+                return Err(JsError::new(&format!(
+                    "the order {order} is not an order of the PDE: it is 4 (the paper's configuration) or 6 (tangent-continuous joins)"
+                )))
+            }
+        };
+        self.rerig(&options.with_modes(modes), &mesh_options)
+    }
+
+    /// The PDE's order: 4 or 6.
+    #[wasm_bindgen(getter)]
+    pub fn order(&self) -> u32 {
+        self.rig.mesher().options().order.number()
+    }
+
+    /// At order 6, how the tangents are estimated: "central" or "spline".
+    #[wasm_bindgen(getter)]
+    pub fn tangents(&self) -> String {
+        self.rig.mesher().options().tangents.name().to_string()
+    }
+
+    /// Fourier modes N.
+    #[wasm_bindgen(getter)]
+    pub fn modes(&self) -> usize {
+        self.rig.mesher().options().modes
+    }
+
+    /// The PDE's parameter a.
+    #[wasm_bindgen(getter)]
+    pub fn a(&self) -> f64 {
+        self.rig.mesher().options().a
+    }
+
+    /// Mesh points per patch along u.
+    #[wasm_bindgen(getter)]
+    pub fn nu(&self) -> usize {
+        self.rig.mesher().mesh_options().nu
+    }
+
+    /// Mesh points per patch along v.
+    #[wasm_bindgen(getter)]
+    pub fn nv(&self) -> usize {
+        self.rig.mesher().mesh_options().nv
     }
 
     /// Re-solves the mesh the long way, for comparison and benchmarks: the
@@ -297,6 +368,19 @@ pub fn mesh_to_glb(
 
 /// Rust-side helpers, for the view and the tests.
 impl Face {
+    /// Rigs the face again with these options, keeping the expression; on
+    /// an error nothing changes.
+    fn rerig(&mut self, options: &SolverOptions, mesh_options: &MeshOptions) -> Result<(), JsError> {
+        let mut rig = Rig::new(self.rig.neutral(), options, mesh_options).map_err(js_error)?;
+        let mesh = rig.mesh(&self.shown).map_err(js_error)?;
+        self.rig = rig;
+        self.mesh = mesh;
+        self.solver = None;
+        self.generation += 1;
+        self.topology += 1;
+        Ok(())
+    }
+
     fn of(model: FaceModel) -> Result<Face, JsError> {
         let mut rig = Rig::new(&model, &SolverOptions::default(), &MeshOptions::default()).map_err(js_error)?;
         let mesh = rig.mesh(&Expression::neutral()).map_err(js_error)?;

@@ -158,7 +158,15 @@ for (const backend of ['webgpu', 'webgl2']) {
     await page.locator('#a').dispatchEvent('change');
     assert.match(await page.locator('#status').textContent(), /a = 0 is invalid/);
     assert.equal(await page.evaluate(() => document.getElementById('face').face.vertexCount), 9 * 20 * 41 + 41);
-    await page.locator('#a').fill('1');
+    assert.equal(await page.locator('#a').inputValue(), '0.5', 'the controls show the face kept');
+    // The order: 4 takes the paper's configuration (a = 1) into the controls and the hash; 6 the default again.
+    await page.selectOption('#order', '4');
+    await page.waitForFunction(() => document.getElementById('face').face.order === 4);
+    assert.deepEqual(await page.evaluate(() => [document.getElementById('face').face.a, document.getElementById('a').value, document.getElementById('tangents').disabled]), [1, '1', true]);
+    await page.waitForFunction(() => /order=4/.test(location.hash) && /[#&]a=1(&|$)/.test(location.hash));
+    await page.selectOption('#order', '6');
+    await page.waitForFunction(() => document.getElementById('face').face.order === 6 && !/order=|[#&]a=/.test(location.hash));
+    assert.equal(await page.evaluate(() => document.getElementById('face').face.a), 0.5);
     // Another built-in model keeps the parameters shown (nu 21), then back to james at 31.
     await page.selectOption('#model', 'mediapipe-canonical');
     await page.waitForFunction(() => document.getElementById('face').face.name === 'mediapipe-canonical');
@@ -197,13 +205,18 @@ for (const backend of ['webgpu', 'webgl2']) {
     await page.waitForFunction(() => location.hash.includes('expression=au2'));
     const hash = await page.evaluate(() => location.hash);
     const again = await chrome.page();
-    await again.goto(`${server.url}/?backend=${backend}${hash.replace('expression=', 'camera=20%2C5%2C1.2&expression=')}`);
+    await again.goto(`${server.url}/?backend=${backend}${hash.replace('expression=', 'camera=20%2C5%2C1.2&expression=')}&order=4&a=1`);
     await again.waitForSelector('body[data-ready]');
     const restored = await again.evaluate(() => {
       const el = document.getElementById('face');
-      return { expression: el.face.expression, camera: [...el.view.cameraState()].map((x) => Math.round(x * 10) / 10), au2: document.querySelector('input[data-name="au2"]').value };
+      return {
+        expression: el.face.expression,
+        camera: [...el.view.cameraState()].map((x) => Math.round(x * 10) / 10),
+        au2: document.querySelector('input[data-name="au2"]').value,
+        method: [el.face.order, el.face.a, document.getElementById('order').value],
+      };
     });
-    assert.deepEqual(restored, { expression: 'au2:0.4', camera: [20, 5, 1.2], au2: '0.4' }, `from ${hash}`);
+    assert.deepEqual(restored, { expression: 'au2:0.4', camera: [20, 5, 1.2], au2: '0.4', method: [4, 1, '4'] }, `from ${hash}`);
     assert.deepEqual(again.problems, []);
     await again.close();
 

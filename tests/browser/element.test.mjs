@@ -78,6 +78,36 @@ for (const backend of ['webgpu', 'webgl2']) {
       assert.match(bad.message, /smiel/);
       assert.equal(bad.kept, 'smile');
 
+      // The order: "4" is the paper's configuration (creased at the joins:
+      // the shading changes across the face), "6" or none the default; a
+      // bad one is an attribute error that keeps the face as it was.
+      const orders = await page.evaluate(async (box) => {
+        last.expression = '';
+        const smooth = await grab();
+        last.order = '4';
+        const paper = await grab();
+        const at4 = { order: last.face.order, a: last.face.a };
+        const bad = await new Promise((resolve) => {
+          last.addEventListener('error', (e) => resolve(`${e.detail.type}: ${e.detail.message}`), { once: true });
+          last.order = 'five';
+        });
+        const kept = last.face.order;
+        last.removeAttribute('order');
+        const back = await grab();
+        return {
+          changed: regionDiff(smooth, paper, box, [0.1, 0.1, 0.9, 0.9]),
+          back: regionDiff(smooth, back, box, [0.1, 0.1, 0.9, 0.9]),
+          at4, bad, kept, order: last.face.order, a: last.face.a,
+        };
+      }, shape.box);
+      t.diagnostic(`order 4 against 6: the face changed by ${orders.changed.toFixed(2)}; back at 6 by ${orders.back.toFixed(2)}`);
+      assert.deepEqual(orders.at4, { order: 4, a: 1 }, 'order 4 is the paper\'s configuration');
+      assert.match(orders.bad, /^attribute: order "five" is not 4/);
+      assert.equal(orders.kept, 4, 'a bad order keeps the face');
+      assert.deepEqual([orders.order, orders.a], [6, 0.5]);
+      assert.ok(orders.changed > 1 && orders.back < 0.05, JSON.stringify(orders));
+      await page.evaluate(() => (last.expression = 'smile'));
+
       // The camera: a drag turns it, a key turns it back, the wheel zooms.
       await page.evaluate(() => last.setAttribute('camera-controls', ''));
       const box = await page.locator('pde-face').first().boundingBox();

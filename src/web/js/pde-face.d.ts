@@ -33,8 +33,25 @@ export declare class Face {
   solve(): void;
   /** Advances the animation to `now` (s); true when the mesh changed. */
   tick(now: number): boolean;
-  /** Re-rigs for Fourier modes N, the PDE's a and nu × nv points per patch, keeping the expression. */
-  setParameters(modes: number, a: number, nu: number, nv: number): void;
+  /**
+   * Re-rigs for Fourier modes N, the PDE's a, nu × nv points per patch, and the PDE's order (4, or 6 by
+   * default) with, at order 6, its tangent scheme ("central" by default, or "spline"), keeping the
+   * expression; throws (and changes nothing) for a bad one.
+   */
+  setParameters(modes: number, a: number, nu: number, nv: number, order?: 4 | 6, tangents?: 'central' | 'spline'): void;
+  /** Re-rigs at order 4 with the paper's configuration (a = 1), or at order 6 with the default (a = 0.5), keeping N, nu × nv and the expression. */
+  setOrder(order: 4 | 6): void;
+  /** The PDE's order: 4 (eq. 1 as printed) or 6 (tangent-continuous joins, the default). */
+  readonly order: number;
+  /** At order 6, how the tangents at the joins are estimated. */
+  readonly tangents: 'central' | 'spline';
+  /** Fourier modes N. */
+  readonly modes: number;
+  /** The PDE's parameter a. */
+  readonly a: number;
+  /** Mesh points per patch along u (chin to forehead) and along v (right to left). */
+  readonly nu: number;
+  readonly nv: number;
   positions(): Float32Array;
   normals(): Float32Array;
   /** The surface's (U, V) per vertex: U chin 0 → forehead 1, V face's right 0 → left 1. */
@@ -199,6 +216,8 @@ export declare class PdeFaceElement extends HTMLElement {
   background: string | null;
   /** Lines over the face, the method laid bare: any of "curves", "patches", "wireframe", space-separated. */
   overlay: string | null;
+  /** The PDE's order: "6" (default: tangent-continuous joins) or "4" (the paper's configuration, a = 1, creased at the joins). */
+  order: string | null;
   /** The renderer in use once loaded. */
   readonly renderer: 'webgpu' | 'webgl2' | null;
   readonly loaded: boolean;

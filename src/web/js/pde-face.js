@@ -107,7 +107,7 @@ function styleSheet() {
 
 const ATTRIBUTES = [
   'src', 'model', 'expression', 'alt', 'camera-controls', 'auto-rotate', 'animate', 'loading', 'poster',
-  'backend', 'background', 'overlay',
+  'backend', 'background', 'overlay', 'order',
 ];
 const BOOLEAN = new Set(['camera-controls', 'auto-rotate', 'animate']);
 // Each attribute's property is its camelCase name, but for `animate`: every
@@ -279,6 +279,9 @@ export class PdeFaceElement extends HTMLElement {
         break;
       case 'overlay':
         this.#applyOverlay();
+        break;
+      case 'order':
+        this.#applyOrder();
         break;
       default:
         this.#wake();
@@ -469,6 +472,7 @@ export class PdeFaceElement extends HTMLElement {
       face.free();
       return;
     }
+    this.#applyOrder(face);
     // A face let go and connected again comes back as it was.
     const expression = this.#kept?.expression ?? this.getAttribute('expression') ?? '';
     try {
@@ -614,6 +618,24 @@ export class PdeFaceElement extends HTMLElement {
     if (!this.#view) return;
     try {
       this.#view.setOverlay(this.getAttribute('overlay') ?? '');
+    } catch (e) {
+      this.#report('attribute', e);
+    }
+    this.#dirty = true;
+    this.#wake();
+  }
+
+  /**
+   * The `order` attribute on the face: "6" (or none) the default, "4" the
+   * paper's configuration. A bad value is reported and the face stays as it is.
+   */
+  #applyOrder(face = this.#face) {
+    if (!face) return;
+    const value = this.getAttribute('order') ?? '6';
+    const order = { 4: 4, 6: 6 }[value.trim()];
+    try {
+      if (!order) throw new Error(`order ${JSON.stringify(value)} is not 4 (the paper's configuration) or 6 (smooth joins)`);
+      if (face.order !== order) face.setOrder(order);
     } catch (e) {
       this.#report('attribute', e);
     }

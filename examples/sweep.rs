@@ -1,0 +1,136 @@
+//! The sweep behind the default solver options (README, "Choosing the
+//! method's options"): order × a × tangent scheme, measured on the built-in
+//! faces and on a few expressions, printed as a Markdown table.
+//!
+//! ```sh
+//! cargo run --release --example sweep                       # creases, X_u at the joins, update time
+//! cargo run --release --example sweep -- --scan DIR         # and the fit to james's scan (menpo3d's data/)
+//! ```
+//!
+//! `DIR` holds menpo3d 0.8.6's `james.obj` and `james.ljson`
+//! (`tools/rebuild-james.sh` fetches them). Each column:
+//! - crease p50 / p95 / max: [`Mesh::join_creases`] on james at 31 × 41,
+//!   neutral; "worst p95" the largest p95 over the expressions below;
+//! - sample miss: the largest distance from a curve sample to the surface
+//!   at its knot, relative to the face's size;
+//! - X_u gap: the largest `|X_u|` difference between the two patches at a
+//!   join, analytically ([`Surface::eval`]), relative to the face's size;
+//! - mediapipe p95: the crease p95 of mediapipe-canonical, neutral;
+//! - scan: the mesh's distance to the scan (mean, p95, mm) and its normals'
+//!   angle to the scan's (p50 / p95), from [`import::fit_report`];
+//! - update: the median time of one rig update of an expression change.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use pde_face::expr::{Expression, Rig};
+use pde_face::face::{self, FaceModel};
+use pde_face::import::{self, ImportOptions, LandmarkSet, Scan, ScanIndex, Units};
+use pde_face::pde::{Mesh, MeshOptions, Order, SolverOptions, Tangents};
+
+const EXPRESSIONS: [&str; 5] = ["smile", "mouth-open", "eyes-closed", "surprise", "anger"];
+
+fn percentile(mut v: Vec<f32>, q: f64) -> f32 {
+    v.sort_by(f32::total_cmp);
+    v[((v.len() - 1) as f64 * q).round() as usize]
+}
+
+fn mesh(face: &FaceModel, options: &SolverOptions, state: &str) -> Mesh {
+    let mut rig = Rig::new(face, options, &MeshOptions::default()).expect("valid options");
+    rig.mesh(&Expression::parse(state).expect("a known expression")).expect("an accepted state")
+}
+
+/// The largest `|X_u|` difference across the joins, relative to the face's size.
+fn xu_gap(face: &FaceModel, options: &SolverOptions) -> f64 {
+    let surface = face::surface(face, options).expect("valid options");
+    let mut worst = 0.0f64;
+    for p in 0..8 {
+        for k in 0..=200 {
+            let v = std::f64::consts::PI * k as f64 / 200.0;
+            worst = worst.max((surface.eval(p, 1.0, v).du - surface.eval(p + 1, 0.0, v).du).length());
+        }
+    }
+    worst / face.size()
+}
+
+/// The largest miss of a curve sample by the surface, relative to the face's size.
+fn sample_miss(face: &FaceModel, options: &SolverOptions) -> f64 {
+    let surface = face::surface(face, options).expect("valid options");
+    let mut worst = 0.0f64;
+    for (j, curve) in face.boundary_curves().iter().enumerate() {
+        let (patch, u) = if j == face::CURVES - 1 { (8, 1.0) } else { (j / 3, (j % 3) as f64 / 3.0) };
+        for (m, &sample) in curve.samples().iter().enumerate() {
+            let v = pde_face::pde::sample_parameter(m, face::SAMPLES);
+            worst = worst.max((surface.eval(patch, u, v).position - sample).length());
+        }
+    }
+    worst / face.size()
+}
+
+/// The median over 15 rounds of the mean time of one rig update (µs).
+fn update_time(face: &FaceModel, options: &SolverOptions) -> f64 {
+    let mut rig = Rig::new(face, options, &MeshOptions::default()).expect("valid options");
+    let states = [Expression::parse("smile:0.8, au2-left:0.5, blink:0.3").unwrap(), Expression::neutral()];
+    let mut mesh = rig.mesh(&states[0]).unwrap();
+    let mut rounds: Vec<f64> = (0..15)
+        .map(|_| {
+            let start = Instant::now();
+            for k in 0..200 {
+                rig.update(&states[k % 2], &mut mesh).unwrap();
+            }
+            start.elapsed().as_secs_f64() * 1e6 / 200.0
+        })
+        .collect();
+    rounds.sort_by(f64::total_cmp);
+    rounds[7]
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let scan_dir = args.iter().position(|a| a == "--scan").map(|k| PathBuf::from(&args[k + 1]));
+    let james = face::builtin("james").unwrap();
+    let mediapipe = face::builtin("mediapipe-canonical").unwrap();
+    // James imported again from its scan: the model (the committed one, as
+    // tools/rebuild-james.sh checks) and the scan in the model's frame.
+    let imported = scan_dir.map(|dir| {
+        let scan = Scan::read(&dir.join("james.obj")).expect("james.obj");
+        let text = std::fs::read_to_string(dir.join("james.ljson")).expect("james.ljson");
+        let landmarks = LandmarkSet::from_json(&text, "james.ljson").expect("landmarks");
+        let options = ImportOptions { units: Units::Millimetres, ..ImportOptions::default() };
+        import::import_face(&scan, &landmarks, &options).expect("the import")
+    });
+    let index = imported.as_ref().map(|f| ScanIndex::new(&f.scan));
+    println!("| order | tangents | a | crease p50 | p95 | max | worst p95 | X_u gap | sample miss | mediapipe p95 | scan: mean, p95 (mm) | normals p50 / p95 | update (µs) |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let mut configs = vec![(Order::Fourth, Tangents::Central)];
+    configs.extend([Tangents::Central, Tangents::Spline].map(|t| (Order::Sixth, t)));
+    for (order, tangents) in configs {
+        for a in [0.1, 0.25, 0.5, 0.75, 1.0] {
+            let options = SolverOptions::default().with_order(order).with_tangents(tangents).with_a(a);
+            let creases = mesh(&james, &options, "").join_creases();
+            let worst = EXPRESSIONS
+                .iter()
+                .map(|e| percentile(mesh(&james, &options, e).join_creases(), 0.95))
+                .fold(0.0f32, f32::max);
+            let mp = percentile(mesh(&mediapipe, &options, "").join_creases(), 0.95);
+            let fit = match (&imported, &index) {
+                (Some(f), Some(index)) => {
+                    let r = import::fit_report(&f.model, index, &options).expect("valid options");
+                    format!("{:.2}, {:.2} | {:.1}° / {:.1}°", 10.0 * r.mean, 10.0 * r.p95, r.normal_p50, r.normal_p95)
+                }
+                _ => "– | –".to_string(),
+            };
+            let tangents = if order == Order::Sixth { tangents.name() } else { "–" };
+            println!(
+                "| {} | {tangents} | {a} | {:.1}° | {:.1}° | {:.1}° | {worst:.1}° | {:.0e} | {:.0e} | {mp:.1}° | {fit} | {:.0} |",
+                order.number(),
+                percentile(creases.clone(), 0.5),
+                percentile(creases.clone(), 0.95),
+                percentile(creases, 1.0),
+                xu_gap(&james, &options),
+                sample_miss(&james, &options),
+                update_time(&james, &options),
+            );
+        }
+    }
+}
