@@ -15,6 +15,7 @@
 //!   at its knot, relative to the face's size;
 //! - X_u gap: the largest `|X_u|` difference between the two patches at a
 //!   join, analytically ([`Surface::eval`]), relative to the face's size;
+//!   analytic p95: the 95th percentile of the angle between their normals;
 //! - mediapipe p95: the crease p95 of mediapipe-canonical, neutral;
 //! - scan: the mesh's distance to the scan (mean, p95, mm) and its normals'
 //!   angle to the scan's (p50 / p95), from [`import::fit_report`];
@@ -40,17 +41,21 @@ fn mesh(face: &FaceModel, options: &SolverOptions, state: &str) -> Mesh {
     rig.mesh(&Expression::parse(state).expect("a known expression")).expect("an accepted state")
 }
 
-/// The largest `|X_u|` difference across the joins, relative to the face's size.
-fn xu_gap(face: &FaceModel, options: &SolverOptions) -> f64 {
+/// The largest `|X_u|` difference across the joins, relative to the face's
+/// size, and the 95th percentile of the angle between the two sides'
+/// normals there (degrees), analytically.
+fn analytic_joins(face: &FaceModel, options: &SolverOptions) -> (f64, f32) {
     let surface = face::surface(face, options).expect("valid options");
-    let mut worst = 0.0f64;
+    let (mut worst, mut angles) = (0.0f64, Vec::new());
     for p in 0..8 {
         for k in 0..=200 {
             let v = std::f64::consts::PI * k as f64 / 200.0;
-            worst = worst.max((surface.eval(p, 1.0, v).du - surface.eval(p + 1, 0.0, v).du).length());
+            let (below, above) = (surface.eval(p, 1.0, v), surface.eval(p + 1, 0.0, v));
+            worst = worst.max((below.du - above.du).length());
+            angles.push(below.normal().angle_between(above.normal()).to_degrees() as f32);
         }
     }
-    worst / face.size()
+    (worst / face.size(), percentile(angles, 0.95))
 }
 
 /// The largest miss of a curve sample by the surface, relative to the face's size.
@@ -100,8 +105,8 @@ fn main() {
         import::import_face(&scan, &landmarks, &options).expect("the import")
     });
     let index = imported.as_ref().map(|f| ScanIndex::new(&f.scan));
-    println!("| order | tangents | a | crease p50 | p95 | max | worst p95 | X_u gap | sample miss | mediapipe p95 | scan: mean, p95 (mm) | normals p50 / p95 | update (µs) |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("| order | tangents | a | crease p50 | p95 | max | worst p95 | X_u gap | analytic p95 | sample miss | mediapipe p95 | scan: mean, p95 (mm) | normals p50 / p95 | update (µs) |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut configs = vec![(Order::Fourth, Tangents::Central)];
     configs.extend([Tangents::Central, Tangents::Spline].map(|t| (Order::Sixth, t)));
     for (order, tangents) in configs {
@@ -113,6 +118,7 @@ fn main() {
                 .map(|e| percentile(mesh(&james, &options, e).join_creases(), 0.95))
                 .fold(0.0f32, f32::max);
             let mp = percentile(mesh(&mediapipe, &options, "").join_creases(), 0.95);
+            let (gap, analytic) = analytic_joins(&james, &options);
             let fit = match (&imported, &index) {
                 (Some(f), Some(index)) => {
                     let r = import::fit_report(&f.model, index, &options).expect("valid options");
@@ -122,12 +128,13 @@ fn main() {
             };
             let tangents = if order == Order::Sixth { tangents.name() } else { "–" };
             println!(
-                "| {} | {tangents} | {a} | {:.1}° | {:.1}° | {:.1}° | {worst:.1}° | {:.0e} | {:.0e} | {mp:.1}° | {fit} | {:.0} |",
+                "| {} | {tangents} | {a} | {:.1}° | {:.1}° | {:.1}° | {worst:.1}° | {:.0e} | {:.1}° | {:.0e} | {mp:.1}° | {fit} | {:.0} |",
                 order.number(),
                 percentile(creases.clone(), 0.5),
                 percentile(creases.clone(), 0.95),
                 percentile(creases, 1.0),
-                xu_gap(&james, &options),
+                gap,
+                analytic,
                 sample_miss(&james, &options),
                 update_time(&james, &options),
             );

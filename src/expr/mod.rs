@@ -412,25 +412,30 @@ pub(crate) mod tests {
     }
 
     #[test]
-    fn blending_fits_equals_re_solving() {
+    fn blending_fits_equals_re_solving_at_both_orders() {
         let james = face::builtin("james").unwrap();
-        let (options, mesh_options) = (SolverOptions::default(), MeshOptions::default());
-        let mut rig = Rig::new(&james, &options, &mesh_options).unwrap();
-        let mut solver = face::FaceMesher::new(&options, &mesh_options).unwrap();
+        let mesh_options = MeshOptions::default();
         let size = james.size() as f32;
-        for text in ["", "smile:0.8, au2-left:0.5, blink", "surprise", "paper-smile:0.7, lip-shift-left", "fear"] {
-            let state = Expression::parse(text).unwrap();
-            let blended = rig.mesh(&state).unwrap();
-            let solved = solver.mesh(&state.apply(&james).unwrap()).unwrap();
-            for (a, b) in blended.positions().iter().zip(solved.positions()) {
-                let miss = (0..3).map(|k| (a[k] - b[k]).abs()).fold(0.0, f32::max);
-                assert!(miss <= 4.0 * f32::EPSILON * size, "{text:?}: {a:?} against {b:?}");
-            }
-            for (a, b) in blended.normals().iter().zip(solved.normals()) {
-                assert!((0..3).all(|k| (a[k] - b[k]).abs() < 1e-5), "{text:?}");
+        for options in [SolverOptions::default(), SolverOptions::paper()] {
+            // The tangents, at sixth order, are the same combination of the
+            // blended fit as of the moved curves' fit.
+            let mut rig = Rig::new(&james, &options, &mesh_options).unwrap();
+            let mut solver = face::FaceMesher::new(&options, &mesh_options).unwrap();
+            for text in ["", "smile:0.8, au2-left:0.5, blink", "surprise", "paper-smile:0.7, lip-shift-left", "fear"] {
+                let state = Expression::parse(text).unwrap();
+                let blended = rig.mesh(&state).unwrap();
+                let solved = solver.mesh(&state.apply(&james).unwrap()).unwrap();
+                for (a, b) in blended.positions().iter().zip(solved.positions()) {
+                    let miss = (0..3).map(|k| (a[k] - b[k]).abs()).fold(0.0, f32::max);
+                    assert!(miss <= 4.0 * f32::EPSILON * size, "{:?} {text:?}: {a:?} against {b:?}", options.order);
+                }
+                for (a, b) in blended.normals().iter().zip(solved.normals()) {
+                    assert!((0..3).all(|k| (a[k] - b[k]).abs() < 1e-5), "{:?} {text:?}", options.order);
+                }
             }
         }
         // A state that moves the curves out of order is refused, the mesh kept.
+        let mut rig = Rig::new(&james, &SolverOptions::default(), &mesh_options).unwrap();
         let mut mesh = rig.mesh(&Expression::parse("smile").unwrap()).unwrap();
         let before = mesh.clone();
         let err = rig.update(&Expression::parse("paper-frown").unwrap(), &mut mesh).unwrap_err();
