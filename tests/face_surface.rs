@@ -173,27 +173,28 @@ fn the_mesh_grid_is_the_surface_on_its_grid() {
 /// 1e-5 for normals (f32 output of f64 sums in another order).
 #[test]
 fn the_mesh_is_the_same_on_every_target() {
-    check_fixture(
-        "james-mesh-samples.json",
-        include_str!("fixtures/james-mesh-samples.json"),
-        &SolverOptions::default(),
-        101,
-    );
+    let james = face::builtin("james").unwrap();
+    let text = include_str!("fixtures/james-mesh-samples.json");
+    check_fixture(&james, "james-mesh-samples.json", text, &SolverOptions::default(), 101);
 }
 
 /// The paper's configuration (order 4, a = 1) gives the mesh it gave before
 /// the sixth-order option existed: a copy of that mesh, every 17th vertex of
-/// the same mixed state, written before the option was added.
+/// the same mixed state, written before the option was added, of james as
+/// the model was then (`james-planar-layout.json`: its curves were cut
+/// level all the way round; since, curves 5 to 10 part beyond the mouth's
+/// corners).
 #[test]
 fn the_papers_configuration_gives_the_mesh_it_always_gave() {
-    check_fixture("james-paper-mesh.json", include_str!("fixtures/james-paper-mesh.json"), &SolverOptions::paper(), 17);
+    let james = face::FaceModel::from_json(include_str!("fixtures/james-planar-layout.json")).unwrap();
+    let text = include_str!("fixtures/james-paper-mesh.json");
+    check_fixture(&james, "james-paper-mesh.json", text, &SolverOptions::paper(), 17);
 }
 
-fn check_fixture(name: &str, text: &str, options: &SolverOptions, every: usize) {
+fn check_fixture(neutral: &face::FaceModel, name: &str, text: &str, options: &SolverOptions, every: usize) {
     use pde_face::expr::{Expression, Rig};
     const STATE: &str = "smile:0.7, au2-left:0.5, jaw-drop:0.3";
-    let neutral = face::builtin("james").unwrap();
-    let mut rig = Rig::new(&neutral, options, &MeshOptions::default()).unwrap();
+    let mut rig = Rig::new(neutral, options, &MeshOptions::default()).unwrap();
     let mesh = rig.mesh(&Expression::parse(STATE).unwrap()).unwrap();
     let picked: Vec<usize> = (0..mesh.positions().len()).step_by(every).collect();
     let sample = |a: &[[f32; 3]]| picked.iter().map(|&i| a[i].to_vec()).collect::<Vec<_>>();

@@ -88,6 +88,58 @@ pub fn curve_heights(lm: &FaceLandmarks) -> Result<[f64; CURVES], ImportError> {
     Ok(h)
 }
 
+/// The curves that leave the mouth's layout for the cheeks' beyond the
+/// mouth's corners (see [`CurveHeights`]): 5 to 10, between the chin's
+/// curve 4 and the nose's curve 11.
+pub const CHEEK_CURVES: std::ops::RangeInclusive<usize> = 5..=10;
+/// Over how many degrees, from the mouth's corner outwards, the curves
+/// pass from the mouth's heights to the cheeks' (ours).
+pub const CHEEK_BLEND_DEGREES: f64 = 25.0;
+
+/// The height of every curve at every angle around the head's axis.
+///
+/// At the mouth the layout needs curves 7 and 8 about 1 mm apart on either
+/// side of the lip line ([`curve_heights`]), with the gaps growing from it
+/// above and below. Beyond the mouth's corners nothing on the face needs
+/// that crowding, and the surface showed it: with the four curves of a
+/// patch met at even steps of u, gaps of 4, 1 and 2 mm in a row bend it
+/// sharply along the lip line out to the cheeks. So outside the corners
+/// curves 5 to 10 ([`CHEEK_CURVES`]) pass to even steps between curves 4
+/// and 11, over [`CHEEK_BLEND_DEGREES`] by a smoothstep (ours). Both
+/// spacings climb, so every blend of them does: the curves stay in order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CurveHeights {
+    /// The heights at the mouth, [`curve_heights`].
+    pub mouth: [f64; CURVES],
+    /// The heights at the cheeks: curves 5 to 10 evenly between 4 and 11.
+    pub cheeks: [f64; CURVES],
+    /// The angles (degrees from straight ahead) of the mouth's right and left corners.
+    pub corners: [f64; 2],
+}
+
+impl CurveHeights {
+    pub fn new(lm: &FaceLandmarks) -> Result<Self, ImportError> {
+        let mouth = curve_heights(lm)?;
+        let (first, last) = (*CHEEK_CURVES.start() - 1, *CHEEK_CURVES.end() + 1);
+        let mut cheeks = mouth;
+        for j in CHEEK_CURVES {
+            let t = (j - first) as f64 / (last - first) as f64;
+            cheeks[j - 1] = mouth[first - 1] + t * (mouth[last - 1] - mouth[first - 1]);
+        }
+        let corners = lm.mouth_corners.map(|c| c.x.abs().atan2(c.z).to_degrees());
+        Ok(Self { mouth, cheeks, corners })
+    }
+
+    /// The height of curve j (from 1) at `angle` degrees from straight
+    /// ahead (negative towards the face's right, as [`cut`] turns).
+    pub fn at(&self, j: usize, angle: f64) -> f64 {
+        let corner = self.corners[usize::from(angle > 0.0)];
+        let t = ((angle.abs() - corner) / CHEEK_BLEND_DEGREES).clamp(0.0, 1.0);
+        let blend = t * t * (3.0 - 2.0 * t);
+        self.mouth[j - 1] + blend * (self.cheeks[j - 1] - self.mouth[j - 1])
+    }
+}
+
 /// The largest ratio of consecutive gaps that the layout uses where it may
 /// choose: gaps `g, 2.5 g, 6.25 g` still climb steadily.
 pub const MAX_GROWTH: f64 = 2.5;
@@ -178,15 +230,16 @@ pub struct Front {
     pub halves: [Vec<DVec3>; 2],
 }
 
-/// The front of the scan at height y: the outermost scan points on rays in
-/// the plane y from the vertical axis x = 0, z = 0, at angles from straight
-/// ahead out to `edge_degrees` on each side (towards the face's right, −x,
-/// and its left). Where a ray misses the scan, the curve cannot be cut: an
-/// error, unless `follow_mesh_edge`, when the half ends at the last ray that
-/// hit (for scans that are masks of the face, with no neck or sides).
+/// The front of the scan at height `y(angle)`: the outermost scan points on
+/// rays from the vertical axis x = 0, z = 0, level at that height, at angles
+/// (degrees) from straight ahead out to `edge_degrees` on each side (towards
+/// the face's right, −x, negative, and its left). Where a ray misses the
+/// scan, the curve cannot be cut: an error, unless `follow_mesh_edge`, when
+/// the half ends at the last ray that hit (for scans that are masks of the
+/// face, with no neck or sides).
 pub fn cut(
     index: &ScanIndex,
-    y: f64,
+    y: impl Fn(f64) -> f64,
     edge_degrees: f64,
     follow_mesh_edge: bool,
     curve: usize,
@@ -194,6 +247,7 @@ pub fn cut(
     let steps = (edge_degrees * RAYS_PER_DEGREE as f64).round() as usize;
     let far = 1000.0;
     let ray = |angle: f64| {
+        let y = y(angle);
         let (s, c) = angle.to_radians().sin_cos();
         let outward = DVec3::new(s, 0.0, c);
         // A ray that grazes a shared edge can slip between its two
@@ -210,7 +264,7 @@ pub fn cut(
             match ray(angle) {
                 Some(p) => points.push(p),
                 None if follow_mesh_edge && k > 0 => break,
-                None => return Err(ImportError::Coverage { curve, y, angle }),
+                None => return Err(ImportError::Coverage { curve, y: y(angle), angle }),
             }
         }
         Ok(points)
@@ -307,8 +361,10 @@ pub fn bands(lm: &FaceLandmarks) -> Vec<Band> {
 }
 
 /// The layouts of all 28 curves: each band curve's own, and for the curves
-/// between bands a blend of the nearest band curves' layouts, linear in the
-/// curve number (beyond the outer bands, the nearest band curve's).
+/// between bands a blend of the nearest band curves' layouts, by a
+/// smoothstep in the curve number (ours; beyond the outer bands, the
+/// nearest band curve's). One weight for every point, so the points stay
+/// in order.
 pub fn layouts(fronts: &[Front], lm: &FaceLandmarks) -> Result<Vec<[HalfLayout; 2]>, ImportError> {
     let mut own: Vec<Option<[HalfLayout; 2]>> = vec![None; CURVES];
     for (first, last, anchors) in bands(lm) {
@@ -326,7 +382,13 @@ pub fn layouts(fronts: &[Front], lm: &FaceLandmarks) -> Result<Vec<[HalfLayout; 
             let above = (k + 1..CURVES).find(|&a| own[a].is_some());
             match (below, above) {
                 (Some(b), Some(a)) => {
+                    // A smoothstep, not a straight line, in the curve number:
+                    // the points' places along the curves then change at
+                    // no rate where a band begins or ends, so the lines of
+                    // constant v do not kink there (a kink showed as a line
+                    // across the face at curves 11, 18, 20 and 23).
                     let t = (k - b) as f64 / (a - b) as f64;
+                    let t = t * t * (3.0 - 2.0 * t);
                     let (lb, la) = (own[b].expect("found"), own[a].expect("found"));
                     std::array::from_fn(|s| std::array::from_fn(|i| lb[s][i] + (la[s][i] - lb[s][i]) * t))
                 }
@@ -340,6 +402,44 @@ pub fn layouts(fronts: &[Front], lm: &FaceLandmarks) -> Result<Vec<[HalfLayout; 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::import::landmarks::tests::ljson;
+    use crate::import::test_data::synthetic_ibug_on_head;
+    use crate::import::LandmarkSet;
+
+    fn landmarks() -> FaceLandmarks {
+        let set = LandmarkSet::from_json(&ljson(&synthetic_ibug_on_head(), None), "synthetic").unwrap();
+        set.face_landmarks(&set.frame(crate::import::Units::Centimetres).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn beyond_the_mouths_corners_curves_5_to_10_part_evenly_and_stay_in_order() {
+        let h = CurveHeights::new(&landmarks()).unwrap();
+        let [right, left] = h.corners;
+        assert!(right > 5.0 && left > 5.0 && right < 60.0, "corner angles {:?}", h.corners);
+        for j in 1..=CURVES {
+            // At the mouth (and at its corners) the landmark heights.
+            assert_eq!(h.at(j, 0.0), h.mouth[j - 1]);
+            assert_eq!((h.at(j, -right), h.at(j, left)), (h.mouth[j - 1], h.mouth[j - 1]), "curve {j} at a corner");
+            // Out on the cheeks, even steps from curve 4 to 11.
+            let cheek = h.at(j, left + CHEEK_BLEND_DEGREES + 1.0);
+            assert_eq!(cheek, h.cheeks[j - 1]);
+            if !CHEEK_CURVES.contains(&j) {
+                assert_eq!(cheek, h.mouth[j - 1], "curve {j} is level all round");
+            }
+        }
+        let steps: Vec<f64> = (4..=10).map(|j| h.cheeks[j] - h.cheeks[j - 1]).collect();
+        assert!(steps.iter().all(|s| (s - steps[0]).abs() < 1e-12), "even steps: {steps:?}");
+        // In order at every angle, on either side.
+        for k in -80..=80 {
+            let angle = k as f64;
+            for j in 2..=CURVES {
+                assert!(h.at(j, angle) > h.at(j - 1, angle), "curves {} and {j} at {angle}°", j - 1);
+            }
+        }
+        // The lip gap stays 1 mm at the mouth and opens on the cheeks.
+        let gap = |angle: f64| h.at(8, angle) - h.at(7, angle);
+        assert!((gap(0.0) - 2.0 * HALF_LIP_GAP).abs() < 1e-12 && gap(70.0) > 3.0 * gap(0.0));
+    }
 
     #[test]
     fn the_monotone_cubic_passes_through_its_data_and_stays_in_order() {

@@ -25,7 +25,10 @@ use crate::pde::{MeshOptions, SolveError, SolverOptions};
 pub use bake::{bake, mouth_strip, patch_at, texel_uv, DEFAULT_TEXTURE_SIZE, MOUTH_INTERIOR};
 pub use index::{ScanIndex, ScanPoint};
 pub use landmarks::{FaceLandmarks, Frame, IbugGroups, LandmarkSet, Units, OPTIONAL_NAMES, REQUIRED_NAMES};
-pub use layout::{climbs_steadily, curve_heights, monotone_cubic, unsteady_patches, HALF_LIP_GAP};
+pub use layout::{
+    climbs_steadily, curve_heights, monotone_cubic, unsteady_patches, CurveHeights, CHEEK_BLEND_DEGREES, CHEEK_CURVES,
+    HALF_LIP_GAP,
+};
 pub use paint::{paint, Palette, DEFAULT_PALETTE, SOFT};
 pub use scan::Scan;
 
@@ -135,11 +138,9 @@ pub fn import_face(scan: &Scan, landmarks: &LandmarkSet, options: &ImportOptions
     let scan = scan.map_positions(|p| frame.apply(p));
     let (model, fit) = {
         let index = ScanIndex::new(&scan);
-        let heights = layout::curve_heights(&lm)?;
-        let fronts = heights
-            .iter()
-            .enumerate()
-            .map(|(k, &y)| layout::cut(&index, y, options.edge_degrees, options.follow_mesh_edge, k + 1))
+        let heights = layout::CurveHeights::new(&lm)?;
+        let fronts = (1..=face::CURVES)
+            .map(|j| layout::cut(&index, |a| heights.at(j, a), options.edge_degrees, options.follow_mesh_edge, j))
             .collect::<Result<Vec<_>, _>>()?;
         let layouts = layout::layouts(&fronts, &lm)?;
         let curves: Vec<_> = fronts.iter().zip(layouts).map(|(front, l)| layout::place_points(front, l)).collect();
