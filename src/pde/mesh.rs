@@ -529,28 +529,13 @@ impl Mesher {
     fn fill_v_tables(&mut self, condition: Condition) {
         let (nv, modes, groups, patches) = (self.mesh_options.nv, self.options.modes, self.groups, self.patches);
         let (row, wide) = (3 * nv, 3 * nv * patches);
-        // (patch, l) of every patch that has the condition.
-        let (fit, residual, dresidual, c, mut places): (_, _, _, _, Box<dyn Iterator<Item = (usize, usize)>>) =
-            match condition {
-                Condition::Curve(c) => (
-                    &self.fit,
-                    &self.residual,
-                    &self.dresidual,
-                    c,
-                    Box::new((c.div_ceil(3).saturating_sub(1)..=(c / 3).min(patches - 1)).map(move |p| (p, c - 3 * p))),
-                ),
-                Condition::Tangent(q) => (
-                    &self.tangent_fit,
-                    &self.tangent_residual,
-                    &self.tangent_dresidual,
-                    q,
-                    Box::new(
-                        (q.saturating_sub(1)..=q.min(patches - 1))
-                            .map(move |p| (p, CURVES_PER_PATCH + usize::from(p < q))),
-                    ),
-                ),
-            };
-        let (p, l) = places.next().expect("every condition is in a patch");
+        let (fit, residual, dresidual, c) = match condition {
+            Condition::Curve(c) => (&self.fit, &self.residual, &self.dresidual, c),
+            Condition::Tangent(q) => (&self.tangent_fit, &self.tangent_residual, &self.tangent_dresidual, q),
+        };
+        // (patch, l) of the one or two patches that have the condition.
+        let (first, second) = condition.places(patches);
+        let (p, l) = first;
         let at = |g: usize, axis: usize| (l * groups + g) * wide + p * row + axis * nv;
         let (h, h32, hv32) = (&mut self.h, &mut self.h32, &mut self.hv32);
         for n in 1..=modes {
@@ -572,7 +557,7 @@ impl Mesher {
             }
         }
         // The copy in the other patch that shares it.
-        for (p2, l2) in places {
+        if let Some((p2, l2)) = second {
             for g in 0..groups {
                 let from = (l * groups + g) * wide + p * row;
                 let to = (l2 * groups + g) * wide + p2 * row;
@@ -669,6 +654,23 @@ impl Mesher {
 enum Condition {
     Curve(usize),
     Tangent(usize),
+}
+
+impl Condition {
+    /// `(patch, l)` of the patch below (or the only one) that has this
+    /// condition as its l-th, and of the patch above where two share it,
+    /// in a chain of `patches`.
+    fn places(self, patches: usize) -> ((usize, usize), Option<(usize, usize)>) {
+        let at = |p: usize| match self {
+            Condition::Curve(c) => (p, c - 3 * p),
+            Condition::Tangent(q) => (p, CURVES_PER_PATCH + usize::from(p < q)),
+        };
+        let (lo, hi) = match self {
+            Condition::Curve(c) => (c.div_ceil(3).saturating_sub(1), (c / 3).min(patches - 1)),
+            Condition::Tangent(q) => (q.saturating_sub(1), q.min(patches - 1)),
+        };
+        (at(lo), (hi > lo).then(|| at(hi)))
+    }
 }
 
 /// Where `X_u` (the coordinate-major row `xu` plus `du0`) is shorter than
