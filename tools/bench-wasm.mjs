@@ -12,10 +12,11 @@ import { UNTHROTTLED, browser, serve, ROOT } from '../tests/browser/harness.mjs'
 const rows = [];
 
 console.error('bench-wasm: native (criterion, benches/update.rs)…');
-const out = execFileSync('cargo', ['bench', '--quiet', '--bench', 'update', '--', '--output-format', 'bencher', 'expression (re-solve|blend)'], { cwd: ROOT, encoding: 'utf8' });
+// The default options (order 6), as the wasm Face has them.
+const out = execFileSync('cargo', ['bench', '--quiet', '--bench', 'update', '--', '--output-format', 'bencher', 'expression (re-solve|blend) order 6'], { cwd: ROOT, encoding: 'utf8' });
 const native = {};
 for (const line of out.split('\n')) {
-  const m = /^test expression (re-solve|blend) 31x41 \.\.\. bench:\s+([\d,]+) ns\/iter/.exec(line);
+  const m = /^test expression (re-solve|blend) order 6 31x41 \.\.\. bench:\s+([\d,]+) ns\/iter/.exec(line);
   if (m) native[m[1] === 're-solve' ? 'resolve_us' : 'blend_us'] = Number(m[2].replace(/,/g, '')) / 1000;
 }
 rows.push({ where: 'native (criterion)', ...native });
