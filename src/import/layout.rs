@@ -131,7 +131,7 @@ impl CurveHeights {
     }
 
     /// The height of curve j (from 1) at `angle` degrees from straight
-    /// ahead (negative towards the face's right, as [`cut`] turns).
+    /// ahead (negative towards the face's right, as `cut` turns).
     pub fn at(&self, j: usize, angle: f64) -> f64 {
         let corner = self.corners[usize::from(angle > 0.0)];
         let t = ((angle.abs() - corner) / CHEEK_BLEND_DEGREES).clamp(0.0, 1.0);

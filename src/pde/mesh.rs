@@ -30,9 +30,9 @@ use crate::pde::{BoundaryCurve, MeshOptions, Order, SolveError, SolverOptions};
 /// and the last row of a patch is the first of the next). Normals there are
 /// the normalised sum of both patches' normals, so they are continuous across
 /// the join (at sixth order the two are the same normal, to rounding: the
-/// patches share `X_u` and `X_v` there). Texture coordinates are `U = (p + u) / P` and `V = v / π`
-/// (conventions §3, with p from 0). Triangles wind counter-clockwise seen
-/// from the side the normals point to.
+/// patches share `X_u` and `X_v` there). Texture coordinates are
+/// `U = (p + u) / P` and `V = v / π` (conventions §3, with p from 0).
+/// Triangles wind counter-clockwise seen from the side the normals point to.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mesh {
     patches: usize,
@@ -190,14 +190,11 @@ pub(crate) fn push_grid_triangles(indices: &mut Vec<u32>, first: u32, rows: usiz
 ///
 /// Mode 0 (the polynomial `A_0`) is constant along v, so its part is added
 /// row by row rather than through the products, which carry the N modes and
-/// the remainder, `K = L (N + 1)` columns for L conditions (4 or 6). Positions are computed in f64 and
-/// rounded to f32 at the end. `X_u` and `X_v` serve only the normals, which
-/// need far less than f32's precision, so their products run in f32, at twice
-/// the speed; the f64 derivatives are [`Surface::eval`](crate::pde::Surface::eval)'s.
-/// The bytes of products that one block of patches may fill: about half a
-/// core's L2 cache, so that the products are still there to be written out.
-pub const PRODUCT_CACHE_BYTES: usize = 1 << 20;
-
+/// the remainder, `K = L (N + 1)` columns for L conditions (4 or 6).
+/// Positions are computed in f64 and rounded to f32 at the end. `X_u` and
+/// `X_v` serve only the normals, which need far less than f32's precision,
+/// so their products run in f32, at twice the speed; the f64 derivatives
+/// are [`Surface::eval`](crate::pde::Surface::eval)'s.
 #[derive(Clone, Debug)]
 pub struct Mesher {
     options: SolverOptions,
@@ -262,6 +259,10 @@ pub struct Mesher {
     /// patch: where a tangent vanishes, the limit of the normal there.
     inner: Vec<f32>,
 }
+
+/// The bytes of products that one block of patches may fill: about half a
+/// core's L2 cache, so that the products are still there to be written out.
+pub const PRODUCT_CACHE_BYTES: usize = 1 << 20;
 
 /// Where a sixth-order tangent is shorter than this fraction of the longest
 /// on its row, `X_v × X_u` no longer gives a normal (the tangent vanishes

@@ -62,7 +62,7 @@ pub struct PatchCoefficients {
 /// each sample so that the surface meets every sample of every curve.
 ///
 /// At [`Order::Sixth`](crate::pde::Order::Sixth) each u-function has two
-/// more terms (see [`basis`](crate::pde::basis)) and two more conditions,
+/// more terms (see [`UBasis`](crate::pde::UBasis)) and two more conditions,
 /// `X_u(0, v)` and `X_u(1, v)`: the tangents of the patch's first and last
 /// curve ([`TangentPlan`]), each a series with a residual like a curve's.
 /// The neighbour that shares the curve takes the same tangent, so the
