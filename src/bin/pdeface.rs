@@ -158,30 +158,18 @@ enum UnitsArg {
 struct MethodArgs {
     /// The order of the PDE: 4 (eq. 1 as printed: the paper's, creased at the joins) or 6
     /// (tangent-continuous joins).
-    #[arg(long, default_value_t = DEFAULT_ORDER.number(), value_parser = parse_order)]
-    order: u32,
+    #[arg(long, default_value_t = DEFAULT_ORDER)]
+    order: Order,
     /// At order 6, how the tangent at each shared curve is estimated: "central" (the parabola
     /// through the curve and its neighbours) or "spline" (the C2 spline through every curve).
-    #[arg(long, default_value = DEFAULT_TANGENTS.name(), value_parser = parse_tangents)]
+    #[arg(long, default_value_t = DEFAULT_TANGENTS)]
     tangents: Tangents,
 }
 
 impl MethodArgs {
     fn options(&self) -> SolverOptions {
-        let order = Order::from_number(self.order).expect("checked by parse_order");
-        SolverOptions::default().with_order(order).with_tangents(self.tangents)
+        SolverOptions::default().with_order(self.order).with_tangents(self.tangents)
     }
-}
-
-fn parse_order(text: &str) -> Result<u32, String> {
-    text.parse().ok().filter(|&n| Order::from_number(n).is_some()).ok_or_else(|| {
-        format!("{text:?} is not an order of the PDE: it is 4 (eq. 1 as printed) or 6 (tangent-continuous joins)")
-    })
-}
-
-fn parse_tangents(text: &str) -> Result<Tangents, String> {
-    Tangents::from_name(text)
-        .ok_or_else(|| format!("{text:?} is not a tangent scheme: it is \"central\" or \"spline\""))
 }
 
 /// The solver's and the mesh's parameters, shared by `mesh` and `render`.
@@ -532,9 +520,9 @@ fn run(cli: Cli) -> Result<()> {
             let face = model.load()?;
             let mesh = grid.mesh(&face)?;
             let MeshArgs { nu, nv, modes, a, ref method } = grid;
-            let order = match method.options().order {
+            let order = match method.order {
                 Order::Fourth => "order 4".to_string(),
-                Order::Sixth => format!("order 6 ({} tangents)", method.tangents.name()),
+                Order::Sixth => format!("order 6 ({} tangents)", method.tangents),
             };
             let mut out = output.open()?;
             match format {

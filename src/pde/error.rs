@@ -7,6 +7,12 @@ pub enum SolveError {
     /// `modes` is at or past the Nyquist limit of the samples.
     #[error("modes N = {modes} is out of range: curves of {samples} samples resolve at most N = {max}")]
     ModesOutOfRange { modes: usize, max: usize, samples: usize },
+    /// The order of the PDE is neither 4 nor 6 (as given: a number or text).
+    #[error("{given:?} is not an order of the PDE: it is 4 (eq. 1 as printed) or 6 (tangent-continuous joins)")]
+    UnknownOrder { given: String },
+    /// No tangent scheme has this name.
+    #[error("{given:?} is not a tangent scheme: it is \"central\" or \"spline\"")]
+    UnknownTangents { given: String },
     /// `a` is not a finite positive number.
     #[error("the PDE parameter a = {a} is invalid: it must be a finite number greater than 0")]
     InvalidA { a: f64 },

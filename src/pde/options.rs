@@ -70,6 +70,31 @@ impl Order {
     }
 }
 
+impl std::fmt::Display for Order {
+    /// The order's number, as [`Order::from_str`](std::str::FromStr) reads it.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.number())
+    }
+}
+
+impl TryFrom<u32> for Order {
+    type Error = SolveError;
+
+    /// The order of number `n`, or [`SolveError::UnknownOrder`].
+    fn try_from(n: u32) -> Result<Self, SolveError> {
+        Order::from_number(n).ok_or_else(|| SolveError::UnknownOrder { given: n.to_string() })
+    }
+}
+
+impl std::str::FromStr for Order {
+    type Err = SolveError;
+
+    /// "4" or "6"; anything else is [`SolveError::UnknownOrder`].
+    fn from_str(text: &str) -> Result<Self, SolveError> {
+        text.parse().ok().and_then(Order::from_number).ok_or_else(|| SolveError::UnknownOrder { given: text.into() })
+    }
+}
+
 /// How the sixth order's tangent `X_u` at each shared curve is estimated
 /// from the curves (ours: the paper's method has no tangents). Every
 /// scheme is linear in the curves, so the fit of a blend of faces is
@@ -99,6 +124,22 @@ impl Tangents {
     /// The scheme called `name`.
     pub fn from_name(name: &str) -> Option<Self> {
         [Tangents::Central, Tangents::Spline].into_iter().find(|t| t.name() == name)
+    }
+}
+
+impl std::fmt::Display for Tangents {
+    /// The scheme's name, as [`Tangents::from_str`](std::str::FromStr) reads it.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Tangents {
+    type Err = SolveError;
+
+    /// The scheme called `text` exactly, or [`SolveError::UnknownTangents`].
+    fn from_str(text: &str) -> Result<Self, SolveError> {
+        Tangents::from_name(text).ok_or_else(|| SolveError::UnknownTangents { given: text.into() })
     }
 }
 
@@ -295,6 +336,12 @@ mod tests {
             assert_eq!(Tangents::from_name(t.name()), Some(t));
         }
         assert_eq!(Tangents::from_name("Central"), None, "names are exact");
+        // Read and written back as the CLI and the JS API spell them.
+        assert_eq!(("6".parse::<Order>(), Order::Fourth.to_string()), (Ok(Order::Sixth), "4".into()));
+        assert_eq!("5".parse::<Order>(), Err(SolveError::UnknownOrder { given: "5".into() }));
+        assert_eq!(Order::try_from(7), Err(SolveError::UnknownOrder { given: "7".into() }));
+        assert_eq!("spline".parse::<Tangents>().map(|t| t.to_string()), Ok("spline".into()));
+        assert_eq!("linear".parse::<Tangents>(), Err(SolveError::UnknownTangents { given: "linear".into() }));
     }
 
     #[test]

@@ -9,7 +9,7 @@ use crate::expr::{Blinker, Easing, ExprError, Expression, Rig, Timeline};
 use crate::face::{self, FaceMesher, FaceModel};
 #[cfg(feature = "gltf-export")]
 use crate::pde::{write_glb, GlbTexture, MeshArrays};
-use crate::pde::{write_obj, Mesh, MeshOptions, Order, SolverOptions, Tangents, DEFAULT_ORDER, DEFAULT_TANGENTS};
+use crate::pde::{write_obj, Mesh, MeshOptions, Order, SolverOptions, DEFAULT_ORDER, DEFAULT_TANGENTS};
 
 /// A distinct number for each face made, so that a view can tell faces apart.
 fn next_id() -> u64 {
@@ -173,20 +173,8 @@ impl Face {
         order: Option<u32>,
         tangents: Option<String>,
     ) -> Result<(), JsError> {
-        let order = match order {
-            None => DEFAULT_ORDER,
-            Some(n) => Order::from_number(n).ok_or_else(|| {
-                JsError::new(&format!(
-                    "the order {n} is not an order of the PDE: it is 4 (eq. 1 as printed) or 6 (tangent-continuous joins)"
-                ))
-            })?,
-        };
-        let tangents = match tangents.as_deref() {
-            None => DEFAULT_TANGENTS,
-            Some(name) => Tangents::from_name(name).ok_or_else(|| {
-                JsError::new(&format!("{name:?} is not a tangent scheme: it is \"central\" or \"spline\""))
-            })?,
-        };
+        let order = order.map_or(Ok(DEFAULT_ORDER), Order::try_from).map_err(js_error)?;
+        let tangents = tangents.map_or(Ok(DEFAULT_TANGENTS), |name| name.parse()).map_err(js_error)?;
         let options = SolverOptions::default().with_order(order).with_tangents(tangents).with_modes(modes).with_a(a);
         self.rerig(&options, &MeshOptions::default().with_grid(nu, nv))
     }
@@ -198,14 +186,9 @@ impl Face {
     #[wasm_bindgen(js_name = setOrder)]
     pub fn set_order(&mut self, order: u32) -> Result<(), JsError> {
         let (modes, mesh_options) = (self.rig.mesher().options().modes, self.rig.mesher().mesh_options().clone());
-        let options = match Order::from_number(order) {
-            Some(Order::Fourth) => SolverOptions::paper(),
-            Some(Order::Sixth) => SolverOptions::default().with_order(Order::Sixth),
-            None => {
-                return Err(JsError::new(&format!(
-                    "the order {order} is not an order of the PDE: it is 4 (the paper's configuration) or 6 (tangent-continuous joins)"
-                )))
-            }
+        let options = match Order::try_from(order).map_err(js_error)? {
+            Order::Fourth => SolverOptions::paper(),
+            Order::Sixth => SolverOptions::default().with_order(Order::Sixth),
         };
         self.rerig(&options.with_modes(modes), &mesh_options)
     }
