@@ -111,6 +111,14 @@ impl Group {
         (value, deriv)
     }
 
+    /// The cardinal functions' second u-derivatives at u, `ψ''(u)`: what
+    /// [`Tangents::C2`](crate::pde::Tangents::C2) matches across a join.
+    pub fn second_derivative(&self, u: f64) -> Cardinal {
+        let r = raw_second(self.kind, self.order, u);
+        let n = self.order.conditions();
+        std::array::from_fn(|l| if l < n { dot(&r[..n], &self.inverse[l][..n]) } else { 0.0 })
+    }
+
     /// The coefficients, in the raw basis, of the term with condition
     /// values `f` (four or six, as the order has): the solution `c = M⁻¹ f`
     /// of the paper's 4×4 system, or of the sixth order's 6×6.
@@ -246,6 +254,33 @@ pub fn raw(kind: GroupKind, order: Order, u: f64) -> (Cardinal, Cardinal) {
     }
 }
 
+/// The raw basis's second u-derivative at u, as [`raw`] lays it out:
+/// polynomial `(0, 0, 2, 6u, 12u², 20u³)`; exponential
+/// `(λ² e⁺, λ² e⁻, (2λ + λ²u) e⁺, (−2λ + λ²u) e⁻, (2 + 4λu + λ²u²) e⁺, (2 − 4λu + λ²u²) e⁻)`
+/// with `e⁺ = e^{λ(u−1)}`, `e⁻ = e^{−λu}`.
+fn raw_second(kind: GroupKind, order: Order, u: f64) -> Cardinal {
+    let sixth = order == Order::Sixth;
+    let mut out = [0.0; MAX_CONDITIONS];
+    match kind {
+        GroupKind::Polynomial => {
+            (out[2], out[3]) = (2.0, 6.0 * u);
+            if sixth {
+                (out[4], out[5]) = (12.0 * u * u, 20.0 * u * u * u);
+            }
+        }
+        GroupKind::Exponential { rate: l } => {
+            let (ep, em) = ((l * (u - 1.0)).exp(), (-l * u).exp());
+            (out[0], out[1]) = (l * l * ep, l * l * em);
+            (out[2], out[3]) = ((2.0 * l + l * l * u) * ep, (-2.0 * l + l * l * u) * em);
+            if sixth {
+                out[4] = (2.0 + 4.0 * l * u + l * l * u * u) * ep;
+                out[5] = (2.0 - 4.0 * l * u + l * l * u * u) * em;
+            }
+        }
+    }
+    out
+}
+
 /// The groups of one patch, in the order of eq. 2: mode 0 (polynomial),
 /// modes 1..N (rate `a n`), then the remainder (rate `w`).
 #[derive(Clone, Debug)]
@@ -354,6 +389,20 @@ mod tests {
                     for l in 0..order.conditions() {
                         let fd = (p[l] - m[l]) / (2.0 * h);
                         assert!((fd - d[l]).abs() < 1e-6, "{order:?} {kind:?} ψ'_{l}({u}): {fd} vs {}", d[l]);
+                    }
+                }
+                // Second derivatives, also at the ends (one-sided), where C2 tangents use them.
+                let h = 1e-5;
+                let slope = |x: f64| g.eval(x).1;
+                for (u, lo, hi) in [(0.0, 0.0, h), (0.45, 0.45 - h, 0.45 + h), (1.0, 1.0 - h, 1.0)] {
+                    let (second, a, b) = (g.second_derivative(u), slope(lo), slope(hi));
+                    for l in 0..order.conditions() {
+                        let fd = (b[l] - a[l]) / (hi - lo);
+                        assert!(
+                            (fd - second[l]).abs() < 1e-3 * (1.0 + second[l].abs()),
+                            "{order:?} {kind:?} ψ''_{l}({u}): {fd} vs {}",
+                            second[l]
+                        );
                     }
                 }
             }

@@ -11,7 +11,7 @@ pub enum SolveError {
     #[error("{given:?} is not an order of the PDE: it is 4 (eq. 1 as printed) or 6 (tangent-continuous joins)")]
     UnknownOrder { given: String },
     /// No tangent scheme has this name.
-    #[error("{given:?} is not a tangent scheme: it is \"central\" or \"spline\"")]
+    #[error("{given:?} is not a tangent scheme: it is \"c2\", \"central\" or \"spline\"")]
     UnknownTangents { given: String },
     /// `a` is not a finite positive number.
     #[error("the PDE parameter a = {a} is invalid: it must be a finite number greater than 0")]

@@ -175,18 +175,30 @@ impl CurveFit {
     }
 
     /// Into `out`, the fit of the curves `Σ_c w c` for each list of
-    /// `(c, w)` in `rows` (by linearity, the same sums of this fit's
-    /// columns), reusing `out`'s storage.
+    /// `(c, w)` in a set of rows (by linearity, the same sums of this fit's
+    /// columns), reusing `out`'s storage. `groups` holds one set of rows
+    /// per group of u-functions ([`UBasis`](crate::pde::UBasis)): mode 0's
+    /// coefficients are combined by `groups[0]`, mode n's `a_n` and `b_n`
+    /// by `groups[n]`, the residual by `groups[N + 1]`; where `groups` is
+    /// shorter, its last set serves the rest.
     ///
     /// # Panics
-    /// If a row names a curve this fit does not have.
-    pub fn combine_into(&self, rows: &[Vec<(usize, f64)>], out: &mut CurveFit) {
-        (out.curves, out.samples, out.modes) = (rows.len(), self.samples, self.modes);
-        let (width, out_width) = (3 * self.curves, 3 * rows.len());
-        for (table, to) in [(&self.coefficients, &mut out.coefficients), (&self.residual, &mut out.residual)] {
+    /// If a row names a curve this fit does not have, or `groups` is empty
+    /// or its sets differ in length.
+    pub fn combine_into(&self, groups: &[Vec<Vec<(usize, f64)>>], out: &mut CurveFit) {
+        let count = groups[0].len();
+        assert!(groups.iter().all(|g| g.len() == count), "every group combines as many rows");
+        let set = |g: usize| &groups[g.min(groups.len() - 1)];
+        (out.curves, out.samples, out.modes) = (count, self.samples, self.modes);
+        let (width, out_width, modes) = (3 * self.curves, 3 * count, self.modes);
+        let coefficient_group = |r: usize| if r > modes { r - modes } else { r };
+        for (table, to, residual) in
+            [(&self.coefficients, &mut out.coefficients, false), (&self.residual, &mut out.residual, true)]
+        {
             to.clear();
             to.resize(table.len() / width.max(1) * out_width, 0.0);
-            for (from, to) in table.chunks_exact(width).zip(to.chunks_exact_mut(out_width)) {
+            for (r, (from, to)) in table.chunks_exact(width).zip(to.chunks_exact_mut(out_width)).enumerate() {
+                let rows = set(if residual { modes + 1 } else { coefficient_group(r) });
                 for (q, weights) in rows.iter().enumerate() {
                     let mut sum = [0.0; 3];
                     for &(c, w) in weights {

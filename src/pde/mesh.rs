@@ -119,6 +119,20 @@ impl Mesh {
         out
     }
 
+    /// How unevenly the surface bends along u, from its normals: at every
+    /// vertex off the grid's edges, `|n_{r+1} − 2 n_r + n_{r−1}|` of the
+    /// unit normals a row apart, in degrees (column by column, then row by
+    /// row). A surface that bends steadily gives small values; a band, where
+    /// the bending starts and stops within a few rows, shows as a run of
+    /// large ones along its row.
+    pub fn bands(&self) -> Vec<f32> {
+        let (rows, nv) = (self.rows(), self.nv);
+        let n = |r: usize, j: usize| Vec3::from(self.normals[r * nv + j]);
+        (1..nv - 1)
+            .flat_map(|j| (1..rows - 1).map(move |r| (n(r + 1, j) - 2.0 * n(r, j) + n(r - 1, j)).length().to_degrees()))
+            .collect()
+    }
+
     /// Every edge of the grid, along v then along u, as pairs of vertex
     /// indices (a line list): the wireframe.
     pub fn grid_lines(&self) -> Vec<u32> {
@@ -293,7 +307,7 @@ impl Mesher {
         let (patches, rows, k) = ((curves - 1) / 3, nu.next_multiple_of(8), conditions * groups);
         let tangents = match options.order {
             Order::Fourth => None,
-            Order::Sixth => Some(TangentPlan::new(options.tangents, curves, options.u_knots)),
+            Order::Sixth => Some(TangentPlan::new(options.tangents, curves, options.u_knots, &ubasis)),
         };
         let mut lagrange = Vec::with_capacity(nu);
         let (mut basis, mut dbasis) = (vec![0.0; rows * k], vec![0.0; rows * k]);
@@ -694,8 +708,8 @@ mod tests {
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     use super::*;
-    use crate::pde::test_curves::{smooth_chain, CurveShape};
-    use crate::pde::Surface;
+    use crate::pde::test_curves::{every_order, smooth_chain, CurveShape};
+    use crate::pde::{Surface, Tangents};
 
     fn mesh_of(curves: &[BoundaryCurve], mesh_options: &MeshOptions) -> (Mesh, Surface) {
         mesh_with(curves, &SolverOptions::default(), mesh_options)
@@ -704,12 +718,6 @@ mod tests {
     fn mesh_with(curves: &[BoundaryCurve], options: &SolverOptions, mesh_options: &MeshOptions) -> (Mesh, Surface) {
         let mut mesher = Mesher::new(curves.len(), 46, options, mesh_options).unwrap();
         (mesher.mesh(curves).unwrap(), Surface::new(curves, options).unwrap())
-    }
-
-    /// The paper's configuration, and the sixth order with each tangent scheme.
-    fn every_order() -> [SolverOptions; 3] {
-        let sixth = SolverOptions::paper().with_order(Order::Sixth);
-        [SolverOptions::paper(), sixth.clone(), sixth.with_tangents(crate::pde::Tangents::Spline)]
     }
 
     fn angle(a: [f32; 3], b: DVec3) -> f64 {
@@ -861,7 +869,8 @@ mod tests {
             curves[c] = BoundaryCurve::new(samples);
         }
         let mo = MeshOptions::default();
-        let (mesh, surface) = mesh_with(&curves, &SolverOptions::default(), &mo);
+        // Central tangents vanish where the curves meet (C2's reach further and do not).
+        let (mesh, surface) = mesh_with(&curves, &SolverOptions::default().with_tangents(Tangents::Central), &mo);
         let (p, nu) = (6, mo.nu);
         let tangents: Vec<f64> = (0..mo.nv).map(|j| surface.eval(p, 0.0, mo.v_at(j)).du.length()).collect();
         let longest = tangents.iter().fold(0.0f64, |a, &b| a.max(b));

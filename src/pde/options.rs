@@ -110,6 +110,12 @@ pub enum Tangents {
     /// The derivative of the natural C2 cubic spline, in t, through all
     /// the curves of the chain.
     Spline,
+    /// The tangents for which the surface is C2 across every join: each
+    /// group of u-functions (mode 0, each mode n, the remainder) takes the
+    /// tangents that give its term the same `X_uu` on both sides of each
+    /// shared curve, a tridiagonal system in the tangents like the
+    /// spline's; the first and last as [`Tangents::Central`]'s.
+    C2,
 }
 
 impl Tangents {
@@ -118,12 +124,13 @@ impl Tangents {
         match self {
             Tangents::Central => "central",
             Tangents::Spline => "spline",
+            Tangents::C2 => "c2",
         }
     }
 
     /// The scheme called `name`.
     pub fn from_name(name: &str) -> Option<Self> {
-        [Tangents::Central, Tangents::Spline].into_iter().find(|t| t.name() == name)
+        [Tangents::Central, Tangents::Spline, Tangents::C2].into_iter().find(|t| t.name() == name)
     }
 }
 
@@ -332,7 +339,7 @@ mod tests {
         assert_eq!([Order::Fourth, Order::Sixth].map(Order::number), [4, 6]);
         assert_eq!((Order::from_number(6), Order::from_number(5)), (Some(Order::Sixth), None));
         assert_eq!(Order::Fourth.conditions(), 4);
-        for t in [Tangents::Central, Tangents::Spline] {
+        for t in [Tangents::Central, Tangents::Spline, Tangents::C2] {
             assert_eq!(Tangents::from_name(t.name()), Some(t));
         }
         assert_eq!(Tangents::from_name("Central"), None, "names are exact");

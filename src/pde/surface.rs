@@ -89,7 +89,7 @@ impl Surface {
         let tangents = match options.order {
             Order::Fourth => Vec::new(),
             Order::Sixth => {
-                let plan = TangentPlan::new(options.tangents, curves.len(), options.u_knots);
+                let plan = TangentPlan::new(options.tangents, curves.len(), options.u_knots, &basis);
                 let mut tangents = CurveFit::default();
                 plan.fit_into(&fit, &mut tangents);
                 (0..plan.count()).map(|q| tangents.series(q)).collect()
@@ -214,13 +214,30 @@ mod tests {
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     use super::*;
-    use crate::pde::test_curves::{smooth_chain, CurveShape};
+    use crate::pde::test_curves::{every_order, smooth_chain, CurveShape};
     use crate::pde::Tangents;
 
-    /// The paper's configuration, and the sixth order with each tangent scheme.
-    fn every_order() -> [SolverOptions; 3] {
-        let sixth = SolverOptions::paper().with_order(Order::Sixth);
-        [SolverOptions::paper(), sixth.clone().with_tangents(Tangents::Central), sixth.with_tangents(Tangents::Spline)]
+    #[test]
+    fn with_c2_tangents_the_second_u_derivative_agrees_across_every_join() {
+        let curves = smooth_chain(28, 46, CurveShape::Wavy);
+        let h = 1e-5;
+        // X_uu from one-sided differences of X_u at the join.
+        let gap = |s: &Surface, p: usize, v: f64| {
+            let below = (s.eval(p, 1.0, v).du - s.eval(p, 1.0 - h, v).du) / h;
+            let above = (s.eval(p + 1, h, v).du - s.eval(p + 1, 0.0, v).du) / h;
+            (below - above).length() / (1.0 + above.length())
+        };
+        for tangents in [Tangents::C2, Tangents::Central] {
+            let s = Surface::new(&curves, &SolverOptions::default().with_tangents(tangents)).unwrap();
+            let worst = (0..8)
+                .flat_map(|p| (0..=40).map(move |k| (p, std::f64::consts::TAU * k as f64 / 40.0)))
+                .map(|(p, v)| gap(&s, p, v))
+                .fold(0.0f64, f64::max);
+            match tangents {
+                Tangents::C2 => assert!(worst < 1e-3, "C2: X_uu differs by {worst} (relative)"),
+                _ => assert!(worst > 1e-2, "the central scheme is not C2 ({worst}), so the test can tell them apart"),
+            }
+        }
     }
 
     #[test]
@@ -316,9 +333,12 @@ mod tests {
     #[test]
     fn at_sixth_order_the_joins_are_tangent_continuous_and_the_tangent_is_the_schemes() {
         let curves = smooth_chain(28, 46, CurveShape::Wavy);
-        let (paper, sixth) = (SolverOptions::paper(), SolverOptions::paper().with_order(Order::Sixth));
+        // (Central: one set of weights for every group; C2's per group are tangent.rs's.)
+        let (paper, sixth) =
+            (SolverOptions::paper(), SolverOptions::paper().with_order(Order::Sixth).with_tangents(Tangents::Central));
         let (four, six) = (Surface::new(&curves, &paper).unwrap(), Surface::new(&curves, &sixth).unwrap());
-        let plan = TangentPlan::new(sixth.tangents, 28, sixth.u_knots);
+        let basis = UBasis::new(Order::Sixth, sixth.modes, sixth.a, sixth.u_knots).unwrap();
+        let plan = TangentPlan::new(sixth.tangents, 28, sixth.u_knots, &basis);
         let mut worst_four = 0.0f64;
         for p in 0..8 {
             for k in 0..=60 {
@@ -331,7 +351,7 @@ mod tests {
                     let s = &four.series[c];
                     s.eval(v).0 + Stencil::at(v, 46).apply(&s.residual).0
                 };
-                let want = plan.weights(p + 1).iter().fold(DVec3::ZERO, |sum, &(c, w)| sum + series(c) * w);
+                let want = plan.weights(0, p + 1).iter().fold(DVec3::ZERO, |sum, &(c, w)| sum + series(c) * w);
                 assert!((a.du - want).length() < 1e-10, "tangent {} at v {v}: {} vs {want}", p + 1, a.du);
             }
         }

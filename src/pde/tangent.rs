@@ -7,48 +7,62 @@
 //! conditions `X_u(0, v)` and `X_u(1, v)`, so two patches that share a
 //! curve share its tangent: the surface is C1 across the join.
 //!
-//! Each tangent is a fixed combination `T_q = Σ_c W_qc C_c` of the curves,
-//! the same at every v. So it is also that combination of the curves' fits
-//! (the Fourier coefficients and residuals are linear in the samples): the
-//! tangents' fit is computed from the curves' fit ([`TangentPlan::fit_into`])
-//! and never from samples, and a blend of fits carries its tangents with it.
+//! Each tangent is a fixed combination `T_q = Σ_c W_qc C_c` of the curves
+//! for each group of u-functions (mode 0, modes 1..N, the remainder;
+//! [`UBasis`]): the same combination for every group under
+//! [`Tangents::Central`] and [`Tangents::Spline`], one per group under
+//! [`Tangents::C2`]. So it is also that combination of the curves' fit
+//! (the Fourier coefficients and residuals are linear in the samples,
+//! group by group): the tangents' fit is computed from the curves' fit
+//! ([`TangentPlan::fit_into`]) and never from samples, and a blend of fits
+//! carries its tangents with it.
 
+use crate::pde::basis::{Group, UBasis};
 use crate::pde::{CurveFit, Tangents};
 
 /// Weights below this fraction of a row's largest are dropped: the
-/// spline's reach decays by a factor of about 3.7 per curve, so a long
-/// chain's far curves add nothing that f64 could hold.
+/// spline's reach decays by a factor of about 3.7 per curve (the C2
+/// scheme's by about 13 per patch), so a long chain's far curves add
+/// nothing that f64 could hold.
 const NEGLIGIBLE: f64 = 1e-17;
+
+/// Weights on the curves, one row per tangent: `rows[q]` holds the curves
+/// (from 0) and weights whose sum is tangent q.
+pub type TangentRows = Vec<Vec<(usize, f64)>>;
 
 /// The weights `W_qc` of every tangent, planned once per options.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TangentPlan {
     scheme: Tangents,
-    /// For each shared curve q = 0..P, the curves and weights of its tangent.
-    rows: Vec<Vec<(usize, f64)>>,
+    /// The rows of each group of u-functions: one set shared by every
+    /// group, or at [`Tangents::C2`] one per group (`N + 2`).
+    groups: Vec<TangentRows>,
 }
 
 impl TangentPlan {
     /// Plans the tangents of a chain of `curves` curves (`3 P + 1`, checked
-    /// by the caller) met at the (validated) u-knots.
-    pub fn new(scheme: Tangents, curves: usize, knots: [f64; 4]) -> Self {
+    /// by the caller) met at the (validated) u-knots by the sixth-order
+    /// `basis`.
+    pub fn new(scheme: Tangents, curves: usize, knots: [f64; 4], basis: &UBasis) -> Self {
         // The chain's parameter: curve 3p + l at p + u_l.
         let t: Vec<f64> = (0..curves).map(|c| (c / 3) as f64 + knots[c % 3]).collect();
-        let shared = (0..curves).step_by(3);
-        let rows = match scheme {
-            Tangents::Central => shared
-                .map(|c| {
-                    let first = c.clamp(1, curves - 2) - 1;
-                    let nodes = [t[first], t[first + 1], t[first + 2]];
-                    (first..first + 3).zip(lagrange_slopes(nodes, t[c])).collect()
-                })
-                .collect(),
+        let central: TangentRows = (0..curves)
+            .step_by(3)
+            .map(|c| {
+                let first = c.clamp(1, curves - 2) - 1;
+                let nodes = [t[first], t[first + 1], t[first + 2]];
+                (first..first + 3).zip(lagrange_slopes(nodes, t[c])).collect()
+            })
+            .collect();
+        let groups = match scheme {
+            Tangents::Central => vec![central],
             Tangents::Spline => {
                 let slopes = SplineSlopes::new(&t);
-                shared.map(|c| slopes.row(c)).collect()
+                vec![(0..curves).step_by(3).map(|c| slopes.row(c)).collect()]
             }
+            Tangents::C2 => basis.groups().iter().map(|g| c2_rows(g, curves, &central)).collect(),
         };
-        Self { scheme, rows }
+        Self { scheme, groups }
     }
 
     pub fn scheme(&self) -> Tangents {
@@ -57,19 +71,73 @@ impl TangentPlan {
 
     /// Number of tangents, `P + 1`.
     pub fn count(&self) -> usize {
-        self.rows.len()
+        self.groups[0].len()
     }
 
-    /// The curves (from 0) and weights whose sum is tangent q.
-    pub fn weights(&self, q: usize) -> &[(usize, f64)] {
-        &self.rows[q]
+    /// The curves (from 0) and weights whose sum is tangent q in group g
+    /// of the u-functions (0: mode 0; n: mode n; N + 1: the remainder).
+    pub fn weights(&self, g: usize, q: usize) -> &[(usize, f64)] {
+        &self.groups[g.min(self.groups.len() - 1)][q]
     }
 
     /// The fit of the tangents (as `P + 1` curves) from the fit of the
     /// curves, into `out`, reusing its storage.
     pub fn fit_into(&self, curves: &CurveFit, out: &mut CurveFit) {
-        curves.combine_into(&self.rows, out);
+        curves.combine_into(&self.groups, out);
     }
+}
+
+/// The C2 tangents of one group: those for which the group's term has the
+/// same second u-derivative on both sides of every join.
+///
+/// With the cardinal functions ψ_l of the group (l = 0..3 the values at
+/// the knots, 4 and 5 the slopes at u = 0 and 1), `α_l = ψ_l''(1)` and
+/// `β_l = ψ_l''(0)`, patch q − 1 ends and patch q starts with the same
+/// `X_uu` on shared curve 3q when
+/// `α_4 T_{q−1} + (α_5 − β_4) T_q − β_5 T_{q+1} = Σ_l β_l C_{3q+l} − Σ_l α_l C_{3q−3+l}`
+/// (l = 0..3), for q = 1..P−1. The first and last tangents are the
+/// `central` ones (one-sided parabolas): the chain's ends are no joins.
+/// The system is tridiagonal and diagonally dominant (mode 0 on even
+/// knots: 26 on the diagonal, 2 beside it), so Thomas's algorithm solves
+/// it without pivoting, with the curves' weights as its right-hand sides.
+fn c2_rows(group: &Group, curves: usize, central: &TangentRows) -> TangentRows {
+    let patches = (curves - 1) / 3;
+    let (alpha, beta) = (group.second_derivative(1.0), group.second_derivative(0.0));
+    let n = patches + 1;
+    // A's three diagonals and R, dense in the curves.
+    let (mut lower, mut diagonal, mut upper) = (vec![0.0; n], vec![1.0; n], vec![0.0; n]);
+    let mut rhs = vec![vec![0.0; curves]; n];
+    for q in [0, patches] {
+        for &(c, w) in &central[q] {
+            rhs[q][c] = w;
+        }
+    }
+    for q in 1..patches {
+        (lower[q], diagonal[q], upper[q]) = (alpha[4], alpha[5] - beta[4], -beta[5]);
+        for l in 0..4 {
+            rhs[q][3 * q + l] += beta[l];
+            rhs[q][3 * q - 3 + l] -= alpha[l];
+        }
+    }
+    // Thomas: forward elimination, then back substitution.
+    for q in 1..n {
+        let f = lower[q] / diagonal[q - 1];
+        diagonal[q] -= f * upper[q - 1];
+        let (done, row) = rhs.split_at_mut(q);
+        for (x, y) in row[0].iter_mut().zip(&done[q - 1]) {
+            *x -= f * y;
+        }
+    }
+    for q in (0..n).rev() {
+        if q + 1 < n {
+            let (row, next) = rhs.split_at_mut(q + 1);
+            for (x, y) in row[q].iter_mut().zip(&next[0]) {
+                *x -= upper[q] * y;
+            }
+        }
+        rhs[q].iter_mut().for_each(|x| *x /= diagonal[q]);
+    }
+    rhs.into_iter().map(sparse).collect()
 }
 
 /// The derivatives at `at` of the three Lagrange polynomials on `nodes`:
@@ -135,9 +203,14 @@ impl SplineSlopes {
                 (w[i + 1], w[i]) = (w[i + 1] + s, w[i] - s);
             }
         }
-        let largest = w.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-        w.into_iter().enumerate().filter(|(_, x)| x.abs() > NEGLIGIBLE * largest).collect()
+        sparse(w)
     }
+}
+
+/// The weights w as `(curve, weight)`, less those below [`NEGLIGIBLE`] of the largest.
+fn sparse(w: Vec<f64>) -> Vec<(usize, f64)> {
+    let largest = w.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    w.into_iter().enumerate().filter(|(_, x)| x.abs() > NEGLIGIBLE * largest).collect()
 }
 
 #[cfg(test)]
@@ -146,12 +219,26 @@ mod tests {
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     use super::*;
+    use crate::pde::Order;
 
     const KNOTS: [f64; 4] = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0];
 
-    /// Tangent q of the scalar values `y` (one per curve).
+    fn basis(knots: [f64; 4]) -> UBasis {
+        UBasis::new(Order::Sixth, 3, 0.5, knots).unwrap()
+    }
+
+    fn plan(scheme: Tangents, curves: usize, knots: [f64; 4]) -> TangentPlan {
+        TangentPlan::new(scheme, curves, knots, &basis(knots))
+    }
+
+    /// Tangent q of the scalar values `y` (one per curve), in group g.
+    fn tangent_in(plan: &TangentPlan, g: usize, q: usize, y: &[f64]) -> f64 {
+        plan.weights(g, q).iter().map(|&(c, w)| w * y[c]).sum()
+    }
+
+    /// Tangent q of mode 0 (every group's, but at C2).
     fn tangent(plan: &TangentPlan, q: usize, y: &[f64]) -> f64 {
-        plan.weights(q).iter().map(|&(c, w)| w * y[c]).sum()
+        tangent_in(plan, 0, q, y)
     }
 
     fn chain_parameter(c: usize, knots: [f64; 4]) -> f64 {
@@ -160,26 +247,29 @@ mod tests {
 
     #[test]
     fn central_tangents_are_hand_worked_differences() {
-        let plan = TangentPlan::new(Tangents::Central, 10, KNOTS);
+        let plan = plan(Tangents::Central, 10, KNOTS);
         assert_eq!(plan.count(), 4);
         // Inner: (C_{c+1} − C_{c−1}) / (2/3); ends: (−3 C_0 + 4 C_1 − C_2) / (2/3).
         let close = |got: &[(usize, f64)], want: &[(usize, f64)]| {
             got.len() == want.len() && got.iter().zip(want).all(|(a, b)| a.0 == b.0 && (a.1 - b.1).abs() < 1e-12)
         };
-        assert!(close(plan.weights(1), &[(2, -1.5), (3, 0.0), (4, 1.5)]), "{:?}", plan.weights(1));
-        assert!(close(plan.weights(0), &[(0, -4.5), (1, 6.0), (2, -1.5)]), "{:?}", plan.weights(0));
-        assert!(close(plan.weights(3), &[(7, 1.5), (8, -6.0), (9, 4.5)]), "{:?}", plan.weights(3));
+        assert!(close(plan.weights(0, 1), &[(2, -1.5), (3, 0.0), (4, 1.5)]), "{:?}", plan.weights(0, 1));
+        assert!(close(plan.weights(0, 0), &[(0, -4.5), (1, 6.0), (2, -1.5)]), "{:?}", plan.weights(0, 0));
+        assert!(close(plan.weights(0, 3), &[(7, 1.5), (8, -6.0), (9, 4.5)]), "{:?}", plan.weights(0, 3));
+        assert_eq!(plan.weights(0, 2), plan.weights(4, 2), "one set for every group");
     }
 
     #[test]
     fn every_scheme_is_exact_for_quadratics_in_the_chain_parameter() {
         let knots = [0.0, 0.3, 0.55, 1.0];
-        for scheme in [Tangents::Central, Tangents::Spline] {
-            let plan = TangentPlan::new(scheme, 13, knots);
-            // The spline is exact for lines only (natural ends), the parabola for quadratics.
+        for scheme in [Tangents::Central, Tangents::Spline, Tangents::C2] {
+            let plan = plan(scheme, 13, knots);
+            // The spline is exact for lines only (natural ends), the parabola
+            // for quadratics, and so C2's mode 0: the quintics then carry the
+            // quadratic itself, whose X_uu agrees at every join.
             type Case = (fn(f64) -> f64, fn(f64) -> f64);
             let cases: &[Case] = match scheme {
-                Tangents::Central => &[(|t| 2.0 + 3.0 * t - 0.7 * t * t, |t| 3.0 - 1.4 * t)],
+                Tangents::Central | Tangents::C2 => &[(|t| 2.0 + 3.0 * t - 0.7 * t * t, |t| 3.0 - 1.4 * t)],
                 Tangents::Spline => &[(|t| 2.0 + 3.0 * t, |_| 3.0)],
             };
             for (f, df) in cases {
@@ -216,9 +306,42 @@ mod tests {
             assert!((left - right).abs() < 1e-10, "C2 at knot {i}: {left} vs {right}");
         }
         assert!(second(0, false).abs() < 1e-10 && second(5, true).abs() < 1e-10, "natural ends");
-        let plan = TangentPlan::new(Tangents::Spline, 7, knots);
+        let plan = plan(Tangents::Spline, 7, knots);
         for q in 0..3 {
             assert!((tangent(&plan, q, &y) - m[3 * q]).abs() < 1e-12);
         }
+    }
+
+    /// Group g's `X_uu` gap across each inner join of a chain of 13 curves
+    /// of values y, under `plan`: from patch q − 1's conditions at u = 1
+    /// and patch q's at u = 0.
+    fn x_uu_gaps(plan: &TangentPlan, basis: &UBasis, g: usize, y: &[f64]) -> Vec<f64> {
+        let group = &basis.groups()[g];
+        let (end, start) = (group.second_derivative(1.0), group.second_derivative(0.0));
+        let second = |p: usize, at: &[f64; 6]| {
+            let t = |q: usize| tangent_in(plan, g, q, y);
+            (0..4).map(|l| at[l] * y[3 * p + l]).sum::<f64>() + at[4] * t(p) + at[5] * t(p + 1)
+        };
+        (1..4).map(|q| (second(q - 1, &end) - second(q, &start)) / (1.0 + second(q, &start).abs())).collect()
+    }
+
+    #[test]
+    fn c2_tangents_give_every_term_the_same_second_derivative_on_both_sides_of_a_join() {
+        let knots = [0.0, 0.3, 0.55, 1.0];
+        let basis = basis(knots);
+        let (c2, central) = (plan(Tangents::C2, 13, knots), plan(Tangents::Central, 13, knots));
+        let y: Vec<f64> = (0..13).map(|c| ((c * 7919) % 13) as f64 / 3.0 - 2.0).collect();
+        for g in 0..basis.group_count() {
+            let gaps = x_uu_gaps(&c2, &basis, g, &y);
+            assert!(gaps.iter().all(|d| d.abs() < 1e-10), "group {g}: {gaps:?}");
+            // Not by accident: the central tangents leave them apart.
+            let apart = x_uu_gaps(&central, &basis, g, &y).iter().fold(0.0f64, |a, d| a.max(d.abs()));
+            assert!(apart > 1e-2, "group {g}: the central scheme's gap {apart}");
+        }
+        // The first and last tangents are the central ones; the rest reach every curve.
+        assert_eq!(c2.weights(2, 0), central.weights(0, 0));
+        assert_eq!(c2.weights(2, 4), central.weights(0, 4));
+        assert_eq!(c2.weights(2, 2).len(), 13);
+        assert_ne!(c2.weights(1, 2), c2.weights(4, 2), "one set per group");
     }
 }

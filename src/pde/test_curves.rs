@@ -2,7 +2,7 @@
 
 use glam::DVec3;
 
-use crate::pde::{sample_parameter, BoundaryCurve};
+use crate::pde::{sample_parameter, BoundaryCurve, Order, SolverOptions, Tangents};
 
 /// The shapes of [`smooth_chain`].
 #[derive(Clone, Copy, Debug)]
@@ -33,4 +33,12 @@ pub fn smooth_chain(count: usize, samples: usize, shape: CurveShape) -> Vec<Boun
             )
         })
         .collect()
+}
+
+/// The paper's configuration, and the sixth order with each tangent scheme.
+pub fn every_order() -> [SolverOptions; 4] {
+    let sixth = SolverOptions::paper().with_order(Order::Sixth);
+    let [central, spline, c2] =
+        [Tangents::Central, Tangents::Spline, Tangents::C2].map(|t| sixth.clone().with_tangents(t));
+    [SolverOptions::paper(), central, spline, c2]
 }
