@@ -17,8 +17,11 @@
 //!   join, analytically ([`Surface::eval`]), relative to the face's size;
 //!   analytic p95: the 95th percentile of the angle between their normals;
 //! - mediapipe p95: the crease p95 of mediapipe-canonical, neutral;
+//! - bands p95 / p99: [`Mesh::bands`] on james, neutral (mediapipe bands:
+//!   its p95 on mediapipe-canonical);
 //! - scan: the mesh's distance to the scan (mean, p95, mm) and its normals'
-//!   angle to the scan's (p50 / p95), from [`import::fit_report`];
+//!   angle to the scan's (p50 / p95), from [`import::fit_report`], against
+//!   the scan as given (the import cuts the curves from it smoothed);
 //! - update: the median time of one rig update of an expression change.
 
 use std::path::PathBuf;
@@ -97,22 +100,29 @@ fn main() {
     let mediapipe = face::builtin("mediapipe-canonical").unwrap();
     // James imported again from its scan: the model (the committed one, as
     // tools/rebuild-james.sh checks) and the scan in the model's frame.
-    let imported = scan_dir.map(|dir| {
+    let imported = scan_dir.as_ref().map(|dir| {
         let scan = Scan::read(&dir.join("james.obj")).expect("james.obj");
         let text = std::fs::read_to_string(dir.join("james.ljson")).expect("james.ljson");
         let landmarks = LandmarkSet::from_json(&text, "james.ljson").expect("landmarks");
         let options = ImportOptions { units: Units::Millimetres, ..ImportOptions::default() };
         import::import_face(&scan, &landmarks, &options).expect("the import")
     });
-    let index = imported.as_ref().map(|f| ScanIndex::new(&f.scan));
-    println!("| order | tangents | a | crease p50 | p95 | max | worst p95 | X_u gap | analytic p95 | sample miss | mediapipe p95 | scan: mean, p95 (mm) | normals p50 / p95 | update (µs) |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    // The fit is to the scan as given, not as the import smoothed it.
+    let raw = imported
+        .as_ref()
+        .zip(scan_dir.as_ref())
+        .map(|(f, dir)| Scan::read(&dir.join("james.obj")).expect("james.obj").map_positions(|p| f.frame.apply(p)));
+    let index = raw.as_ref().map(ScanIndex::new);
+    println!("| order | tangents | a | crease p50 | p95 | max | worst p95 | X_u gap | analytic p95 | sample miss | mediapipe p95 | bands p95 / p99 | mediapipe bands | scan: mean, p95 (mm) | normals p50 / p95 | update (µs) |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut configs = vec![(Order::Fourth, Tangents::Central)];
-    configs.extend([Tangents::Central, Tangents::Spline].map(|t| (Order::Sixth, t)));
+    configs.extend([Tangents::Central, Tangents::Spline, Tangents::C2].map(|t| (Order::Sixth, t)));
     for (order, tangents) in configs {
         for a in [0.1, 0.25, 0.5, 0.75, 1.0] {
             let options = SolverOptions::default().with_order(order).with_tangents(tangents).with_a(a);
-            let creases = mesh(&james, &options, "").join_creases();
+            let neutral = mesh(&james, &options, "");
+            let (creases, bands) = (neutral.join_creases(), neutral.bands());
+            let mp_bands = percentile(mesh(&mediapipe, &options, "").bands(), 0.95);
             let worst = EXPRESSIONS
                 .iter()
                 .map(|e| percentile(mesh(&james, &options, e).join_creases(), 0.95))
@@ -128,7 +138,7 @@ fn main() {
             };
             let tangents = if order == Order::Sixth { tangents.name() } else { "–" };
             println!(
-                "| {} | {tangents} | {a} | {:.1}° | {:.1}° | {:.1}° | {worst:.1}° | {:.0e} | {:.1}° | {:.0e} | {mp:.1}° | {fit} | {:.0} |",
+                "| {} | {tangents} | {a} | {:.1}° | {:.1}° | {:.1}° | {worst:.1}° | {:.0e} | {:.1}° | {:.0e} | {mp:.1}° | {:.2}° / {:.2}° | {mp_bands:.2}° | {fit} | {:.0} |",
                 order.number(),
                 percentile(creases.clone(), 0.5),
                 percentile(creases.clone(), 0.95),
@@ -136,6 +146,8 @@ fn main() {
                 gap,
                 analytic,
                 sample_miss(&james, &options),
+                percentile(bands.clone(), 0.95),
+                percentile(bands, 0.99),
                 update_time(&james, &options),
             );
         }

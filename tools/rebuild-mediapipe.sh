@@ -15,13 +15,16 @@ echo "== fetching @mediapipe/face_mesh 0.4.1657299874"
 (cd "$work" && npm pack --silent @mediapipe/face_mesh@0.4.1657299874 >/dev/null && tar -xzf mediapipe-face_mesh-0.4.1657299874.tgz)
 python3 tools/mediapipe_canonical.py "$work/package" "$work/canonical"
 
+# The canonical mesh is coarse where it matters most (its lips are a few
+# triangles tall): 5 rounds of smoothing take out its facets and keep the
+# lips' shape, where the default 20 flatten them.
 echo "== importing (the canonical mesh is a mask: curves end where it does; no photo: the texture is painted)"
 cargo build --release --quiet
 out="$work/out"
 mkdir -p "$out"
 ./target/release/pdeface import \
   --mesh "$work/canonical/canonical.obj" --landmarks "$work/canonical/canonical.landmarks.json" \
-  --follow-mesh-edge --paint \
+  --follow-mesh-edge --paint --scan-smoothing 5 \
   --name mediapipe-canonical \
   --attribution "The canonical face mesh of MediaPipe (@mediapipe/face_mesh 0.4.1657299874), Copyright The MediaPipe Authors" \
   --license Apache-2.0 \

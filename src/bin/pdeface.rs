@@ -118,6 +118,14 @@ struct ImportArgs {
     /// scans that are masks of the face, with no neck or sides).
     #[arg(long)]
     follow_mesh_edge: bool,
+    /// Rounds of Taubin smoothing of the scan before the curves are cut
+    /// from it (takes out a coarse scan's facets; 0: the scan as given).
+    #[arg(long, default_value_t = import::DEFAULT_SCAN_SMOOTHING)]
+    scan_smoothing: usize,
+    /// How far the face's sides, beyond the eyes' outer corners, are
+    /// smoothed along each curve (cm; 0: as cut).
+    #[arg(long, default_value_t = import::DEFAULT_SIDE_SMOOTHING)]
+    side_smoothing: f64,
     /// Paint the texture from the landmark layout (skin, lips, brows, eyes)
     /// instead of baking the scan's: for scans that come with no photograph.
     #[arg(long, conflicts_with = "texture")]
@@ -160,8 +168,9 @@ struct MethodArgs {
     /// (tangent-continuous joins).
     #[arg(long, default_value_t = DEFAULT_ORDER)]
     order: Order,
-    /// At order 6, how the tangent at each shared curve is estimated: "central" (the parabola
-    /// through the curve and its neighbours) or "spline" (the C2 spline through every curve).
+    /// At order 6, how the tangent at each shared curve is estimated: "c2" (those that make the
+    /// surface C2 across every join), "central" (the parabola through the curve and its
+    /// neighbours) or "spline" (the C2 cubic spline through every curve).
     #[arg(long, default_value_t = DEFAULT_TANGENTS)]
     tangents: Tangents,
 }
@@ -314,8 +323,14 @@ fn import_scan(args: &ImportArgs) -> Result<()> {
         license: args.license.clone(),
         texture: texture_name,
     };
-    let options =
-        import::ImportOptions { units, edge_degrees: args.edge, follow_mesh_edge: args.follow_mesh_edge, meta };
+    let options = import::ImportOptions {
+        units,
+        edge_degrees: args.edge,
+        follow_mesh_edge: args.follow_mesh_edge,
+        scan_smoothing: args.scan_smoothing,
+        side_smoothing: args.side_smoothing,
+        meta,
+    };
     let face = import::import_face(&scan, &landmarks, &options)?;
     let index = import::ScanIndex::new(&face.scan);
     let baked = match &texture {

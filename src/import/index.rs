@@ -14,7 +14,8 @@ pub struct ScanPoint {
     pub position: DVec3,
     pub triangle: u32,
     pub uv: DVec2,
-    /// The scan's unit normal: its area-weighted vertex normals interpolated
+    /// The scan's unit normal: its area-weighted vertex normals (summed
+    /// over the vertices at one place, [`Scan::places`]) interpolated
     /// barycentrically, with the sign of the triangles' winding (zero
     /// where they cancel).
     pub normal: DVec3,
@@ -32,15 +33,19 @@ impl<'a> ScanIndex<'a> {
     pub fn new(scan: &'a Scan) -> Self {
         let mesh = TriMesh::new(scan.positions().to_vec(), scan.triangles().to_vec())
             .expect("a Scan is checked to have triangles with valid indices");
-        let mut normals = vec![DVec3::ZERO; scan.positions().len()];
+        // Vertices at one place share a normal: a scan splits a vertex where
+        // its texture coordinates jump, not where its surface turns.
+        let (place, count) = scan.places();
+        let mut sums = vec![DVec3::ZERO; count];
         for t in scan.triangles() {
             let [a, b, c] = t.map(|i| scan.positions()[i as usize]);
             // Twice the triangle's area, along its normal.
             let n = (b - a).cross(c - a);
             for &i in t {
-                normals[i as usize] += n;
+                sums[place[i as usize]] += n;
             }
         }
+        let normals = place.iter().map(|&k| sums[k]).collect();
         Self { scan, mesh, normals }
     }
 

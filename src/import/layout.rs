@@ -251,10 +251,14 @@ pub fn cut(
         let (s, c) = angle.to_radians().sin_cos();
         let outward = DVec3::new(s, 0.0, c);
         // A ray that grazes a shared edge can slip between its two
-        // triangles; a nudge far below the scan's detail finds the surface.
-        [0.0, 1e-7, -1e-7, 1e-5, -1e-5]
+        // triangles; a nudge far below the scan's detail, up or sideways,
+        // finds the surface.
+        let side = DVec3::new(c, 0.0, -s);
+        [(0.0, 0.0), (1e-7, 0.0), (-1e-7, 0.0), (0.0, 1e-7), (0.0, -1e-7), (1e-5, 0.0), (-1e-5, 0.0), (0.0, 1e-5)]
             .iter()
-            .find_map(|dy| index.first_hit(DVec3::new(0.0, y + dy, 0.0) + outward * far, -outward, far))
+            .find_map(|&(dy, dx)| {
+                index.first_hit(DVec3::new(0.0, y + dy, 0.0) + side * dx + outward * far, -outward, far)
+            })
             .map(|hit| DVec3::new(hit.position.x, y, hit.position.z))
     };
     let half = |sign: f64| -> Result<Vec<DVec3>, ImportError> {
@@ -270,6 +274,69 @@ pub fn cut(
         Ok(points)
     };
     Ok(Front { halves: [half(-1.0)?, half(1.0)?] })
+}
+
+impl Front {
+    /// The front with x and z smoothed along it, through the midline from
+    /// one half into the other, by a Gaussian in arc length whose standard
+    /// deviation (cm) is `sigma(angle)` at each point (degrees from straight
+    /// ahead, negative towards the face's right, as [`cut`] turns), but at
+    /// most a third of the way to the nearer end, so that the window stays
+    /// symmetric and the ends stay where they are (a one-sided window would
+    /// pull them in). Where it is 0 the point is kept; y, the cut's height,
+    /// is kept everywhere.
+    pub fn smoothed(&self, sigma: impl Fn(f64) -> f64) -> Front {
+        let [right, left] = &self.halves;
+        let line: Vec<DVec3> = right.iter().rev().chain(&left[1..]).copied().collect();
+        let s = arc_lengths(&line);
+        let length = *s.last().expect("a front has points");
+        let smooth: Vec<DVec3> = line
+            .iter()
+            .zip(&s)
+            .map(|(&p, &at)| {
+                let sigma = sigma(p.x.atan2(p.z).to_degrees()).min(at.min(length - at) / 3.0);
+                if sigma <= 0.0 {
+                    return p;
+                }
+                let (from, to) =
+                    (s.partition_point(|&x| x < at - 3.0 * sigma), s.partition_point(|&x| x <= at + 3.0 * sigma));
+                let (sum, weight) = (from..to).fold((DVec3::ZERO, 0.0), |(sum, weight), m| {
+                    let w = (-0.5 * ((s[m] - at) / sigma).powi(2)).exp();
+                    (sum + line[m] * w, weight + w)
+                });
+                let mean = sum / weight;
+                DVec3::new(mean.x, p.y, mean.z)
+            })
+            .collect();
+        let mid = right.len() - 1;
+        Front { halves: [smooth[..=mid].iter().rev().copied().collect(), smooth[mid..].to_vec()] }
+    }
+}
+
+/// How far the sides of the face are smoothed along each curve (cm, the
+/// Gaussian's standard deviation; ours, by measurement on james and
+/// mediapipe-canonical, see [`Front::smoothed`] and
+/// [`ImportOptions::side_smoothing`](crate::import::ImportOptions::side_smoothing)).
+pub const DEFAULT_SIDE_SMOOTHING: f64 = 1.0;
+/// Over how many degrees beyond each eye's outer corner the side smoothing
+/// grows from none to full.
+pub const SIDE_BLEND_DEGREES: f64 = 15.0;
+
+/// The side smoothing's standard deviation at `angle` (degrees, negative
+/// towards the face's right): none in front of the eyes' outer corners (at
+/// `corners`, degrees from straight ahead, right and left), `full` from
+/// [`SIDE_BLEND_DEGREES`] beyond them, and linear between.
+///
+/// Beyond the eyes the points of a curve lie about 1.3 cm apart (the
+/// layout spends points 5 to 19 on the eyes and the nose between), but the
+/// head turns there from the face to its side within a few millimetres at
+/// the temples: the curve between its points, a series in v, cuts up to
+/// 2.6 mm inside or outside the scan, and by a different amount on each
+/// curve, so the sides showed a band at every curve. Smoothed at the
+/// points' own spacing, the turn is one the points can follow.
+pub fn side_sigma(angle: f64, corners: [f64; 2], full: f64) -> f64 {
+    let corner = corners[usize::from(angle > 0.0)];
+    full * ((angle.abs() - corner) / SIDE_BLEND_DEGREES).clamp(0.0, 1.0)
 }
 
 /// Where the points of one half of a curve lie along it: `tau[i − 1]` is
@@ -301,12 +368,9 @@ pub fn half_layout(half: &[DVec3], anchors: &[(usize, f64)], curve: usize) -> Re
     }
     knots.push((1, 1.0));
     knots.sort_by_key(|k| std::cmp::Reverse(k.0));
-    Ok(std::array::from_fn(|k| {
-        let i = k + 1;
-        let w = knots.windows(2).find(|w| w[0].0 >= i && i >= w[1].0).expect("knots span 1..=12");
-        let t = (w[0].0 - i) as f64 / (w[0].0 - w[1].0) as f64;
-        w[0].1 + (w[1].1 - w[0].1) * t
-    }))
+    // In the steps from the midline, 12 − i, both climb.
+    let (steps, fractions): (Vec<f64>, Vec<f64>) = knots.iter().map(|&(i, f)| ((12 - i) as f64, f)).unzip();
+    Ok(std::array::from_fn(|k| monotone_cubic(&steps, &fractions, (11 - k) as f64)))
 }
 
 /// The 23 points of a curve cut as `front`, laid out by its two halves'
@@ -483,8 +547,15 @@ mod tests {
         let tau = half_layout(&half, &[(6, 2.5)], 5).unwrap();
         assert!((tau[5] - 2.5 / 6.0).abs() < 1e-12, "point 6 at x = 2.5: {}", tau[5]);
         assert_eq!((tau[11], tau[0]), (0.0, 1.0));
-        // Evenly spaced between the anchors: points 7..12 from 2.5/6 down to 0.
-        assert!((tau[8] - 2.5 / 6.0 * 3.0 / 6.0).abs() < 1e-12);
+        // Between the anchors, the monotone cubic through (steps from the
+        // midline, fraction) = (0, 0), (6, 2.5/6), (11, 1): at 3 steps (point
+        // 9), by hand, 6 (m0 / 8 − m1 / 8) + (2.5/6) / 2 with the slopes
+        // m0 = 0.069444 (the first secant) and m1 = 33 / (16 / 0.069444 + 17 / 0.116667).
+        assert!((tau[8] - 0.194612).abs() < 1e-6, "point 9: {}", tau[8]);
+        // The gaps change gradually, not at once at the anchor.
+        let gaps: Vec<f64> = tau.windows(2).map(|w| w[0] - w[1]).collect();
+        assert!(gaps.iter().all(|&g| g > 0.0), "{gaps:?}");
+        assert!(gaps.windows(2).all(|g| (g[0] / g[1]).max(g[1] / g[0]) < 1.35), "{gaps:?}");
         assert!(matches!(half_layout(&half, &[(6, 7.0)], 5), Err(ImportError::Coverage { curve: 5, .. })));
     }
 }

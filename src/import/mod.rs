@@ -2,9 +2,12 @@
 //!
 //! The steps: read the scan ([`Scan`]) and its landmarks ([`LandmarkSet`]);
 //! find the rigid [`Frame`] that puts the face in the conventions' frame
-//! (midline at x = 0, +y up, +z forward, centimetres); then lay the 28 curves
-//! out so that each feature falls on its curve and point, cut them from the
-//! scan, and bake the texture in the (U, V) domain (the next steps of issue 3).
+//! (midline at x = 0, +y up, +z forward, centimetres); smooth the scan
+//! ([`Scan::smoothed`]); then lay the 28 curves out so that each feature
+//! falls on its curve and point, cut them from the scan, smooth the face's
+//! sides along them ([`side_sigma`]), place their points, and bake the
+//! texture in the (U, V) domain. The fit is measured against the scan as
+//! given.
 
 mod bake;
 mod index;
@@ -26,11 +29,11 @@ pub use bake::{bake, mouth_strip, patch_at, texel_uv, DEFAULT_TEXTURE_SIZE, MOUT
 pub use index::{ScanIndex, ScanPoint};
 pub use landmarks::{FaceLandmarks, Frame, IbugGroups, LandmarkSet, Units, OPTIONAL_NAMES, REQUIRED_NAMES};
 pub use layout::{
-    climbs_steadily, curve_heights, monotone_cubic, unsteady_patches, CurveHeights, CHEEK_BLEND_DEGREES, CHEEK_CURVES,
-    HALF_LIP_GAP,
+    climbs_steadily, curve_heights, monotone_cubic, side_sigma, unsteady_patches, CurveHeights, CHEEK_BLEND_DEGREES,
+    CHEEK_CURVES, DEFAULT_SIDE_SMOOTHING, HALF_LIP_GAP, SIDE_BLEND_DEGREES,
 };
 pub use paint::{paint, Palette, DEFAULT_PALETTE, SOFT};
-pub use scan::Scan;
+pub use scan::{Scan, TAUBIN_LAMBDA, TAUBIN_MU};
 
 /// Why an import failed. Each names the input at fault.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -57,6 +60,22 @@ pub enum ImportError {
 
 /// Default angle, from straight ahead, of the face's edge points (1 and 23).
 pub const DEFAULT_EDGE_DEGREES: f64 = 80.0;
+/// Default rounds of Taubin smoothing of a scan before the curves are cut
+/// from it (ours, by measurement). james is a mesh of 6 393 vertices with
+/// edges of 4.4 mm (median): coarser than the curves' 2.6 to 4 mm spacing
+/// about the eyes, so a curve cut through its flat facets kinks at every
+/// edge it crosses, and neighbouring curves kink differently; the surface
+/// through them showed it as bands. 20 rounds take the facets out: the
+/// bands' measure (`Mesh::bands`, 95th percentile) falls from 2.7° to 2.0°
+/// on james, for 0.1 mm more mean distance to the scan as given.
+/// (mediapipe-canonical, 468 vertices, whose lips are a few triangles
+/// tall, is rebuilt with 5: 20 flatten its lips.)
+pub const DEFAULT_SCAN_SMOOTHING: usize = 20;
+/// The most rounds of scan smoothing an import takes: by then a scan's
+/// shape, not only its facets, is going.
+pub const MAX_SCAN_SMOOTHING: usize = 1000;
+/// The most side smoothing an import takes (cm).
+pub const MAX_SIDE_SMOOTHING: f64 = 5.0;
 /// How far behind the rearmost face point the mirror plane is put (cm).
 pub const MIRROR_GAP: f64 = 0.5;
 
@@ -72,6 +91,15 @@ pub struct ImportOptions {
     /// (for scans that are masks of the face). Default false: such a scan is
     /// refused, since the face would then lose its sides.
     pub follow_mesh_edge: bool,
+    /// Rounds of Taubin smoothing of the scan before the curves are cut
+    /// from it ([`Scan::smoothed`]). Default [`DEFAULT_SCAN_SMOOTHING`]; 0
+    /// cuts the scan as given.
+    pub scan_smoothing: usize,
+    /// How far the face's sides, beyond the eyes' outer corners, are
+    /// smoothed along each curve before its points are placed (cm; see
+    /// [`side_sigma`]). Default [`DEFAULT_SIDE_SMOOTHING`]; 0 keeps
+    /// them as cut.
+    pub side_smoothing: f64,
     /// The model's metadata.
     pub meta: ModelMeta,
 }
@@ -82,6 +110,8 @@ impl Default for ImportOptions {
             units: Units::Centimetres,
             edge_degrees: DEFAULT_EDGE_DEGREES,
             follow_mesh_edge: false,
+            scan_smoothing: DEFAULT_SCAN_SMOOTHING,
+            side_smoothing: DEFAULT_SIDE_SMOOTHING,
             meta: ModelMeta::default(),
         }
     }
@@ -121,7 +151,10 @@ pub struct ImportedFace {
     pub landmarks: FaceLandmarks,
     /// The frame the scan was moved into.
     pub frame: Frame,
-    /// The scan, moved into the model's frame and units.
+    /// The scan as the curves were cut from it: moved into the model's
+    /// frame and units, and smoothed ([`ImportOptions::scan_smoothing`]);
+    /// the texture is baked from it, so that the texels follow the surface
+    /// the curves were cut from.
     pub scan: Scan,
     pub fit: FitReport,
 }
@@ -133,15 +166,36 @@ pub fn import_face(scan: &Scan, landmarks: &LandmarkSet, options: &ImportOptions
             message: format!("the edge angle {}° is not between 10° and 120°", options.edge_degrees),
         });
     }
+    if !(0.0..=MAX_SIDE_SMOOTHING).contains(&options.side_smoothing) {
+        return Err(ImportError::Options {
+            message: format!(
+                "the side smoothing {} cm is not between 0 and {MAX_SIDE_SMOOTHING} cm",
+                options.side_smoothing
+            ),
+        });
+    }
+    if options.scan_smoothing > MAX_SCAN_SMOOTHING {
+        return Err(ImportError::Options {
+            message: format!("{} rounds of scan smoothing are more than {MAX_SCAN_SMOOTHING}", options.scan_smoothing),
+        });
+    }
     let frame = landmarks.frame(options.units)?;
     let lm = landmarks.face_landmarks(&frame)?;
     let scan = scan.map_positions(|p| frame.apply(p));
+    let cut_scan = scan.smoothed(options.scan_smoothing);
     let (model, fit) = {
         let index = ScanIndex::new(&scan);
+        let cut_index = ScanIndex::new(&cut_scan);
         let heights = layout::CurveHeights::new(&lm)?;
         let fronts = (1..=face::CURVES)
-            .map(|j| layout::cut(&index, |a| heights.at(j, a), options.edge_degrees, options.follow_mesh_edge, j))
+            .map(|j| layout::cut(&cut_index, |a| heights.at(j, a), options.edge_degrees, options.follow_mesh_edge, j))
             .collect::<Result<Vec<_>, _>>()?;
+        let corners = lm.eye_outer.map(|c| c.x.abs().atan2(c.z).to_degrees());
+        let fronts: Vec<_> = if options.side_smoothing > 0.0 {
+            fronts.iter().map(|f| f.smoothed(|a| layout::side_sigma(a, corners, options.side_smoothing))).collect()
+        } else {
+            fronts
+        };
         let layouts = layout::layouts(&fronts, &lm)?;
         let curves: Vec<_> = fronts.iter().zip(layouts).map(|(front, l)| layout::place_points(front, l)).collect();
         let rearmost = curves.iter().flatten().map(|p| p.z).fold(f64::INFINITY, f64::min);
@@ -150,7 +204,7 @@ pub fn import_face(scan: &Scan, landmarks: &LandmarkSet, options: &ImportOptions
         let fit = fit_report(&model, &index, &SolverOptions::default()).expect("the default options are valid");
         (model, fit)
     };
-    Ok(ImportedFace { model, landmarks: lm, frame, scan, fit })
+    Ok(ImportedFace { model, landmarks: lm, frame, scan: cut_scan, fit })
 }
 
 /// Where `model` departs from the landmark layout (conventions §2) of `lm`

@@ -173,7 +173,76 @@ impl Scan {
     pub fn map_positions(&self, f: impl Fn(DVec3) -> DVec3) -> Self {
         Self { positions: self.positions.iter().map(|&p| f(p)).collect(), ..self.clone() }
     }
+
+    /// The vertices' places: `(place, count)`, `place[v]` numbering the
+    /// distinct positions `0..count` in order of first use. A scan splits a
+    /// vertex where its texture coordinates jump; its copies share a place.
+    pub fn places(&self) -> (Vec<usize>, usize) {
+        let mut seen = std::collections::HashMap::new();
+        let place = self
+            .positions
+            .iter()
+            .map(|p| {
+                let next = seen.len();
+                *seen.entry(p.to_array().map(f64::to_bits)).or_insert(next)
+            })
+            .collect();
+        (place, seen.len())
+    }
+
+    /// The scan smoothed by `iterations` rounds of Taubin's λ|μ filter
+    /// (Taubin 1995, "A signal processing approach to fair surface
+    /// design"): each round moves every place by `λ Δp`, then by `μ Δp`,
+    /// with `Δp` the mean of its neighbours less itself, λ = [`TAUBIN_LAMBDA`],
+    /// μ = [`TAUBIN_MU`]. The pair passes the low frequencies of the surface
+    /// (it does not shrink it, as repeated averaging would) and takes out
+    /// those near the scale of its edges: a coarse scan's facets and a fine
+    /// one's noise. Places on the scan's boundary stay where they are (a
+    /// mask keeps its outline); the copies of a split vertex move together
+    /// ([`Scan::places`]); texture coordinates are kept.
+    pub fn smoothed(&self, iterations: usize) -> Self {
+        let (place, count) = self.places();
+        let mut edges: std::collections::HashMap<(usize, usize), u32> = std::collections::HashMap::new();
+        for t in &self.triangles {
+            for k in 0..3 {
+                let (a, b) = (place[t[k] as usize], place[t[(k + 1) % 3] as usize]);
+                if a != b {
+                    *edges.entry((a.min(b), a.max(b))).or_default() += 1;
+                }
+            }
+        }
+        let mut neighbours = vec![Vec::new(); count];
+        let mut boundary = vec![false; count];
+        for (&(a, b), &uses) in &edges {
+            neighbours[a].push(b);
+            neighbours[b].push(a);
+            if uses == 1 {
+                (boundary[a], boundary[b]) = (true, true);
+            }
+        }
+        let mut at = vec![DVec3::ZERO; count];
+        for (v, &k) in place.iter().enumerate() {
+            at[k] = self.positions[v];
+        }
+        let mut next = at.clone();
+        for _ in 0..iterations {
+            for factor in [TAUBIN_LAMBDA, TAUBIN_MU] {
+                for k in (0..count).filter(|&k| !boundary[k] && !neighbours[k].is_empty()) {
+                    let mean = neighbours[k].iter().map(|&j| at[j]).sum::<DVec3>() / neighbours[k].len() as f64;
+                    next[k] = at[k] + factor * (mean - at[k]);
+                }
+                std::mem::swap(&mut at, &mut next);
+            }
+        }
+        Self { positions: place.iter().map(|&k| at[k]).collect(), ..self.clone() }
+    }
 }
+
+/// Taubin's shrinking step λ ([`Scan::smoothed`]).
+pub const TAUBIN_LAMBDA: f64 = 0.5;
+/// Taubin's inflating step μ: `1/λ + 1/μ = 0.113`, a pass-band of about
+/// a tenth of the mesh's highest frequency.
+pub const TAUBIN_MU: f64 = -0.53;
 
 /// Checks that every index of every face, line and point statement names
 /// an element the file has: `1..=total`, or counted back from the elements
