@@ -115,12 +115,14 @@ fn the_order_is_an_option_and_the_papers_configuration_is_its_own_mesh() {
     let differ = got.iter().zip(&want).filter(|(a, b)| a != b).count();
     assert_eq!(differ, 0, "{differ} of {} coordinates differ from SolverOptions::paper()'s mesh", got.len());
     // Curves at order 6 come with the tangents on the shared curves, and
-    // the spline's differ from the central ones.
+    // each scheme's differ from the others'.
     let tangents = |scheme: &str| json(&pdeface(&["curves", "--order", "6", "--tangents", scheme]))["tangents"].clone();
     let central = tangents("central");
     assert_eq!(central.as_array().unwrap().len(), 10);
     assert!(central.as_array().unwrap().iter().all(|t| t.as_array().unwrap().len() == 23));
     assert_ne!(central, tangents("spline"));
+    assert_ne!(central, tangents("c2"));
+    assert_eq!(json(&pdeface(&["curves"]))["tangents"], tangents("c2"), "c2 is the default");
     assert!(json(&pdeface(&["curves", "--order", "4"])).get("tangents").is_none());
 }
 

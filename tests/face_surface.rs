@@ -5,7 +5,7 @@
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use pde_face::face::{self, analytic_test_face, FaceMesher, CURVES, SAMPLES};
-use pde_face::pde::{sample_parameter, Mesh, MeshOptions, SolverOptions};
+use pde_face::pde::{sample_parameter, Mesh, MeshOptions, SolverOptions, Tangents};
 
 /// Where curve j (from 0) is met: its patch and u-knot.
 fn patch_and_u(j: usize) -> (usize, f64) {
@@ -77,6 +77,28 @@ fn the_default_face_is_smooth_across_its_joins() {
     assert!(p50 <= 4.0 && p95 <= 15.0, "creases at the joins: median {p50}°, 95th percentile {p95}°");
     let (p50, p95) = percentiles(&SolverOptions::paper());
     assert!(p50 > 30.0 && p95 > 100.0, "the measure tells the paper's folds apart: {p50}°, {p95}°");
+}
+
+/// Neither built-in face shows bands: `Mesh::bands`, the normal's second
+/// difference along u, stays low at the default options (measured: james
+/// 1.53° at the 95th percentile and 3.47° at the 99th, mediapipe-canonical
+/// 3.07° at the 95th; with central tangents 1.97°, 5.60° and 3.51°).
+#[test]
+fn the_built_in_faces_show_no_bands() {
+    let bands = |name: &str, options: &SolverOptions| {
+        let face = face::builtin(name).unwrap();
+        let mut b = FaceMesher::new(options, &MeshOptions::default()).unwrap().mesh(&face).unwrap().bands();
+        b.sort_by(f32::total_cmp);
+        let at = |q: f64| b[((b.len() - 1) as f64 * q).round() as usize];
+        (at(0.95), at(0.99))
+    };
+    let (p95, p99) = bands("james", &SolverOptions::default());
+    assert!(p95 <= 1.75 && p99 <= 4.0, "james's bands: {p95}° at the 95th percentile, {p99}° at the 99th");
+    let (p95, _) = bands("mediapipe-canonical", &SolverOptions::default());
+    assert!(p95 <= 3.3, "mediapipe-canonical's bands: {p95}° at the 95th percentile");
+    let central = SolverOptions::default().with_tangents(Tangents::Central);
+    let (p95, p99) = bands("james", &central);
+    assert!(p95 > 1.75 && p99 > 4.0, "the measure tells central tangents apart: {p95}°, {p99}°");
 }
 
 #[test]

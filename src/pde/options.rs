@@ -8,9 +8,10 @@ use crate::pde::SolveError;
 /// (chosen by measurement: README, "Choosing the method's options"). The
 /// paper's fourth order is [`SolverOptions::paper`].
 pub const DEFAULT_ORDER: Order = Order::Sixth;
-/// Default way of estimating the tangents of the sixth order: the local
-/// three-point difference (chosen by measurement, as [`DEFAULT_ORDER`]).
-pub const DEFAULT_TANGENTS: Tangents = Tangents::Central;
+/// Default way of estimating the tangents of the sixth order: those that
+/// make the joins C2 (chosen by measurement, as [`DEFAULT_ORDER`]: the
+/// fewest creases and bands on both built-in faces).
+pub const DEFAULT_TANGENTS: Tangents = Tangents::C2;
 /// Default number of Fourier modes N in eq. 2 (the paper's N = 3).
 pub const DEFAULT_MODES: usize = 3;
 /// Default smoothing parameter a of eq. 1: 0.5 (chosen by measurement, as
@@ -158,7 +159,7 @@ pub struct SolverOptions {
     /// (sixth).
     pub order: Order,
     /// At sixth order, how the tangent at each shared curve is estimated.
-    /// Default [`DEFAULT_TANGENTS`] (central). The fourth order has no
+    /// Default [`DEFAULT_TANGENTS`] (C2). The fourth order has no
     /// tangents and ignores it.
     pub tangents: Tangents,
     /// Fourier modes N of eq. 2. Default [`DEFAULT_MODES`] (3). Must satisfy
@@ -323,7 +324,7 @@ mod tests {
     #[test]
     fn the_defaults_and_the_papers_configuration() {
         let o = SolverOptions::default();
-        assert_eq!((o.order, o.tangents, o.modes, o.a), (Order::Sixth, Tangents::Central, 3, 0.5));
+        assert_eq!((o.order, o.tangents, o.modes, o.a), (Order::Sixth, Tangents::C2, 3, 0.5));
         assert_eq!(o.u_knots, [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0]);
         assert_eq!(o.w(), 2.0);
         let paper = SolverOptions::paper();

@@ -160,8 +160,8 @@ impl Face {
 
     /// Re-rigs the face for other solver and mesh parameters (Fourier modes
     /// N, the PDE's a, points per patch nu × nv, and the PDE's order, 4 or
-    /// 6, default 6, with at order 6 its tangent scheme, "central" by
-    /// default or "spline"), keeping the expression. On an error nothing
+    /// 6, default 6, with at order 6 its tangent scheme, "c2" by default,
+    /// "central" or "spline"), keeping the expression. On an error nothing
     /// changes.
     #[wasm_bindgen(js_name = setParameters)]
     pub fn set_parameters(
@@ -181,7 +181,7 @@ impl Face {
 
     /// Re-rigs the face at order 4 or 6 with that order's configuration:
     /// at 4 the paper's (eq. 1 as printed, a = 1), at 6 the default (a =
-    /// 0.5, central tangents); keeping N, nu × nv and the expression. On an
+    /// 0.5, C2 tangents); keeping N, nu × nv and the expression. On an
     /// error nothing changes.
     #[wasm_bindgen(js_name = setOrder)]
     pub fn set_order(&mut self, order: u32) -> Result<(), JsError> {
@@ -199,7 +199,7 @@ impl Face {
         self.rig.mesher().options().order.number()
     }
 
-    /// At order 6, how the tangents are estimated: "central" or "spline".
+    /// At order 6, how the tangents are estimated: "c2", "central" or "spline".
     #[wasm_bindgen(getter)]
     pub fn tangents(&self) -> String {
         self.rig.mesher().options().tangents.name().to_string()

@@ -35,16 +35,16 @@ export declare class Face {
   tick(now: number): boolean;
   /**
    * Re-rigs for Fourier modes N, the PDE's a, nu × nv points per patch, and the PDE's order (4, or 6 by
-   * default) with, at order 6, its tangent scheme ("central" by default, or "spline"), keeping the
+   * default) with, at order 6, its tangent scheme ("c2" by default, "central" or "spline"), keeping the
    * expression; throws (and changes nothing) for a bad one.
    */
-  setParameters(modes: number, a: number, nu: number, nv: number, order?: 4 | 6, tangents?: 'central' | 'spline'): void;
+  setParameters(modes: number, a: number, nu: number, nv: number, order?: 4 | 6, tangents?: 'c2' | 'central' | 'spline'): void;
   /** Re-rigs at order 4 with the paper's configuration (a = 1), or at order 6 with the default (a = 0.5), keeping N, nu × nv and the expression. */
   setOrder(order: 4 | 6): void;
   /** The PDE's order: 4 (eq. 1 as printed) or 6 (tangent-continuous joins, the default). */
   readonly order: number;
   /** At order 6, how the tangents at the joins are estimated. */
-  readonly tangents: 'central' | 'spline';
+  readonly tangents: 'c2' | 'central' | 'spline';
   /** Fourier modes N. */
   readonly modes: number;
   /** The PDE's parameter a. */
