@@ -103,13 +103,16 @@ const AU2: &[Bump] =
 /// AU4, brow lowerer: the brow down and towards the midline, most at point
 /// 9, with the skin above the lid pushed down by nearly as much (less, and
 /// the join of patches 7 and 8 at curve 22 creases); the midline
-/// stays, so that one side lowers alone.
+/// stays, so that one side lowers alone. FACS at E: the brows low and
+/// drawn together, the skin between them bunched; at 0.3 of the lid-to-brow
+/// height (3.6 mm on james) it read only faintly beside a smile, so 0.45
+/// (5.4 mm) down and 0.15 in.
 const AU4: &[Bump] = &[Bump {
     curves: &[(21, 0.45), (22, 0.85), (23, 1.0), (24, 1.0), (25, 1.0), (26, 1.0), (27, 0.5), (28, 0.1)],
     centre: 9.0,
     inward: 3.0,
     outward: 4.0,
-    motion: [-0.08, -0.3, 0.0],
+    motion: [-0.15, -0.45, 0.0],
     unit: BROW,
 }];
 
@@ -136,13 +139,15 @@ const AU6: &[Bump] = &[Bump {
     unit: CHEEK,
 }];
 
-/// AU7, lid tightener: the lower lid (18) up by a quarter of the open eye.
+/// AU7, lid tightener: the lower lid (18) up by a third of the open eye
+/// (FACS at E: the lower lid raised and straightened, the eye narrowed; a
+/// quarter read faintly).
 const AU7: &[Bump] = &[Bump {
     curves: &[(16, 0.2), (17, 0.5), (18, 1.0), (19, 0.5)],
     centre: 7.5,
     inward: 3.5,
     outward: 3.5,
-    motion: [0.0, 0.25, 0.0],
+    motion: [0.0, 0.33, 0.0],
     unit: EYE,
 }];
 
@@ -190,7 +195,9 @@ const AU14: &[Bump] = &[Bump {
 /// AU15, lip corner depressor: the mouth's corner down, the chin below it
 /// with it. Eq. 7's frown pulls the middle of the mouth region down by more
 /// than the gaps between our curves (and at full intensity crosses them);
-/// this moves the corners, which is what reads as sad.
+/// this moves the corners, which is what reads as sad. FACS at E: the
+/// corners well down, the lower lip stretched and the chin below them
+/// bulged: 0.3 of the lip-to-nose height (6.3 mm on james; 0.2 read faintly).
 const AU15: &[Bump] = &[corner(
     &[
         (2, 0.2),
@@ -205,7 +212,7 @@ const AU15: &[Bump] = &[corner(
         (11, 0.25),
         (12, 0.05),
     ],
-    [0.02, -0.2, 0.0],
+    [0.03, -0.3, 0.0],
 )];
 
 /// AU16, lower lip depressor: the lower lip (4–7) down in the middle,
@@ -225,8 +232,10 @@ const AU20: &[Bump] = &[corner(CORNER_CURVES, [0.22, -0.04, -0.05])];
 /// which stays.
 const LIP_SQUEEZE: &[(usize, f64)] = &[(4, 0.3), (5, 0.8), (6, 0.4), (9, -0.4), (10, -0.8), (11, -0.3)];
 
-/// AU23, lip tightener: both lips narrowed towards the lip line.
-const AU23: &[Bump] = &[lips(LIP_SQUEEZE, 7.0, [0.0, 0.08, 0.0])];
+/// AU23, lip tightener: both lips narrowed towards the lip line (FACS at
+/// E: the red of the lips thin, the lips tight: 0.11 of the lip-to-nose
+/// height; 0.08 read faintly).
+const AU23: &[Bump] = &[lips(LIP_SQUEEZE, 7.0, [0.0, 0.11, 0.0])];
 
 /// AU24, lip pressor: the lips narrowed less and pressed back.
 const AU24: &[Bump] = &[
