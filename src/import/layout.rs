@@ -315,7 +315,7 @@ impl Front {
 
 /// How far the sides of the face are smoothed along each curve (cm, the
 /// Gaussian's standard deviation; ours, by measurement on james and
-/// mediapipe-canonical, see [`Front::smoothed`] and
+/// mediapipe-canonical, see [`side_sigma`] and
 /// [`ImportOptions::side_smoothing`](crate::import::ImportOptions::side_smoothing)).
 pub const DEFAULT_SIDE_SMOOTHING: f64 = 1.0;
 /// Over how many degrees beyond each eye's outer corner the side smoothing
