@@ -126,18 +126,30 @@ impl CurveHeights {
             let t = (j - first) as f64 / (last - first) as f64;
             cheeks[j - 1] = mouth[first - 1] + t * (mouth[last - 1] - mouth[first - 1]);
         }
-        let corners = lm.mouth_corners.map(|c| c.x.abs().atan2(c.z).to_degrees());
-        Ok(Self { mouth, cheeks, corners })
+        Ok(Self { mouth, cheeks, corners: lm.mouth_corners.map(angle_of) })
     }
 
     /// The height of curve j (from 1) at `angle` degrees from straight
     /// ahead (negative towards the face's right, as `cut` turns).
     pub fn at(&self, j: usize, angle: f64) -> f64 {
-        let corner = self.corners[usize::from(angle > 0.0)];
-        let t = ((angle.abs() - corner) / CHEEK_BLEND_DEGREES).clamp(0.0, 1.0);
+        let t = beyond(angle, self.corners, CHEEK_BLEND_DEGREES);
         let blend = t * t * (3.0 - 2.0 * t);
         self.mouth[j - 1] + blend * (self.cheeks[j - 1] - self.mouth[j - 1])
     }
+}
+
+/// A landmark's angle around the head's vertical axis, in degrees from
+/// straight ahead (either side positive).
+pub fn angle_of(p: DVec3) -> f64 {
+    p.x.abs().atan2(p.z).to_degrees()
+}
+
+/// How far `angle` (degrees, negative towards the face's right) lies
+/// beyond its side's corner of `corners` (right, left), as a fraction of
+/// `degrees`: 0 in front of the corner, 1 from `degrees` beyond it.
+fn beyond(angle: f64, corners: [f64; 2], degrees: f64) -> f64 {
+    let corner = corners[usize::from(angle > 0.0)];
+    ((angle.abs() - corner) / degrees).clamp(0.0, 1.0)
 }
 
 /// The largest ratio of consecutive gaps that the layout uses where it may
@@ -335,8 +347,7 @@ pub const SIDE_BLEND_DEGREES: f64 = 15.0;
 /// curve, so the sides showed a band at every curve. Smoothed at the
 /// points' own spacing, the turn is one the points can follow.
 pub fn side_sigma(angle: f64, corners: [f64; 2], full: f64) -> f64 {
-    let corner = corners[usize::from(angle > 0.0)];
-    full * ((angle.abs() - corner) / SIDE_BLEND_DEGREES).clamp(0.0, 1.0)
+    full * beyond(angle, corners, SIDE_BLEND_DEGREES)
 }
 
 /// Where the points of one half of a curve lie along it: `tau[i − 1]` is

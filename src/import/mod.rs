@@ -185,17 +185,16 @@ pub fn import_face(scan: &Scan, landmarks: &LandmarkSet, options: &ImportOptions
     let cut_scan = scan.smoothed(options.scan_smoothing);
     let (model, fit) = {
         let index = ScanIndex::new(&scan);
-        let cut_index = ScanIndex::new(&cut_scan);
+        // Unsmoothed, the scan the curves are cut from is the scan as given.
+        let smoothed_index = (options.scan_smoothing > 0).then(|| ScanIndex::new(&cut_scan));
+        let cut_index = smoothed_index.as_ref().unwrap_or(&index);
         let heights = layout::CurveHeights::new(&lm)?;
         let fronts = (1..=face::CURVES)
-            .map(|j| layout::cut(&cut_index, |a| heights.at(j, a), options.edge_degrees, options.follow_mesh_edge, j))
+            .map(|j| layout::cut(cut_index, |a| heights.at(j, a), options.edge_degrees, options.follow_mesh_edge, j))
             .collect::<Result<Vec<_>, _>>()?;
-        let corners = lm.eye_outer.map(|c| c.x.abs().atan2(c.z).to_degrees());
-        let fronts: Vec<_> = if options.side_smoothing > 0.0 {
-            fronts.iter().map(|f| f.smoothed(|a| layout::side_sigma(a, corners, options.side_smoothing))).collect()
-        } else {
-            fronts
-        };
+        let corners = lm.eye_outer.map(layout::angle_of);
+        let fronts: Vec<_> =
+            fronts.iter().map(|f| f.smoothed(|a| layout::side_sigma(a, corners, options.side_smoothing))).collect();
         let layouts = layout::layouts(&fronts, &lm)?;
         let curves: Vec<_> = fronts.iter().zip(layouts).map(|(front, l)| layout::place_points(front, l)).collect();
         let rearmost = curves.iter().flatten().map(|p| p.z).fold(f64::INFINITY, f64::min);

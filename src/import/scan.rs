@@ -201,6 +201,9 @@ impl Scan {
     /// mask keeps its outline); the copies of a split vertex move together
     /// ([`Scan::places`]); texture coordinates are kept.
     pub fn smoothed(&self, iterations: usize) -> Self {
+        if iterations == 0 {
+            return self.clone();
+        }
         let (place, count) = self.places();
         let mut edges: std::collections::HashMap<(usize, usize), u32> = std::collections::HashMap::new();
         for t in &self.triangles {
@@ -220,6 +223,8 @@ impl Scan {
                 (boundary[a], boundary[b]) = (true, true);
             }
         }
+        // In order, so that the sums, and so the rebuilt faces, are the same on every run.
+        neighbours.iter_mut().for_each(|n| n.sort_unstable());
         let mut at = vec![DVec3::ZERO; count];
         for (v, &k) in place.iter().enumerate() {
             at[k] = self.positions[v];
