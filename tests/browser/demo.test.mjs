@@ -9,7 +9,7 @@ import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
-import { ARTIFACTS, DEMO_MOUNTS, browser, serve } from './harness.mjs';
+import { ARTIFACTS, DEMO_MOUNTS, animationFrames, browser, serve } from './harness.mjs';
 
 let server, chrome;
 before(async () => {
@@ -85,7 +85,7 @@ for (const backend of ['webgpu', 'webgl2']) {
     // The AU12 slider moves the mouth, not the forehead; its letter follows.
     // (Idle life off first: a breath moves the whole face a little.)
     await page.evaluate(() => document.getElementById('face').removeAttribute('animate'));
-    await page.waitForTimeout(300);
+    await animationFrames(page);
     const before = await page.evaluate(frame);
     await page.locator('input[data-name="au12"]').fill('0.6');
     await page.waitForFunction(() => document.getElementById('face').face.expression === 'au12:0.6');
@@ -107,10 +107,10 @@ for (const backend of ['webgpu', 'webgl2']) {
       shots.push(await page.locator('#face').screenshot());
     }
     await page.waitForFunction(() => !document.getElementById('face').face.animating);
+    await animationFrames(page);
     const distinct = new Set(shots.map((b) => b.toString('base64'))).size;
     t.diagnostic(`the morph to happiness: ${distinct} distinct frames of ${shots.length} taken while it ran`);
     assert.ok(distinct >= 2, `the morph shows moving frames (${distinct} of ${shots.length})`);
-    await page.waitForTimeout(200);
     const [settled1, settled2] = [await page.locator('#face').screenshot(), await page.locator('#face').screenshot()];
     assert.ok(settled1.equals(settled2), 'after the morph the frames settle');
     await page.selectOption('#duration', '600');
@@ -270,7 +270,7 @@ for (const backend of ['webgpu', 'webgl2']) {
     // On a phone-sized viewport the face and the controls are both there.
     await page.setViewportSize({ width: 390, height: 844 });
     await page.evaluate(() => window.scrollTo(0, 0));
-    await page.waitForTimeout(300);
+    await animationFrames(page);
     const phone = await page.evaluate(() => {
       const box = (el) => el.getBoundingClientRect();
       const f = box(document.getElementById('face'));

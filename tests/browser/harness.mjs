@@ -70,6 +70,18 @@ export function session(flags = []) {
   return started;
 }
 
+/**
+ * Resolves after `n` animation frames of the page. An element's tick is
+ * itself an animation frame, asked for when something changes: two frames
+ * after a change, its draw has run, however slow the machine (a wait on
+ * frames, not on the clock).
+ */
+export function animationFrames(page, n = 2) {
+  return page.evaluate(async (k) => {
+    for (let i = 0; i < k; i++) await new Promise(requestAnimationFrame);
+  }, n);
+}
+
 /** The public members of each class a .d.ts declares, as "name" or "static name" (through TypeScript's parser). */
 export function declared(file) {
   const source = ts.createSourceFile(file, readFileSync(file, 'utf8'), ts.ScriptTarget.ES2022, true);

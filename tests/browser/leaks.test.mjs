@@ -45,8 +45,8 @@ for (const backend of ['webgpu', 'webgl2']) {
     const cycles = async (n) => {
       const done = await page.evaluate(([rounds, batch, a]) => cycle(rounds, batch, a), [n / BATCH, BATCH, attrs]);
       assert.equal(done.event, 'done', JSON.stringify(done));
-      // The GPU frees what the last faces let go of within a second (stage.js).
-      await page.waitForTimeout(1500);
+      // The GPU frees what the last faces let go of in a few polls (stage.js).
+      await page.waitForFunction((b) => collected(b), backend, { timeout: 60000, polling: 100 });
       return done;
     };
     // The allocator's high-water mark settles over the first hundred or so.

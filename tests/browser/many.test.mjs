@@ -12,6 +12,7 @@ import { ARTIFACTS, ROOT, session } from './harness.mjs';
 const FACES = 32;
 const CELL = 120;
 const COLUMNS = 8;
+const SWAY = 6; // degrees of yaw between the two shots of the grid
 
 const started = session();
 
@@ -33,10 +34,19 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.deepEqual(events.filter((e) => e.event !== 'load'), [], 'every face loads');
     assert.ok(events.every((e) => e.renderer === backend));
 
-    // Shown and moving: two shots of the grid, 1.5 s apart.
+    // Shown and moving: two shots of the grid, the second once every face
+    // has swayed by SWAY degrees and drawn twice more since; each shot once
+    // the GPU has caught up. (Waiting on the faces' own frames, not on the
+    // clock: on a busy machine a frame of 32 faces takes SwiftShader over a
+    // second, and runs frames behind.)
     const grid = page.locator('#grid');
+    await page.evaluate(() => presented());
     const first = await grid.screenshot();
-    await page.waitForTimeout(1500);
+    const marks = await page.evaluate(() => marks());
+    await page.waitForFunction(([m, sway]) => swayed(m, sway), [marks, SWAY], { timeout: 120000, polling: 100 });
+    const swayedAt = await page.evaluate(() => marks());
+    await page.waitForFunction((m) => drewSince(m, 2), swayedAt, { timeout: 120000, polling: 100 });
+    await page.evaluate(() => presented());
     mkdirSync(ARTIFACTS, { recursive: true });
     const second = await grid.screenshot({ path: join(ARTIFACTS, `many-${backend}.png`) });
     const frame = await page.evaluate(() => frameInterval(10));
@@ -47,7 +57,7 @@ for (const backend of ['webgpu', 'webgl2']) {
     );
     const coverage = stats.map((s) => s.coverage);
     const moved = stats.map((s) => s.diff);
-    t.diagnostic(`coverage min ${Math.min(...coverage).toFixed(2)} max ${Math.max(...coverage).toFixed(2)}; change over 1.5 s min ${Math.min(...moved).toFixed(1)}`);
+    t.diagnostic(`coverage min ${Math.min(...coverage).toFixed(2)} max ${Math.max(...coverage).toFixed(2)}; change over ${SWAY}° of sway min ${Math.min(...moved).toFixed(1)}`);
     coverage.forEach((c, k) => assert.ok(c > 0.2 && c < 0.9, `face ${k} covers ${c.toFixed(2)} of its box`));
     moved.forEach((d, k) => assert.ok(d > 1, `face ${k} did not move (mean change ${d.toFixed(2)})`));
 
@@ -68,7 +78,7 @@ for (const backend of ['webgpu', 'webgl2']) {
     const hidden = await page.evaluate(() => window.draws);
     await page.locator('#below pde-face').scrollIntoViewIfNeeded();
     await page.evaluate(() => seen(true));
-    await page.waitForFunction(() => window.draws >= 2, null, { timeout: 20000 });
+    await page.waitForFunction(() => window.draws >= 2, null, { timeout: 120000 });
     const shown = await page.evaluate(() => window.draws);
     await page.evaluate(() => window.scrollTo(0, 0));
     const away = await page.evaluate(() => seen(false));

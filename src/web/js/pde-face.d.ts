@@ -221,6 +221,8 @@ export declare class PdeFaceElement extends HTMLElement {
   /** The renderer in use once loaded. */
   readonly renderer: 'webgpu' | 'webgl2' | null;
   readonly loaded: boolean;
+  /** Frames drawn since the element was made; it changes only when a frame is drawn (wait on it, not on the clock). */
+  readonly frames: number;
   /** Milliseconds per drawn frame: the median over the last second. */
   readonly frameTime: number;
   /** Milliseconds per expression update (curves → coefficients → mesh): the median over the last second. */

@@ -147,6 +147,7 @@ export class PdeFaceElement extends HTMLElement {
   #loadedOnce = false;
   #clock0 = performance.now();
   #frameTimes = []; // [when, ms] of recent draws
+  #frames = 0; // frames drawn since the element was made
   #updateTimes = []; // [when, ms] of recent expression updates (curves → mesh)
 
   constructor() {
@@ -190,6 +191,14 @@ export class PdeFaceElement extends HTMLElement {
   /** Whether the face has drawn its first frame. */
   get loaded() {
     return this.#loadedOnce;
+  }
+
+  /**
+   * Frames drawn since the element was made: it counts up only when a frame
+   * is drawn, so a page (or a test) can wait on frames rather than on time.
+   */
+  get frames() {
+    return this.#frames;
   }
 
   /** Milliseconds per drawn frame: the median over the last second (the last frame's when older; 0 before any). */
@@ -758,6 +767,7 @@ export class PdeFaceElement extends HTMLElement {
       return;
     }
     this.#dirty = false;
+    this.#frames++;
     record(this.#frameTimes, t0);
   }
 

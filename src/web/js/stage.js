@@ -102,9 +102,15 @@ class Stage {
   #collect(times) {
     clearTimeout(this.#collecting);
     this.#collecting = setTimeout(() => {
+      this.#collecting = 0;
       this.#current?.collect();
       if (times > 1) this.#collect(times - 1);
     }, 250);
+  }
+
+  /** Whether polls to free what members let go of are still to come (tests wait on this, not on the clock). */
+  get collecting() {
+    return this.#collecting !== 0;
   }
 
   /** Members on it, for tests and diagnostics. */

@@ -41,6 +41,25 @@ window.seen = (visible) =>
     observer.observe(document.querySelector('#below pde-face'));
   });
 
+/** Each face in the grid now: frames drawn, and the camera's yaw. */
+window.marks = () => [...document.querySelectorAll('#grid pde-face')].map((el) => ({ frames: el.frames, yaw: el.view.cameraState()[0] }));
+
+/** Whether every face's yaw is `degrees` or more from its mark's. */
+window.swayed = (marks, degrees) => window.marks().every((now, k) => Math.abs(now.yaw - marks[k].yaw) >= degrees);
+
+/** Whether every face has drawn `n` frames or more since its mark. */
+window.drewSince = (marks, n) => window.marks().every((now, k) => now.frames >= marks[k].frames + n);
+
+/**
+ * Resolves once the GPU has done all the work the faces gave it, and two
+ * frames have been shown since: what a screenshot takes is then what the
+ * faces last drew (on a busy machine SwiftShader runs frames behind).
+ */
+window.presented = async () => {
+  for (const device of gpuCensus.devices) await device.queue.onSubmittedWorkDone();
+  for (let i = 0; i < 2; i++) await new Promise(requestAnimationFrame);
+};
+
 /** Counts the draws of the face below (its view's draw calls from now on). */
 window.countDraws = () => {
   const el = document.querySelector('#below pde-face');

@@ -140,5 +140,9 @@ window.cycle = async (rounds, batch, attrs) => {
 window.holdings = async (backend) => {
   const loaded = await loadBackend(backend);
   const stage = stageFor(loaded);
+  (window.stages ??= {})[backend] = stage;
   return { wasmBytes: loaded.memory.buffer.byteLength, members: stage.size, textures: (await stage.gpu()).textureCount };
 };
+
+/** Whether the shared GPU of `backend` (once `holdings` has seen it) has freed all that its faces let go of. */
+window.collected = (backend) => !window.stages[backend].collecting;
