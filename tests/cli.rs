@@ -278,3 +278,68 @@ fn render_draws_the_overlays_and_names_a_bad_one() {
     assert!(stderr(&out).contains("unknown overlay \"grid\""), "{}", stderr(&out));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Issue 17: a frame of no pixels, one past the GPU's buffers or textures,
+/// and a camera that is not finite or out of range are each refused with a
+/// message naming the bound, before any drawing (none of them panics, and
+/// none leaves a file).
+#[test]
+fn render_refuses_sizes_and_cameras_beyond_their_bounds() {
+    let dir = std::env::temp_dir().join(format!("pdeface-bounds-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let png = dir.join("x.png");
+    let png_arg = png.to_str().unwrap();
+    let cases: [(&[&str], &str); 8] = [
+        (&["--size", "0"], "at least 1×1 pixel"),
+        (&["--size", "10000"], "readback buffer"),
+        (&["--size", "16384"], "readback buffer"),
+        (&["--size", "16385"], "larger than this GPU's"),
+        (&["--yaw", "nan"], "--yaw NaN is not a finite number"),
+        (&["--pitch", "95"], "within ±80 degrees"),
+        (&["--zoom", "0"], "--zoom 0 is not within"),
+        (&["--zoom", "nan"], "--zoom NaN is not within"),
+    ];
+    for (extra, message) in cases {
+        let mut args = vec!["render", "--plain"];
+        args.extend(extra);
+        args.extend(["-o", png_arg]);
+        let out = pdeface(&args);
+        assert_eq!(out.status.code(), Some(1), "{extra:?}: {}", String::from_utf8_lossy(&out.stderr));
+        let err = stderr(&out);
+        assert!(err.contains(message) && !err.contains("panicked"), "{extra:?}: {err}");
+        assert!(!png.exists(), "{extra:?} left a file");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Issue 17: an output is written whole or not at all. A glTF export whose
+/// texture is not an image fails before its file exists, and one already
+/// there is left as it was; a good export replaces it whole.
+#[test]
+fn a_failed_export_leaves_no_partial_file() {
+    let dir = std::env::temp_dir().join(format!("pdeface-atomic-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let model = dir.join("face.json");
+    let text = include_str!("../src/face/models/james/james.json").replace("\"james.jpg\"", "\"face.jpg\"");
+    std::fs::write(&model, text).unwrap();
+    std::fs::write(dir.join("face.jpg"), "not an image").unwrap();
+    let glb = dir.join("face.glb");
+    let args = |glb: &str| ["mesh", "--model", model.to_str().unwrap(), "--format", "glb", "-o", glb].map(String::from);
+    let run = |glb: &std::path::Path| {
+        Command::new(env!("CARGO_BIN_EXE_pdeface")).args(args(glb.to_str().unwrap())).output().unwrap()
+    };
+    let err = stderr(&run(&glb));
+    assert!(err.contains("neither PNG nor JPEG"), "{err}");
+    assert!(!glb.exists(), "a failed export left {}", glb.display());
+    std::fs::write(&glb, "kept").unwrap();
+    stderr(&run(&glb));
+    assert_eq!(std::fs::read_to_string(&glb).unwrap(), "kept", "a failed export changed the file already there");
+    std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/src/face/models/james/james.jpg"), dir.join("face.jpg"))
+        .unwrap();
+    let out = run(&glb);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(gltf::Gltf::from_slice(&std::fs::read(&glb).unwrap()).is_ok(), "the export replaced it whole");
+    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left.len(), 3, "no temporary file is left beside the output: {left:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -1,6 +1,5 @@
 //! `pdeface`: the native command-line tool of pde-face.
 
-use std::fs::File;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -279,14 +278,35 @@ impl ModelArg {
 }
 
 impl OutputArg {
-    fn open(&self) -> Result<Box<dyn Write>> {
-        Ok(match &self.output {
-            Some(path) => Box::new(BufWriter::new(
-                File::create(path).with_context(|| format!("cannot create the output file {}", path.display()))?,
-            )),
-            None => Box::new(BufWriter::new(io::stdout().lock())),
-        })
+    /// Runs `write` on the output file (see [`write_file`]) or on standard output.
+    fn write(&self, write: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
+        match &self.output {
+            Some(path) => write_file(path, write),
+            None => {
+                let mut out = BufWriter::new(io::stdout().lock());
+                write(&mut out)?;
+                Ok(out.flush()?)
+            }
+        }
     }
+}
+
+/// Writes `path` whole or not at all: into a temporary file beside it,
+/// renamed into place once `write` has finished, so that a failure leaves
+/// no partial file (and a file already there as it was).
+fn write_file(path: &std::path::Path, write: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
+    let dir = match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => std::path::Path::new("."),
+    };
+    let temp = tempfile::NamedTempFile::new_in(dir)
+        .with_context(|| format!("cannot create the output file {}", path.display()))?;
+    let mut out = BufWriter::new(temp);
+    write(&mut out)?;
+    let temp =
+        out.into_inner().map_err(|e| e.into_error()).with_context(|| format!("cannot write {}", path.display()))?;
+    temp.persist(path).with_context(|| format!("cannot write the output file {}", path.display()))?;
+    Ok(())
 }
 
 fn import_scan(args: &ImportArgs) -> Result<()> {
@@ -337,12 +357,12 @@ fn import_scan(args: &ImportArgs) -> Result<()> {
         Some(texture) => import::bake(&face.model, &index, texture, args.texture_size)?,
         None => import::paint(&face.model, &face.landmarks, &import::DEFAULT_PALETTE, args.texture_size)?,
     };
-    std::fs::write(&args.output, face.model.to_json())
+    write_file(&args.output, |out| Ok(out.write_all(face.model.to_json().as_bytes())?))
         .with_context(|| format!("cannot write the model {}", args.output.display()))?;
     save_image(&baked, &texture_out)?;
     eprintln!("wrote {} and {}", args.output.display(), texture_out.display());
     if let Some(path) = &args.landmarks_output {
-        std::fs::write(path, face.landmarks.to_named_json())
+        write_file(path, |out| Ok(out.write_all(face.landmarks.to_named_json().as_bytes())?))
             .with_context(|| format!("cannot write the landmarks {}", path.display()))?;
         eprintln!("wrote {}", path.display());
     }
@@ -355,15 +375,19 @@ const JPEG_QUALITY: u8 = 88;
 
 /// Writes an image as JPEG ([`JPEG_QUALITY`]) or PNG, by the file's extension.
 fn save_image(img: &image::RgbImage, path: &std::path::Path) -> Result<()> {
-    let file = BufWriter::new(File::create(path).with_context(|| format!("cannot create {}", path.display()))?);
-    match path.extension().and_then(|e| e.to_str()).map(str::to_lowercase).as_deref() {
-        Some("jpg" | "jpeg") => {
-            image::codecs::jpeg::JpegEncoder::new_with_quality(file, JPEG_QUALITY).encode_image(img)?
-        }
-        Some("png") => img.write_with_encoder(image::codecs::png::PngEncoder::new(file))?,
+    let jpeg = match path.extension().and_then(|e| e.to_str()).map(str::to_lowercase).as_deref() {
+        Some("jpg" | "jpeg") => true,
+        Some("png") => false,
         _ => anyhow::bail!("the texture output {} must end in .jpg or .png", path.display()),
-    }
-    Ok(())
+    };
+    write_file(path, |out| {
+        if jpeg {
+            image::codecs::jpeg::JpegEncoder::new_with_quality(out, JPEG_QUALITY).encode_image(img)?
+        } else {
+            img.write_with_encoder(image::codecs::png::PngEncoder::new(out))?
+        }
+        Ok(())
+    })
 }
 
 /// `pdeface expressions`: the controls, then every other name.
@@ -459,7 +483,24 @@ fn load_texture(args: &RenderArgs, face: &FaceModel) -> Result<Option<image::Rgb
 }
 
 fn render_png(args: &RenderArgs) -> Result<()> {
+    use pde_face::render::camera::{MAX_PITCH_DEG, ZOOM_RANGE};
     use pde_face::render::{offscreen::Offscreen, Bounds, Camera, Lines, MeshData, Style};
+    // The camera's bounds: any finite yaw (it wraps), the pitch and the zoom
+    // within what the camera can do (it would clamp them), checked first.
+    anyhow::ensure!(args.yaw.is_finite(), "--yaw {} is not a finite number of degrees", args.yaw);
+    anyhow::ensure!(
+        args.pitch.is_finite() && args.pitch.abs() <= MAX_PITCH_DEG,
+        "--pitch {} is not within ±{MAX_PITCH_DEG} degrees",
+        args.pitch
+    );
+    let zoom = (1.0 / ZOOM_RANGE.1, 1.0 / ZOOM_RANGE.0);
+    anyhow::ensure!(
+        args.zoom.is_finite() && (zoom.0..=zoom.1).contains(&args.zoom),
+        "--zoom {} is not within {} to {:.3} (1 frames the face)",
+        args.zoom,
+        zoom.0,
+        zoom.1
+    );
     let (neutral, expression) = args.model.load_parts()?;
     let face = args.model.apply(&neutral, &expression)?;
     let background = parse_background(&args.background)?;
@@ -491,7 +532,10 @@ fn render_png(args: &RenderArgs) -> Result<()> {
     let style = Style { background, textured: texture.is_some(), ..Style::default() };
     let pixels = offscreen.render(data, &lines, args.size, args.size, &camera, &style).context("cannot render")?;
     let img = image::RgbaImage::from_raw(args.size, args.size, pixels).expect("the renderer returns size² pixels");
-    img.save(&args.output).with_context(|| format!("cannot write {}", args.output.display()))?;
+    let format = image::ImageFormat::from_path(&args.output).unwrap_or(image::ImageFormat::Png);
+    let mut encoded = io::Cursor::new(Vec::new());
+    img.write_to(&mut encoded, format).with_context(|| format!("cannot encode {}", args.output.display()))?;
+    write_file(&args.output, |out| Ok(out.write_all(encoded.get_ref())?))?;
     eprintln!("wrote {} ({}×{} on {})", args.output.display(), args.size, args.size, offscreen.adapter());
     Ok(())
 }
@@ -526,10 +570,10 @@ fn run(cli: Cli) -> Result<()> {
                     .collect::<Vec<_>>()
                     .into();
             }
-            let mut out = output.open()?;
-            serde_json::to_writer(&mut out, &doc)?;
-            writeln!(out)?;
-            out.flush()?;
+            output.write(|out| {
+                serde_json::to_writer(&mut *out, &doc)?;
+                Ok(writeln!(out)?)
+            })?;
         }
         Command::Mesh { model, grid, format, output } => {
             let face = model.load()?;
@@ -539,8 +583,8 @@ fn run(cli: Cli) -> Result<()> {
                 Order::Fourth => "order 4".to_string(),
                 Order::Sixth => format!("order 6 ({} tangents)", method.tangents),
             };
-            let mut out = output.open()?;
-            match format {
+            // Everything that can fail is done before the output is opened.
+            let bytes = match format {
                 MeshFormat::Glb => {
                     let texture = texture_file(&model, &face, None)?;
                     let texture = match &texture {
@@ -554,21 +598,24 @@ fn run(cli: Cli) -> Result<()> {
                         }
                         None => None,
                     };
-                    out.write_all(&write_glb((&mesh).into(), &face.meta().name, texture)?)?;
-                    out.flush()?;
-                    return Ok(());
+                    Some(write_glb((&mesh).into(), &face.meta().name, texture)?)
                 }
-                MeshFormat::Json => serde_json::to_writer(&mut out, &MeshDocument::new(&mesh))?,
-                MeshFormat::Obj => {
-                    let header = format!(
-                        "pde-face mesh of model {:?}\n{order}, N = {modes}, a = {a}, {nu} × {nv} points per patch, 9 patches, welded",
-                        face.meta().name
-                    );
-                    write_obj(&mesh, &header, &mut out)?;
+                _ => None,
+            };
+            output.write(|out| {
+                match format {
+                    MeshFormat::Glb => return Ok(out.write_all(bytes.as_deref().expect("made above"))?),
+                    MeshFormat::Json => serde_json::to_writer(&mut *out, &MeshDocument::new(&mesh))?,
+                    MeshFormat::Obj => {
+                        let header = format!(
+                            "pde-face mesh of model {:?}\n{order}, N = {modes}, a = {a}, {nu} × {nv} points per patch, 9 patches, welded",
+                            face.meta().name
+                        );
+                        write_obj(&mesh, &header, &mut &mut *out)?;
+                    }
                 }
-            }
-            writeln!(out)?;
-            out.flush()?;
+                Ok(writeln!(out)?)
+            })?;
         }
     }
     Ok(())

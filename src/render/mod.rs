@@ -57,6 +57,14 @@ pub enum RenderError {
     TextureBytes { width: u32, height: u32, expected: usize, found: usize },
     #[error("a {width}×{height} texture is larger than this GPU's {max}×{max}")]
     TextureSize { width: u32, height: u32, max: u32 },
+    #[error("a frame must be at least 1×1 pixel, not {width}×{height}")]
+    EmptyFrame { width: u32, height: u32 },
+    #[error(
+        "a {width}×{height} frame needs a {bytes}-byte readback buffer, more than this GPU's largest ({max} bytes)"
+    )]
+    FrameBuffer { width: u32, height: u32, bytes: u64, max: u64 },
+    #[error("the GPU ran out of memory for a {width}×{height} frame: {message}")]
+    OutOfMemory { width: u32, height: u32, message: String },
     #[error("the drawing surface failed: {0}")]
     Surface(String),
     #[error("reading the frame back failed: {0}")]

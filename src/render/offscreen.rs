@@ -78,9 +78,24 @@ impl Offscreen {
         style: &Style,
     ) -> Result<Vec<u8>, RenderError> {
         self.renderer.check_frame_size(width, height)?;
-        self.renderer.set_mesh(mesh)?;
-        self.renderer.set_lines(lines)?;
-        let frame = self.renderer.draw_for_readback(width, height, camera, style)?;
+        // What the checks cannot foresee (memory, above all, for a large
+        // frame) comes back as an error, not as wgpu's panic.
+        let device = self.renderer.device().clone();
+        let invalid = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let memory = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let drawn = self
+            .renderer
+            .set_mesh(mesh)
+            .and_then(|()| self.renderer.set_lines(lines))
+            .and_then(|()| self.renderer.draw_for_readback(width, height, camera, style));
+        let (memory, invalid) = (pollster::block_on(memory.pop()), pollster::block_on(invalid.pop()));
+        if let Some(e) = memory {
+            return Err(RenderError::OutOfMemory { width, height, message: e.to_string() });
+        }
+        if let Some(e) = invalid {
+            return Err(RenderError::Readback(e.to_string()));
+        }
+        let frame = drawn?;
         let (sender, receiver) = std::sync::mpsc::channel();
         frame.map(move |result| {
             let _ = sender.send(result);

@@ -16,12 +16,29 @@ pub struct Readback {
     bgra: bool,
 }
 
+/// Bytes per row of a `width`-pixel RGBA frame in a readback buffer: a
+/// copy pads rows to [`wgpu::COPY_BYTES_PER_ROW_ALIGNMENT`].
+fn padded_row(width: u32) -> u32 {
+    (4 * width).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT
+}
+
 impl Renderer {
-    /// Whether this device can draw a `width × height` frame.
+    /// Whether this device can draw a `width × height` frame and read it
+    /// back: at least 1 × 1, no side over the device's largest texture, and
+    /// the padded rows within its largest buffer (its limits, as the
+    /// adapter gave them).
     pub fn check_frame_size(&self, width: u32, height: u32) -> Result<(), RenderError> {
-        let max = self.gpu.device.limits().max_texture_dimension_2d;
-        if width == 0 || height == 0 || width > max || height > max {
+        let limits = self.gpu.device.limits();
+        let max = limits.max_texture_dimension_2d;
+        if width == 0 || height == 0 {
+            return Err(RenderError::EmptyFrame { width, height });
+        }
+        if width > max || height > max {
             return Err(RenderError::TextureSize { width, height, max });
+        }
+        let bytes = padded_row(width) as u64 * height as u64;
+        if bytes > limits.max_buffer_size {
+            return Err(RenderError::FrameBuffer { width, height, bytes, max: limits.max_buffer_size });
         }
         Ok(())
     }
@@ -48,7 +65,7 @@ impl Renderer {
             view_formats: &[],
         });
         self.draw(&target, camera, style);
-        let padded = (4 * width).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let padded = padded_row(width);
         let buffer = self.gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("pde-face readback"),
             size: padded as u64 * height as u64,
