@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use pde_face::expr::{Control, Expression, Name, Overlay, OverlayOptions, Rig, Source};
+use pde_face::expr::{quoted, Control, Expression, Name, Overlay, OverlayOptions, Rig, Source};
 use pde_face::face::{self, FaceMesher, FaceModel, ModelMeta};
 use pde_face::import;
 use pde_face::pde::{
@@ -255,8 +255,8 @@ impl ModelArg {
 
     /// The neutral model and the expression, apart.
     fn load_parts(&self) -> Result<(FaceModel, Expression)> {
-        let expression =
-            Expression::parse(&self.expression).with_context(|| format!("the expression {:?}", self.expression))?;
+        let expression = Expression::parse(&self.expression)
+            .with_context(|| format!("the expression {}", quoted(&self.expression)))?;
         let name = self.model.as_deref().unwrap_or(face::BUILTIN_MODELS[0]);
         let neutral = match face::builtin(name) {
             Some(model) => model,

@@ -33,6 +33,8 @@ pub use rig::Rig;
 /// Why an expression string or state was refused.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ExprError {
+    #[error("the expression is {length} bytes long; the longest read is {max} bytes")]
+    TooLong { length: usize, max: usize },
     #[error("unknown expression {name:?}{}", suggest(.suggestions))]
     UnknownControl { name: String, suggestions: Vec<&'static str> },
     #[error("the intensity of {name} is not a number or a FACS letter A to E: {text:?}")]
@@ -47,6 +49,32 @@ pub enum ExprError {
     Invalid(ModelError),
     #[error("the expression moves curve {curve} down through curve {below} at point {point}; lower some intensities")]
     Crossing { curve: usize, below: usize, point: usize },
+}
+
+/// The longest expression string [`Expression::parse`] reads, in bytes:
+/// room for every name at once, each with a three-digit intensity (tested),
+/// so that any input is answered at once.
+pub const MAX_EXPRESSION_LENGTH: usize = 16 * 1024;
+
+/// How many characters of a bad input an error quotes.
+pub const QUOTED_CHARS: usize = 40;
+
+/// `text` as an error quotes it: whole up to [`QUOTED_CHARS`] characters,
+/// else its start and how long it is, so that a message stays short
+/// whatever it was given.
+pub fn quoted(text: &str) -> String {
+    match text.char_indices().nth(QUOTED_CHARS) {
+        None => format!("{text:?}"),
+        Some((end, _)) => format!("{:?} (the first {QUOTED_CHARS} of {} bytes)", &text[..end], text.len()),
+    }
+}
+
+/// `text` shortened to [`QUOTED_CHARS`] characters and "…", for an error's field.
+fn short(text: &str) -> String {
+    match text.char_indices().nth(QUOTED_CHARS) {
+        None => text.to_string(),
+        Some((end, _)) => format!("{}…", &text[..end]),
+    }
 }
 
 fn suggest(names: &[&'static str]) -> String {
@@ -121,6 +149,9 @@ impl Expression {
     /// ignored around names and numbers; an empty string is neutral).
     pub fn parse(text: &str) -> Result<Self, ExprError> {
         let mut state = Expression::neutral();
+        if text.len() > MAX_EXPRESSION_LENGTH {
+            return Err(ExprError::TooLong { length: text.len(), max: MAX_EXPRESSION_LENGTH });
+        }
         if text.trim().is_empty() {
             return Ok(state);
         }
@@ -134,11 +165,11 @@ impl Expression {
                 None => (item, None),
             };
             let name = Name::by_name(name)
-                .ok_or_else(|| ExprError::UnknownControl { name: name.to_string(), suggestions: nearest(name) })?;
+                .ok_or_else(|| ExprError::UnknownControl { name: short(name), suggestions: nearest(name) })?;
             let intensity = match number {
                 None => 1.0,
                 Some(v) => parse_intensity(v)
-                    .ok_or_else(|| ExprError::BadNumber { name: name.as_str().into(), text: v.to_string() })?,
+                    .ok_or_else(|| ExprError::BadNumber { name: name.as_str().into(), text: short(v) })?,
             };
             check_intensity(name.as_str(), intensity)?;
             if state.items.iter().any(|(n, _)| *n == name) {
@@ -260,8 +291,15 @@ fn check_intensity(name: &str, value: f64) -> Result<(), ExprError> {
     Ok(())
 }
 
-/// The known names nearest to `name` (Levenshtein distance, ignoring case), at most three.
+/// The known names nearest to `name` (Levenshtein distance, ignoring case),
+/// at most three, each within half the length of `name` (at least 2). A
+/// name over twice as long as the longest known one is nearer none of them
+/// than that, and is not compared.
 fn nearest(name: &str) -> Vec<&'static str> {
+    let longest = Name::all().map(|n| n.as_str().len()).max().unwrap_or(0);
+    if name.len() > 2 * longest + 4 {
+        return Vec::new();
+    }
     let name = name.to_ascii_lowercase();
     let mut scored: Vec<(usize, &'static str)> =
         Name::all().map(|n| (strsim::levenshtein(&name, &n.as_str().to_ascii_lowercase()), n.as_str())).collect();
@@ -506,6 +544,33 @@ pub(crate) mod tests {
             let one = Expression::neutral().with(n, 0.25).unwrap();
             assert_eq!(Expression::parse(&one.to_string()).unwrap(), one, "{}", n.as_str());
         }
+    }
+
+    /// Issue 17: any input is answered at once, and an error quotes at most
+    /// a short prefix of it (a megabyte-long name took 10 s and made a 2 MB
+    /// message). Every name at once, each with a three-digit intensity, fits
+    /// the bound.
+    #[test]
+    fn an_expression_string_has_a_bound_and_an_error_stays_short() {
+        let every: Vec<String> = Name::all().map(|n| format!("{}:0.125", n.as_str())).collect();
+        let every = every.join(", ");
+        assert!(every.len() <= MAX_EXPRESSION_LENGTH, "every name takes {} bytes", every.len());
+        assert_eq!(Expression::parse(&every).unwrap().items().len(), Name::all().count());
+
+        let long = "a".repeat(1 << 20);
+        assert_eq!(
+            Expression::parse(&long).unwrap_err(),
+            ExprError::TooLong { length: 1 << 20, max: MAX_EXPRESSION_LENGTH }
+        );
+        // At the bound: one name too long to be near any, and its number.
+        for text in ["a".repeat(MAX_EXPRESSION_LENGTH), format!("smile:{}", "9".repeat(MAX_EXPRESSION_LENGTH - 6))] {
+            let message = Expression::parse(&text).unwrap_err().to_string();
+            assert!(message.len() < 200, "{} bytes: {message}", message.len());
+        }
+        assert!(nearest(&"a".repeat(MAX_EXPRESSION_LENGTH)).is_empty());
+        assert_eq!(quoted("smile"), "\"smile\"");
+        let q = quoted(&"é".repeat(100));
+        assert!(q.starts_with(&format!("\"{}\"", "é".repeat(QUOTED_CHARS))) && q.ends_with("of 200 bytes)"), "{q}");
     }
 
     #[test]

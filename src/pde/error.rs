@@ -19,9 +19,9 @@ pub enum SolveError {
     /// The u-positions of the four curves are not `0 < u1 < u2 < 1` with the ends at 0 and 1.
     #[error("the u-positions {u_knots:?} are invalid: they must be [0, u1, u2, 1] with 0 < u1 < u2 < 1, so that neighbouring patches meet on their shared curve")]
     InvalidUKnots { u_knots: [f64; 4] },
-    /// `nu` or `nv` is below 2 or above the bound.
-    #[error("the mesh grid {nu} × {nv} is invalid: each side must be between 2 and {max}")]
-    InvalidGrid { nu: usize, nv: usize, max: usize },
+    /// `nu` or `nv` is below 2 or above the bound, or `nu × nv` is.
+    #[error("the mesh grid {nu} × {nv} is invalid: each side must be between 2 and {max}, and nu × nv at most {points} points per patch (512 × 512)")]
+    InvalidGrid { nu: usize, nv: usize, max: usize, points: usize },
     /// The v-range is not finite and increasing, or is longer than 2π.
     #[error("the v-range {v_range:?} is invalid: it must be finite, increasing and at most 2π long")]
     InvalidVRange { v_range: [f64; 2] },

@@ -36,7 +36,7 @@ pub use glb::{write_glb, GlbTexture, GltfError, MeshArrays};
 pub use mesh::{push_run, Mesh, Mesher, PRODUCT_CACHE_BYTES, VANISHING_TANGENT};
 pub use options::{
     MeshOptions, Order, SolverOptions, Tangents, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV, DEFAULT_ORDER,
-    DEFAULT_TANGENTS, DEFAULT_U_KNOTS, DEFAULT_V_RANGE, MAX_GRID,
+    DEFAULT_TANGENTS, DEFAULT_U_KNOTS, DEFAULT_V_RANGE, MAX_GRID, MAX_GRID_POINTS,
 };
 pub use spline::Stencil;
 pub use surface::{PatchCoefficients, Surface, SurfacePoint, CURVES_PER_PATCH};

@@ -26,8 +26,15 @@ pub const DEFAULT_NV: usize = 41;
 /// Default v-range of the mesh: the face half of the closed curves.
 pub const DEFAULT_V_RANGE: [f64; 2] = [0.0, PI];
 /// Largest accepted `nu` or `nv`. A bound, so that a typo cannot ask for
-/// gigabytes; 4097² points per patch is already far past any display.
+/// gigabytes; 4097 points along a patch is already far past any display.
 pub const MAX_GRID: usize = 4097;
+/// Largest accepted `nu × nv`, points per patch: 512 × 512. The nine
+/// patches' mesh then has 2.36 million vertices, about 130 MB with its
+/// triangles (56 bytes a vertex); `pdeface mesh` writes it in about 2 s
+/// and 250 MB (a 320 MB JSON or 550 MB OBJ file), and the widget's wasm
+/// holds it well within its 4 GB. (4097² points per patch, the old bound,
+/// took over 20 s and 9 GB, and trapped the widget.)
+pub const MAX_GRID_POINTS: usize = 512 * 512;
 
 /// The order of the PDE of every patch.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -257,7 +264,8 @@ impl SolverOptions {
 #[derive(Clone, Debug, PartialEq)]
 pub struct MeshOptions {
     /// Points per patch along u, evenly spaced on [0, 1], ends included.
-    /// Default [`DEFAULT_NU`] (31); at least 2, at most [`MAX_GRID`].
+    /// Default [`DEFAULT_NU`] (31); at least 2, at most [`MAX_GRID`], and
+    /// `nu × nv` at most [`MAX_GRID_POINTS`].
     pub nu: usize,
     /// Points per patch along v, evenly spaced on `v_range`, ends included.
     /// Default [`DEFAULT_NV`] (41); at least 2, at most [`MAX_GRID`].
@@ -292,8 +300,8 @@ impl MeshOptions {
     /// Checks the options.
     pub fn validate(&self) -> Result<(), SolveError> {
         let ok = |n: usize| (2..=MAX_GRID).contains(&n);
-        if !ok(self.nu) || !ok(self.nv) {
-            return Err(SolveError::InvalidGrid { nu: self.nu, nv: self.nv, max: MAX_GRID });
+        if !ok(self.nu) || !ok(self.nv) || self.nu * self.nv > MAX_GRID_POINTS {
+            return Err(SolveError::InvalidGrid { nu: self.nu, nv: self.nv, max: MAX_GRID, points: MAX_GRID_POINTS });
         }
         let [v0, v1] = self.v_range;
         if !(v0.is_finite() && v1.is_finite() && v0 < v1 && v1 - v0 <= 2.0 * PI + 1e-12) {
@@ -370,7 +378,7 @@ mod tests {
             );
         }
         let m = MeshOptions::default();
-        for (nu, nv) in [(1, 41), (31, 0), (MAX_GRID + 1, 2)] {
+        for (nu, nv) in [(1, 41), (31, 0), (MAX_GRID + 1, 2), (MAX_GRID, MAX_GRID), (513, 512)] {
             assert!(matches!(m.clone().with_grid(nu, nv).validate(), Err(SolveError::InvalidGrid { .. })));
         }
         for r in [[1.0, 1.0], [0.0, 7.0], [f64::NAN, 1.0], [2.0, 1.0]] {

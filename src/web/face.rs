@@ -5,7 +5,7 @@
 use js_sys::{Float32Array, Object, Reflect, Uint32Array};
 use wasm_bindgen::prelude::*;
 
-use crate::expr::{Blinker, Easing, ExprError, Expression, Rig, Timeline};
+use crate::expr::{quoted, Blinker, Easing, ExprError, Expression, Rig, Timeline};
 use crate::face::{self, FaceMesher, FaceModel};
 #[cfg(feature = "gltf-export")]
 use crate::pde::{write_glb, GlbTexture, MeshArrays};
@@ -49,9 +49,25 @@ fn js_error(e: impl std::fmt::Display) -> JsError {
     JsError::new(&e.to_string())
 }
 
+/// The largest whole number the JS API takes where it takes one: 2²⁴, up
+/// to which every whole number is exact in f32 and f64 alike (the options'
+/// own checks then bound each one further).
+const MAX_WHOLE: f64 = 16_777_216.0;
+
+/// `value`, given to the JS API as `name`, as the whole number it must be.
+/// A JS number is a double, and wasm-bindgen's own conversion to an
+/// integer would wrap 2³² + 2 to 2 and cut 31.5 to 31; this refuses both.
+fn whole(name: &str, value: f64) -> Result<u32, JsError> {
+    if value.is_finite() && value.fract() == 0.0 && (0.0..=MAX_WHOLE).contains(&value) {
+        Ok(value as u32)
+    } else {
+        Err(JsError::new(&format!("{name} must be a whole number from 0 to {MAX_WHOLE}, not {value}")))
+    }
+}
+
 /// The expression in `spec`, with where it went wrong.
 fn parse(spec: &str) -> Result<Expression, JsError> {
-    Expression::parse(spec).map_err(|e| JsError::new(&format!("the expression {spec:?}: {e}")))
+    Expression::parse(spec).map_err(|e| JsError::new(&format!("the expression {}: {e}", quoted(spec))))
 }
 
 #[wasm_bindgen]
@@ -103,7 +119,7 @@ impl Face {
     #[wasm_bindgen(js_name = setExpression)]
     pub fn set_expression(&mut self, spec: &str) -> Result<(), JsError> {
         let state = parse(spec)?;
-        self.show(&state).map_err(|e| JsError::new(&format!("the expression {spec:?}: {e}")))?;
+        self.show(&state).map_err(|e| JsError::new(&format!("the expression {}: {e}", quoted(spec))))?;
         self.target = state;
         self.morph = None;
         Ok(())
@@ -117,7 +133,7 @@ impl Face {
     pub fn animate_to(&mut self, spec: &str, duration: f64, easing: &str, now: f64) -> Result<(), JsError> {
         let to = parse(spec)?;
         let easing: Easing = easing.parse().map_err(js_error)?;
-        self.rig.face(&to).map_err(|e| JsError::new(&format!("the expression {spec:?}: {e}")))?;
+        self.rig.face(&to).map_err(|e| JsError::new(&format!("the expression {}: {e}", quoted(spec))))?;
         let from = self.current(now);
         let timeline = Timeline::morph(from, to.clone(), duration, easing).map_err(js_error)?;
         self.target = to;
@@ -166,14 +182,18 @@ impl Face {
     #[wasm_bindgen(js_name = setParameters)]
     pub fn set_parameters(
         &mut self,
-        modes: usize,
+        modes: f64,
         a: f64,
-        nu: usize,
-        nv: usize,
-        order: Option<u32>,
+        nu: f64,
+        nv: f64,
+        order: Option<f64>,
         tangents: Option<String>,
     ) -> Result<(), JsError> {
-        let order = order.map_or(Ok(DEFAULT_ORDER), Order::try_from).map_err(js_error)?;
+        let (modes, nu, nv) = (whole("modes", modes)? as usize, whole("nu", nu)? as usize, whole("nv", nv)? as usize);
+        let order = match order {
+            None => DEFAULT_ORDER,
+            Some(n) => Order::try_from(whole("order", n)?).map_err(js_error)?,
+        };
         let tangents = tangents.map_or(Ok(DEFAULT_TANGENTS), |name| name.parse()).map_err(js_error)?;
         let options = SolverOptions::default().with_order(order).with_tangents(tangents).with_modes(modes).with_a(a);
         self.rerig(&options, &MeshOptions::default().with_grid(nu, nv))
@@ -184,7 +204,8 @@ impl Face {
     /// 0.5, C2 tangents); keeping N, nu × nv and the expression. On an
     /// error nothing changes.
     #[wasm_bindgen(js_name = setOrder)]
-    pub fn set_order(&mut self, order: u32) -> Result<(), JsError> {
+    pub fn set_order(&mut self, order: f64) -> Result<(), JsError> {
+        let order = whole("order", order)?;
         let (modes, mesh_options) = (self.rig.mesher().options().modes, self.rig.mesher().mesh_options().clone());
         let options = match Order::try_from(order).map_err(js_error)? {
             Order::Fourth => SolverOptions::paper(),

@@ -70,6 +70,25 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glT
       glb: [...face.toGlb().subarray(0, 4)].map((b) => String.fromCharCode(b)).join(''),
       glbOf: meshToGlb(positions, normals, uvs, indices, face.name).join() === face.toGlb().join(),
       glbError: (() => { try { meshToGlb(positions, normals, uvs.subarray(2), indices, 'x'); } catch (e) { return e.message; } })(),
+      // Issue 17: refused, each with a message naming what was wrong, fast,
+      // and the same face still works after each.
+      refused: [
+        () => face.setParameters(3, 1, 4294967298, 41),
+        () => face.setParameters(3, 1, 31.5, 41),
+        () => face.setParameters(3, 1, 4097, 4097),
+        () => face.setParameters(NaN, 1, 31, 41),
+        () => face.setParameters(3, 1, 31, 41, 6.5),
+        () => face.setOrder(-4),
+        () => face.setExpression('a'.repeat(1 << 20)),
+        () => face.setExpression('smile:' + '9'.repeat(4000)),
+      ].map((call) => {
+        const t0 = performance.now();
+        let message = null;
+        try { call(); } catch (e) { message = e.message; }
+        const ms = performance.now() - t0;
+        face.setExpression('smile:0.5');
+        return { message, ms, works: face.expression === 'smile:0.5' && face.mesh().positions.length === 3 * face.vertexCount, grid: [face.nu, face.nv] };
+      }),
     }));`);
   const r = JSON.parse(sh('node', ['main.js'], dir));
   assert.match(r.info, /solver$/);
@@ -91,6 +110,15 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glT
   assert.equal(r.glb, 'glTF');
   assert.ok(r.glbOf, 'meshToGlb of the face\'s arrays is its toGlb');
   assert.match(r.glbError, /texture coordinates/);
+  const wanted = [/nu must be a whole number/, /nu must be a whole number/, /at most 262144 points per patch/, /modes must be a whole number/, /order must be a whole number/, /order must be a whole number/, /1048576 bytes long/, /intensity of smile/];
+  r.refused.forEach((o, k) => {
+    assert.match(o.message ?? 'accepted', wanted[k], `refused call ${k}`);
+    assert.ok(o.message.length < 300, `refused call ${k}: a ${o.message.length}-character message`);
+    assert.ok(o.works, `after refused call ${k} the same face still works`);
+    assert.deepEqual(o.grid, [31, 41], `refused call ${k} changed nothing`);
+  });
+  // A generous ceiling, not a benchmark: the megabyte expression took 10.6 s.
+  assert.ok(r.refused.every((o) => o.ms < 1000), JSON.stringify(r.refused.map((o) => o.ms)));
 });
 
 test('the hand-written declarations name every method of every wasm build, and none they lack', () => {

@@ -23,7 +23,7 @@ export declare class Face {
   /** Whether a morph is under way. */
   readonly animating: boolean;
   readonly vertexCount: number;
-  /** Sets the expression at once; throws (and changes nothing) for a bad string or a state whose curves would cross. */
+  /** Sets the expression at once; throws (and changes nothing) for a bad string (at most 16 KiB) or a state whose curves would cross. */
   setExpression(spec: string): void;
   /** Morphs to `spec` over `duration` seconds with a CSS easing, from time `now` (s, the clock given to `tick`). */
   animateTo(spec: string, duration: number, easing: string, now: number): void;
@@ -36,7 +36,9 @@ export declare class Face {
   /**
    * Re-rigs for Fourier modes N, the PDE's a, nu × nv points per patch, and the PDE's order (4, or 6 by
    * default) with, at order 6, its tangent scheme ("c2" by default, "central" or "spline"), keeping the
-   * expression; throws (and changes nothing) for a bad one.
+   * expression; throws (and changes nothing) for a bad one. `modes`, `nu`, `nv` and `order` must be whole
+   * numbers (31.5 or 2³² + 2 is refused, not rounded or wrapped); nu and nv run from 2 to 4097, at most
+   * 512 × 512 points per patch in all.
    */
   setParameters(modes: number, a: number, nu: number, nv: number, order?: 4 | 6, tangents?: 'c2' | 'central' | 'spline'): void;
   /** Re-rigs at order 4 with the paper's configuration (a = 1), or at order 6 with the default (a = 0.5), keeping N, nu × nv and the expression. */
