@@ -319,11 +319,11 @@ pub(crate) mod tests {
     use crate::face::{self, ModelMeta};
     use crate::pde::{MeshOptions, SolverOptions};
 
-    /// A face of straight lines: point i of curve j at `((i − 12) + 0.1 j, j, 10)`.
+    /// A face of straight lines: point i of curve j at `((i − 12) + 0.1 j,
+    /// j, 10 + 0.02 j)` (tilted back a little: a model is never flat).
     pub(crate) fn grid_face() -> FaceModel {
-        let curves = (1..=CURVES)
-            .map(|j| std::array::from_fn(|k| DVec3::new((k as f64 + 1.0 - 12.0) + 0.1 * j as f64, j as f64, 10.0)))
-            .collect();
+        let point = |i: f64, j: f64| DVec3::new((i - 12.0) + 0.1 * j, j, 10.0 + 0.02 * j);
+        let curves = (1..=CURVES).map(|j| std::array::from_fn(|k| point(k as f64 + 1.0, j as f64))).collect();
         FaceModel::new(ModelMeta::default(), 0.0, curves).unwrap()
     }
 

@@ -105,24 +105,24 @@ mod tests {
 
     #[test]
     fn smile_and_frown_by_hand() {
-        // The grid face: x = (i − 12) + 0.1 j, y = j, z = 10.
+        // The grid face: x = (i − 12) + 0.1 j, y = j, z = 10 + 0.02 j.
         let f = grid_face();
         let smile = smile_or_frown(&f, true);
         // j = 4, i = 12: s = 1; x: 0.2 · 0.1; y: 0.2 · |11 − 4|; z: |12 − 12| = 0.
         let d = smile[3][11];
         assert!(close(d.x, 0.02) && close(d.y, 1.4) && close(d.z, 0.0), "{d}");
-        // j = 10, i = 9: s = sin(3π/4); y: 0.75 s · 1; z: 0.1 · 3/6 · 10.
+        // j = 10, i = 9: s = sin(3π/4); y: 0.75 s · 1; z: 0.1 · 3/6 · 10.2.
         let s = (3.0 * PI / 4.0).sin();
         let d = smile[9][8];
-        assert!(close(d.y, 0.75 * s) && close(d.z, 0.5), "{d}");
-        // At the mouth's corners the sine is zero: only z moves.
+        assert!(close(d.y, 0.75 * s) && close(d.z, 0.1 * 0.5 * 10.2), "{d}");
+        // At the mouth's corners the sine is zero: only z moves (j = 6: z = 10.12).
         let d = smile[5][5];
-        assert!(close(d.x, 0.0) && close(d.y, 0.0) && close(d.z, 0.1 * 10.0), "{d}");
+        assert!(close(d.x, 0.0) && close(d.y, 0.0) && close(d.z, 0.1 * 10.12), "{d}");
         // The frown pulls y down, with its own factors, and pushes z back.
         let frown = smile_or_frown(&f, false);
         let d = frown[3][11];
         assert!(close(d.y, -0.55 * 7.0) && close(d.z, 0.0), "{d}");
-        assert!(close(frown[9][8].z, -0.05 * 3.0 / 6.0 * 10.0));
+        assert!(close(frown[9][8].z, -0.05 * 3.0 / 6.0 * 10.2));
         // Only curves 4..10 and points 6..18 move.
         assert_eq!(smile[2], [DVec3::ZERO; POINTS]);
         assert_eq!(smile[10], [DVec3::ZERO; POINTS]);
@@ -144,9 +144,9 @@ mod tests {
     fn brow_raise_by_hand_and_the_left_mirrors_the_right() {
         let f = grid_face();
         let right = brow_raise(&f, false);
-        // j = 23, i = 7: sin(3π/5) · 0.85 · 1; z: 0.01 · 3/5 · 10.
+        // j = 23, i = 7: sin(3π/5) · 0.85 · 1; z: 0.01 · 3/5 · 10.46.
         let d = right[22][6];
-        assert!(close(d.y, 0.85 * (3.0 * PI / 5.0).sin()) && close(d.z, 0.06), "{d}");
+        assert!(close(d.y, 0.85 * (3.0 * PI / 5.0).sin()) && close(d.z, 0.01 * 0.6 * 10.46), "{d}");
         assert!(close(right[22][9].y, 0.0), "i = 10: sin 0");
         let left = brow_raise(&f, true);
         for j in 22..26 {

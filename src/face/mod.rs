@@ -7,7 +7,8 @@ mod model;
 mod test_face;
 
 pub use model::{
-    FaceCurve, FaceModel, ModelError, ModelMeta, CURVES, FORMAT, FORMAT_VERSION, MIDLINE_POINT, POINTS, SAMPLES,
+    FaceCurve, FaceModel, ModelError, ModelMeta, COINCIDENT_TOLERANCE, CURVES, FLAT_TOLERANCE, FORMAT, FORMAT_VERSION,
+    MAX_COORDINATE, MIDLINE_POINT, POINTS, SAMPLES,
 };
 pub use test_face::analytic_test_face;
 

@@ -52,13 +52,38 @@ pub enum ModelError {
     CoordinateCount { curve: usize, point: usize, found: usize },
     #[error("curve {curve}, point {point}: coordinate {axis} is not finite ({value})")]
     NonFinite { curve: usize, point: usize, axis: char, value: f64 },
+    #[error("curve {curve}, point {point}: coordinate {axis} is {value:e}, beyond ±{MAX_COORDINATE:e} (a face is tens of centimetres)")]
+    TooLarge { curve: usize, point: usize, axis: char, value: f64 },
     #[error("z_mirror is not finite ({z_mirror})")]
     NonFiniteMirror { z_mirror: f64 },
+    #[error("z_mirror is {z_mirror:e}, beyond ±{MAX_COORDINATE:e}")]
+    MirrorTooLarge { z_mirror: f64 },
+    #[error("the face is flat along {axis}: its points span {extent} there, under {FLAT_TOLERANCE} of the face's size {size}")]
+    Flat { axis: char, extent: f64, size: f64 },
+    #[error("curve {curve} coincides with curve {below}: no point of one is {gap} or more from the same point of the other, under {COINCIDENT_TOLERANCE} of the face's size {size}")]
+    Coincident { curve: usize, below: usize, gap: f64, size: f64 },
     #[error("curve {curve}, point {point} lies at z = {z}, not in front of the mirror plane z_mirror = {z_mirror}; the plane must lie behind every face point")]
     MirrorNotBehind { curve: usize, point: usize, z: f64, z_mirror: f64 },
     #[error("curve {curve} is not above curve {below} on the midline (point {MIDLINE_POINT}: y = {y} after y = {below_y}); curves run from the chin (1) up to the forehead ({CURVES})")]
     NotAscending { curve: usize, below: usize, y: f64, below_y: f64 },
 }
+
+/// The largest coordinate (and `z_mirror`) a model may have, in absolute
+/// value: 10 km in the model's centimetres, far past any face, and small
+/// enough that every product the solver forms stays finite (a model with a
+/// coordinate of 1e308, valid JSON, gave a mesh of infinities).
+pub const MAX_COORDINATE: f64 = 1e6;
+
+/// A face whose points span less than this fraction of its size (the
+/// diagonal of their bounding box) along an axis is flat there: a face of
+/// zero width or depth, which would draw as nothing.
+pub const FLAT_TOLERANCE: f64 = 0.01;
+
+/// Two neighbouring curves whose points all lie within this fraction of
+/// the face's size of each other coincide: one curve given twice, where
+/// the patch between them would fold to nothing. (Curves may meet at some
+/// points, as closed lids and lips do; not at every point.)
+pub const COINCIDENT_TOLERANCE: f64 = 1e-4;
 
 /// A face: 28 generating curves, a mirror plane, and metadata. Always valid:
 /// every constructor checks it (see the format's "Validation").
@@ -164,12 +189,18 @@ impl FaceModel {
         if !self.z_mirror.is_finite() {
             return Err(ModelError::NonFiniteMirror { z_mirror: self.z_mirror });
         }
+        if self.z_mirror.abs() > MAX_COORDINATE {
+            return Err(ModelError::MirrorTooLarge { z_mirror: self.z_mirror });
+        }
         for (j, curve) in self.curves.iter().enumerate() {
             for (i, p) in curve.iter().enumerate() {
                 let (curve, point) = (j + 1, i + 1);
                 for (axis, value) in ['x', 'y', 'z'].into_iter().zip(p.to_array()) {
                     if !value.is_finite() {
                         return Err(ModelError::NonFinite { curve, point, axis, value });
+                    }
+                    if value.abs() > MAX_COORDINATE {
+                        return Err(ModelError::TooLarge { curve, point, axis, value });
                     }
                 }
                 if p.z <= self.z_mirror {
@@ -181,6 +212,18 @@ impl FaceModel {
             let (y, below_y) = (self.curves[j][MIDLINE_POINT - 1].y, self.curves[j - 1][MIDLINE_POINT - 1].y);
             if y <= below_y {
                 return Err(ModelError::NotAscending { curve: j + 1, below: j, y, below_y });
+            }
+        }
+        let (size, extent) = (self.size(), self.extent());
+        for (axis, extent) in ['x', 'y', 'z'].into_iter().zip(extent.to_array()) {
+            if extent < FLAT_TOLERANCE * size {
+                return Err(ModelError::Flat { axis, extent, size });
+            }
+        }
+        for j in 1..CURVES {
+            let gap = self.curves[j].iter().zip(&self.curves[j - 1]).map(|(a, b)| a.distance(*b)).fold(0.0, f64::max);
+            if gap < COINCIDENT_TOLERANCE * size {
+                return Err(ModelError::Coincident { curve: j + 1, below: j, gap, size });
             }
         }
         Ok(())
@@ -235,10 +278,15 @@ impl FaceModel {
 
     /// The size of the face: the diagonal of the face points' bounding box.
     pub fn size(&self) -> f64 {
+        self.extent().length()
+    }
+
+    /// The sides of the face points' bounding box.
+    pub fn extent(&self) -> DVec3 {
         let points = self.curves.iter().flatten();
         let lo = points.clone().fold(DVec3::splat(f64::INFINITY), |a, &p| a.min(p));
         let hi = points.fold(DVec3::splat(f64::NEG_INFINITY), |a, &p| a.max(p));
-        (hi - lo).length()
+        hi - lo
     }
 }
 
@@ -366,5 +414,58 @@ mod tests {
         assert!(err.to_string().contains("curve 21, point 4"), "{err}");
         let err = FaceModel::new(face.meta().clone(), f64::INFINITY, face.curves().to_vec()).unwrap_err();
         assert!(matches!(err, ModelError::NonFiniteMirror { .. }));
+    }
+
+    /// Issue 17: a coordinate of 1e308 is finite, valid JSON, and gave a
+    /// mesh of infinities; a face of 28 nearly identical curves, or of zero
+    /// width, drew a blank picture. Each is refused, naming where.
+    #[test]
+    fn models_too_large_flat_or_of_coinciding_curves_are_refused() {
+        let face = analytic_test_face();
+        let with = |edit: &dyn Fn(&mut Vec<FaceCurve>)| {
+            let mut curves = face.curves().to_vec();
+            edit(&mut curves);
+            FaceModel::new(face.meta().clone(), face.z_mirror(), curves)
+        };
+        let err = with(&|c| c[6][2].x = 1e308).unwrap_err();
+        assert!(matches!(err, ModelError::TooLarge { curve: 7, point: 3, axis: 'x', .. }), "{err}");
+        let err = FaceModel::new(face.meta().clone(), -2e6, face.curves().to_vec()).unwrap_err();
+        assert!(matches!(err, ModelError::MirrorTooLarge { .. }), "{err}");
+        // Through the JSON, as the CLI and the JS API read it.
+        let mut doc: serde_json::Value = serde_json::from_str(&face.to_json()).unwrap();
+        doc["curves"][0][0][1] = serde_json::json!(1e308);
+        let err = FaceModel::from_json(&doc.to_string()).unwrap_err();
+        assert!(err.to_string().contains("curve 1, point 1: coordinate y is 1e308"), "{err}");
+
+        // 28 copies of the midline curve, each 1e-9 above the last.
+        let first = face.curves()[0];
+        let err = with(&|c| {
+            for (j, curve) in c.iter_mut().enumerate() {
+                *curve = first.map(|p| p + DVec3::Y * (j as f64 * 1e-9));
+            }
+        })
+        .unwrap_err();
+        assert!(matches!(err, ModelError::Flat { axis: 'y', .. }), "{err}");
+        // Two neighbours one curve: the rest of the face keeps its size.
+        let err = with(&|c| c[9] = c[8].map(|p| p + DVec3::Y * 1e-6)).unwrap_err();
+        assert!(matches!(err, ModelError::Coincident { curve: 10, below: 9, .. }), "{err}");
+        // Curves that meet at some points, as closed lids do, are a face.
+        with(&|c| {
+            let below = c[8];
+            for (p, q) in c[9].iter_mut().zip(&below).take(12) {
+                *p = *q + DVec3::Y * 1e-6;
+            }
+        })
+        .unwrap();
+        // No width, or no depth.
+        for (axis, flatten) in [('x', 0), ('z', 2)] {
+            let err = with(&|c| {
+                for p in c.iter_mut().flatten() {
+                    p[flatten] = 1.0 + if flatten == 2 { face.z_mirror() } else { 0.0 };
+                }
+            })
+            .unwrap_err();
+            assert!(matches!(err, ModelError::Flat { axis: a, .. } if a == axis), "{axis}: {err}");
+        }
     }
 }
