@@ -343,3 +343,21 @@ fn a_failed_export_leaves_no_partial_file() {
     assert_eq!(left.len(), 3, "no temporary file is left beside the output: {left:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Issue 17: a 200 MB model file (of empty curves) took 1.85 GB to refuse;
+/// a model or landmark file over its bound is now refused by its length,
+/// before it is read.
+#[test]
+fn a_huge_model_or_landmark_file_is_refused_unread() {
+    let dir = std::env::temp_dir().join(format!("pdeface-huge-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let huge = dir.join("huge.json");
+    std::fs::File::create(&huge).unwrap().set_len(200 << 20).unwrap(); // sparse: no disk used
+    let huge_arg = huge.to_str().unwrap();
+    let err = stderr(&pdeface(&["mesh", "--model", huge_arg]));
+    assert!(err.contains("209715200 bytes long; at most 1048576 bytes are read"), "{err}");
+    let args = ["import", "--mesh", "scan.obj", "--landmarks", huge_arg, "-o", "x.json"];
+    let err = stderr(&pdeface(&args));
+    assert!(err.contains("cannot read the landmarks") && err.contains("at most 1048576 bytes"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -261,7 +261,7 @@ impl ModelArg {
         let neutral = match face::builtin(name) {
             Some(model) => model,
             None => {
-                let text = std::fs::read_to_string(name).with_context(|| {
+                let text = read_limited(Path::new(name), face::MAX_MODEL_BYTES).with_context(|| {
                     format!(
                         "cannot read the model file {name:?} (built-in models: {})",
                         face::BUILTIN_MODELS.join(", ")
@@ -291,6 +291,20 @@ impl OutputArg {
     }
 }
 
+/// The text of `path`, read only if it is at most `max` bytes long (its
+/// length is asked first, and no more than `max + 1` bytes are read in any
+/// case), so that a huge file is refused before it costs memory.
+fn read_limited(path: &Path, max: usize) -> Result<String> {
+    use std::io::Read;
+    let file = std::fs::File::open(path)?;
+    let length = file.metadata()?.len();
+    anyhow::ensure!(length <= max as u64, "it is {length} bytes long; at most {max} bytes are read");
+    let mut text = String::new();
+    file.take(max as u64 + 1).read_to_string(&mut text)?;
+    anyhow::ensure!(text.len() <= max, "it grew past {max} bytes while being read");
+    Ok(text)
+}
+
 /// Writes `path` whole or not at all: into a temporary file beside it,
 /// renamed into place once `write` has finished, so that a failure leaves
 /// no partial file (and a file already there as it was).
@@ -310,10 +324,11 @@ fn write_file(path: &std::path::Path, write: impl FnOnce(&mut dyn Write) -> Resu
 }
 
 fn import_scan(args: &ImportArgs) -> Result<()> {
-    let scan = import::Scan::read(&args.mesh)?;
-    let text = std::fs::read_to_string(&args.landmarks)
+    // The landmarks first: a bad one is found before the scan is read.
+    let text = read_limited(&args.landmarks, import::MAX_LANDMARK_BYTES)
         .with_context(|| format!("cannot read the landmarks {}", args.landmarks.display()))?;
     let landmarks = import::LandmarkSet::from_json(&text, &args.landmarks.display().to_string())?;
+    let scan = import::Scan::read(&args.mesh)?;
     let texture = if args.paint {
         None
     } else {

@@ -8,7 +8,7 @@ mod test_face;
 
 pub use model::{
     FaceCurve, FaceModel, ModelError, ModelMeta, COINCIDENT_TOLERANCE, CURVES, FLAT_TOLERANCE, FORMAT, FORMAT_VERSION,
-    MAX_COORDINATE, MIDLINE_POINT, POINTS, SAMPLES,
+    MAX_COORDINATE, MAX_MODEL_BYTES, MIDLINE_POINT, POINTS, SAMPLES,
 };
 pub use test_face::analytic_test_face;
 

@@ -38,6 +38,10 @@ pub struct ModelMeta {
 /// Why a face model was refused. Curves and points are numbered from 1.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ModelError {
+    #[error(
+        "the model is {bytes} bytes long; a model file is at most {MAX_MODEL_BYTES} bytes (a face's is about 40 KB)"
+    )]
+    DocumentTooLarge { bytes: usize },
     #[error("the model is not valid JSON of the expected shape, at line {line}, column {column}: {message}")]
     Json { line: usize, column: usize, message: String },
     #[error("the model's \"format\" is {found:?}; a face model says \"{FORMAT}\"")]
@@ -52,11 +56,11 @@ pub enum ModelError {
     CoordinateCount { curve: usize, point: usize, found: usize },
     #[error("curve {curve}, point {point}: coordinate {axis} is not finite ({value})")]
     NonFinite { curve: usize, point: usize, axis: char, value: f64 },
-    #[error("curve {curve}, point {point}: coordinate {axis} is {value:e}, beyond ±{MAX_COORDINATE:e} (a face is tens of centimetres)")]
+    #[error("curve {curve}, point {point}: coordinate {axis} is {value:?}, beyond ±{MAX_COORDINATE:?} (a face is tens of centimetres)")]
     TooLarge { curve: usize, point: usize, axis: char, value: f64 },
     #[error("z_mirror is not finite ({z_mirror})")]
     NonFiniteMirror { z_mirror: f64 },
-    #[error("z_mirror is {z_mirror:e}, beyond ±{MAX_COORDINATE:e}")]
+    #[error("z_mirror is {z_mirror:?}, beyond ±{MAX_COORDINATE:?}")]
     MirrorTooLarge { z_mirror: f64 },
     #[error("the face is flat along {axis}: its points span {extent} there, under {FLAT_TOLERANCE} of the face's size {size}")]
     Flat { axis: char, extent: f64, size: f64 },
@@ -67,6 +71,11 @@ pub enum ModelError {
     #[error("curve {curve} is not above curve {below} on the midline (point {MIDLINE_POINT}: y = {y} after y = {below_y}); curves run from the chin (1) up to the forehead ({CURVES})")]
     NotAscending { curve: usize, below: usize, y: f64, below_y: f64 },
 }
+
+/// The longest model document read, in bytes: 25 times a face's (about
+/// 40 KB), checked before it is parsed (a 200 MB file of empty curves took
+/// 1.9 GB to refuse, and trapped the widget's wasm at 450 MB).
+pub const MAX_MODEL_BYTES: usize = 1 << 20;
 
 /// The largest coordinate (and `z_mirror`) a model may have, in absolute
 /// value: 10 km in the model's centimetres, far past any face, and small
@@ -127,6 +136,9 @@ impl FaceModel {
     /// smaller) serde_json's faster parse can miss by a unit or two in the
     /// last place (at most 2 over the test's sweep of 200 000 numbers).
     pub fn from_json(text: &str) -> Result<Self, ModelError> {
+        if text.len() > MAX_MODEL_BYTES {
+            return Err(ModelError::DocumentTooLarge { bytes: text.len() });
+        }
         let doc: Document = serde_json::from_str(text).map_err(|e| ModelError::Json {
             line: e.line(),
             column: e.column(),

@@ -1,7 +1,10 @@
 //! Facial landmarks: reading them, and the rigid frame they define.
 //!
 //! Two formats are read:
-//! - menpo's `.ljson` (version 2) with the 68 points of the iBUG scheme. Its
+//! - menpo's `.ljson` with the 68 points of the iBUG scheme, in either of
+//!   its layouts: version 3's `groups` of named sets (the first of 68
+//!   points is read), or version 2's one set, `landmarks` and `labels` at
+//!   the top. Its
 //!   label groups (`chin`/`jaw`, the two `eye`s, the two `eyebrow`s, `nose`,
 //!   `mouth`) say which point is which feature, whatever the order of the
 //!   points; without labels the iBUG order is assumed (jaw 0–16, brows
@@ -179,9 +182,21 @@ impl Frame {
 const IBUG_SIZES: [(&str, usize); 7] =
     [("jaw", 17), ("eye", 6), ("eye", 6), ("brow", 5), ("brow", 5), ("nose", 9), ("mouth", 20)];
 
+/// The longest landmark file read, in bytes: a few hundred named points
+/// fit in a few kilobytes (menpo's 68 in 2 KB); checked before parsing.
+pub const MAX_LANDMARK_BYTES: usize = 1 << 20;
+
 impl LandmarkSet {
-    /// Reads a landmark file's text (`what` names it in errors).
+    /// Reads a landmark file's text (`what` names it in errors): menpo
+    /// `.ljson` in either layout (see the module's docs), or an object of
+    /// named points.
     pub fn from_json(text: &str, what: &str) -> Result<Self, ImportError> {
+        if text.len() > MAX_LANDMARK_BYTES {
+            return Err(ImportError::Landmarks {
+                path: what.into(),
+                message: format!("{} bytes long; a landmark file is at most {MAX_LANDMARK_BYTES} bytes", text.len()),
+            });
+        }
         let doc: Value = serde_json::from_str(text).map_err(|e| ImportError::Landmarks {
             path: what.into(),
             message: format!("not JSON, at line {}, column {}: {e}", e.line(), e.column()),
@@ -194,6 +209,13 @@ impl LandmarkSet {
                 .ok_or_else(|| bad("no landmark group of 68 points (the iBUG scheme)".into()))?;
             let points = point_list(&group["landmarks"]["points"]).expect("checked above");
             return ibug_groups(&points, group.get("labels")).map(LandmarkSet::Ibug).map_err(bad);
+        }
+        if let Some(points) = doc.get("landmarks").and_then(|l| point_list(&l["points"])) {
+            // menpo's version 2: one set, its labels beside it.
+            if points.len() != 68 {
+                return Err(bad(format!("{} landmarks; the iBUG scheme has 68", points.len())));
+            }
+            return ibug_groups(&points, doc.get("labels")).map(LandmarkSet::Ibug).map_err(bad);
         }
         let object = doc
             .as_object()
@@ -472,7 +494,32 @@ pub(crate) mod tests {
         if let Some(labels) = labels {
             group["labels"] = labels;
         }
-        json!({ "version": 2, "groups": { "LJSON": group } }).to_string()
+        json!({ "version": 3, "groups": { "LJSON": group } }).to_string()
+    }
+
+    /// Issue 17: menpo's version 2 layout, which the README says is read,
+    /// failed with 'the point "labels" is not [x, y, z]'. Both layouts now
+    /// give the same landmarks; a file over the bound is refused unread.
+    #[test]
+    fn both_ljson_layouts_are_read_and_a_huge_file_is_refused() {
+        let p = synthetic_ibug();
+        let groups = [(0..17, "chin"), (17..22, "reyebrow"), (22..27, "leyebrow"), (27..36, "nose"), (36..42, "reye")];
+        let groups = groups.into_iter().chain([(42..48, "leye"), (48..68, "mouth")]);
+        let labels: Vec<Value> =
+            groups.map(|(mask, label)| json!({ "label": label, "mask": mask.collect::<Vec<_>>() })).collect();
+        let labels = Value::from(labels);
+        let v3 = LandmarkSet::from_json(&ljson(&p, Some(labels.clone())), "v3").unwrap();
+        let points: Vec<[f64; 3]> = p.iter().map(|q| q.to_array()).collect();
+        let v2 = json!({ "version": 2, "landmarks": { "points": points }, "labels": labels }).to_string();
+        let v2 = LandmarkSet::from_json(&v2, "v2").unwrap();
+        let frame = Frame { rotation: DMat3::IDENTITY, origin: DVec3::ZERO, scale: 1.0 };
+        assert_eq!(v2.face_landmarks(&frame).unwrap(), v3.face_landmarks(&frame).unwrap());
+        let short = json!({ "version": 2, "landmarks": { "points": points[..60] } }).to_string();
+        let err = LandmarkSet::from_json(&short, "v2").unwrap_err().to_string();
+        assert!(err.contains("60 landmarks; the iBUG scheme has 68"), "{err}");
+        let huge = " ".repeat(MAX_LANDMARK_BYTES + 1);
+        let err = LandmarkSet::from_json(&huge, "huge").unwrap_err().to_string();
+        assert!(err.contains("a landmark file is at most 1048576 bytes"), "{err}");
     }
 
     fn close(a: DVec3, b: DVec3) -> bool {

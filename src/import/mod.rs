@@ -27,7 +27,9 @@ use crate::pde::{MeshOptions, SolveError, SolverOptions};
 
 pub use bake::{bake, mouth_strip, patch_at, texel_uv, DEFAULT_TEXTURE_SIZE, MOUTH_INTERIOR};
 pub use index::{ScanIndex, ScanPoint};
-pub use landmarks::{FaceLandmarks, Frame, IbugGroups, LandmarkSet, Units, OPTIONAL_NAMES, REQUIRED_NAMES};
+pub use landmarks::{
+    FaceLandmarks, Frame, IbugGroups, LandmarkSet, Units, MAX_LANDMARK_BYTES, OPTIONAL_NAMES, REQUIRED_NAMES,
+};
 pub use layout::{
     climbs_steadily, curve_heights, monotone_cubic, side_sigma, unsteady_patches, CurveHeights, CHEEK_BLEND_DEGREES,
     CHEEK_CURVES, DEFAULT_SIDE_SMOOTHING, HALF_LIP_GAP, SIDE_BLEND_DEGREES,

@@ -32,11 +32,12 @@ impl Scan {
         source: &Path,
     ) -> Result<Self, ImportError> {
         let path = source.to_path_buf();
-        if uvs.is_empty() {
-            return Err(ImportError::NoTextureCoordinates { path });
-        }
+        // No triangles first: without faces an OBJ's vt lines reach no vertex.
         if triangles.is_empty() || positions.is_empty() {
             return Err(ImportError::EmptyMesh { path });
+        }
+        if uvs.is_empty() {
+            return Err(ImportError::NoTextureCoordinates { path });
         }
         if uvs.len() != positions.len() {
             return Err(ImportError::Mesh {
@@ -133,6 +134,9 @@ impl Scan {
             let mesh = &model.mesh;
             let base = positions.len() as u32;
             let vertices = mesh.positions.len() / 3;
+            if mesh.indices.is_empty() {
+                continue; // points or lines only: nothing of a surface
+            }
             if mesh.texcoords.len() / 2 != vertices {
                 return Err(ImportError::NoTextureCoordinates { path: path.to_path_buf() });
             }
@@ -382,9 +386,11 @@ mod tests {
         let err = Scan::from_obj(Path::new("/no/such/scan.obj")).unwrap_err();
         assert!(matches!(err, ImportError::Mesh { .. }) && err.to_string().contains("/no/such/scan.obj"), "{err}");
         let path = write("empty.obj", "# nothing\n");
-        assert!(matches!(
-            Scan::from_obj(&path),
-            Err(ImportError::NoTextureCoordinates { .. } | ImportError::EmptyMesh { .. })
-        ));
+        assert!(matches!(Scan::from_obj(&path), Err(ImportError::EmptyMesh { .. })));
+        // Issue 17: points with texture coordinates but no face said "no
+        // texture coordinates (vt)"; what it lacks is triangles.
+        let path = write("points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n");
+        let err = Scan::from_obj(&path).unwrap_err();
+        assert!(matches!(err, ImportError::EmptyMesh { .. }) && err.to_string().contains("no triangles"), "{err}");
     }
 }

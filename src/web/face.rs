@@ -84,8 +84,18 @@ impl Face {
 
     /// A face from a model file's text (the JSON of `src/face/FORMAT.md`).
     #[wasm_bindgen(js_name = fromJson)]
-    pub fn from_json(text: &str) -> Result<Face, JsError> {
-        let model = FaceModel::from_json(text).map_err(|e| JsError::new(&format!("the model is invalid: {e}")))?;
+    pub fn from_json(text: js_sys::JsString) -> Result<Face, JsError> {
+        // Measured before the text is copied into wasm memory: each UTF-16
+        // unit is a byte or more of UTF-8.
+        if text.length() as usize > face::MAX_MODEL_BYTES {
+            return Err(JsError::new(&format!(
+                "the model is invalid: it is {} characters long; a model file is at most {} bytes",
+                text.length(),
+                face::MAX_MODEL_BYTES
+            )));
+        }
+        let text = String::from(text);
+        let model = FaceModel::from_json(&text).map_err(|e| JsError::new(&format!("the model is invalid: {e}")))?;
         Face::of(model)
     }
 

@@ -81,6 +81,7 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glT
         () => face.setOrder(-4),
         () => face.setExpression('a'.repeat(1 << 20)),
         () => face.setExpression('smile:' + '9'.repeat(4000)),
+        () => Face.fromJson(' '.repeat(200 << 20)),
       ].map((call) => {
         const t0 = performance.now();
         let message = null;
@@ -110,7 +111,7 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glT
   assert.equal(r.glb, 'glTF');
   assert.ok(r.glbOf, 'meshToGlb of the face\'s arrays is its toGlb');
   assert.match(r.glbError, /texture coordinates/);
-  const wanted = [/nu must be a whole number/, /nu must be a whole number/, /at most 262144 points per patch/, /modes must be a whole number/, /order must be a whole number/, /order must be a whole number/, /1048576 bytes long/, /intensity of smile/];
+  const wanted = [/nu must be a whole number/, /nu must be a whole number/, /at most 262144 points per patch/, /modes must be a whole number/, /order must be a whole number/, /order must be a whole number/, /1048576 bytes long/, /intensity of smile/, /at most 1048576 bytes/];
   r.refused.forEach((o, k) => {
     assert.match(o.message ?? 'accepted', wanted[k], `refused call ${k}`);
     assert.ok(o.message.length < 300, `refused call ${k}: a ${o.message.length}-character message`);
