@@ -19,6 +19,8 @@ mod rig;
 
 use std::fmt;
 
+use glam::DVec3;
+
 use crate::face::{FaceModel, ModelError, CURVES, POINTS};
 
 pub use animation::{Blinker, Easing, Keyframe, Timeline};
@@ -49,6 +51,8 @@ pub enum ExprError {
     Invalid(ModelError),
     #[error("the expression moves curve {curve} down through curve {below} at point {point}; lower some intensities")]
     Crossing { curve: usize, below: usize, point: usize },
+    #[error("the expression folds curve {curve} over curve {below} between points {point} and {}, seen from the front; lower some intensities", point + 1)]
+    Fold { curve: usize, below: usize, point: usize },
 }
 
 /// The longest expression string [`Expression::parse`] reads, in bytes:
@@ -255,7 +259,62 @@ pub(crate) fn moved(neutral: &FaceModel, d: &Displacement) -> Result<FaceModel, 
             }
         }
     }
+    if let Some((below, point)) = folded(neutral, &face) {
+        return Err(ExprError::Fold { curve: below + 1, below, point });
+    }
     Ok(face)
+}
+
+/// The curves whose strips [`folded`] checks: 4 to 11, the mouth's, where
+/// the sideways movements are (the lip corners, the jaw's and the lower
+/// lip's shifts).
+const MOUTH_CURVES: std::ops::RangeInclusive<usize> = 4..=11;
+
+/// Where the strip between two neighbouring curves of the mouth turns over
+/// seen from the front, as `(curve below, point)` (from 1), if it does
+/// anywhere: a triangle of the quad between points i and i + 1 of curves
+/// j and j + 1, projected on the (x, y) plane, has its area change sign
+/// from `neutral` to `face` and grow past `FOLD` of its neutral area the
+/// other way. Only triangles facing the viewer in the neutral face are
+/// taken (their projection over `FACING` of their area): towards the sides
+/// the strips turn edge-on, and there a sign means nothing. The midline
+/// check above looks along y alone; this finds the lip line's curves
+/// crossing sideways (a lip corner pulled one way while the jaw or the
+/// lower lip shifts the other), which showed as a kink. Ours: on the mouth
+/// alone, since there the face's controls move sideways; elsewhere (the
+/// chin's corners of a mask-like scan) a projected flip of a strip that
+/// turns away is no fold one sees.
+fn folded(neutral: &FaceModel, face: &FaceModel) -> Option<(usize, usize)> {
+    const FACING: f64 = 0.2;
+    const FOLD: f64 = 0.1;
+    let area = |a: DVec3, b: DVec3, c: DVec3| {
+        let n = (b - a).cross(c - a);
+        (n.z, n.length())
+    };
+    for below in *MOUTH_CURVES.start()..*MOUTH_CURVES.end() {
+        for point in 1..POINTS {
+            let corners = |f: &FaceModel| {
+                [
+                    f.point(below, point),
+                    f.point(below, point + 1),
+                    f.point(below + 1, point + 1),
+                    f.point(below + 1, point),
+                ]
+            };
+            let (n, m) = (corners(neutral), corners(face));
+            for [a, b, c] in [[0, 1, 2], [0, 2, 3]] {
+                let (front, whole) = area(n[a], n[b], n[c]);
+                if front.abs() <= FACING * whole {
+                    continue;
+                }
+                let (moved, _) = area(m[a], m[b], m[c]);
+                if moved / front < -FOLD {
+                    return Some((below, point));
+                }
+            }
+        }
+    }
+    None
 }
 
 impl fmt::Display for Expression {
@@ -459,7 +518,9 @@ pub(crate) mod tests {
             // blended fit as of the moved curves' fit.
             let mut rig = Rig::new(&james, &options, &mesh_options).unwrap();
             let mut solver = face::FaceMesher::new(&options, &mesh_options).unwrap();
-            for text in ["", "smile:0.8, au2-left:0.5, blink", "surprise", "paper-smile:0.7, lip-shift-left", "fear"] {
+            for text in
+                ["", "smile:0.8, au2-left:0.5, blink", "surprise", "paper-smile:0.7, lip-shift-left:0.4", "fear"]
+            {
                 let state = Expression::parse(text).unwrap();
                 let blended = rig.mesh(&state).unwrap();
                 let solved = solver.mesh(&state.apply(&james).unwrap()).unwrap();
@@ -500,6 +561,53 @@ pub(crate) mod tests {
         let d = state.displacement(&james);
         for (j, flag) in rig.moved_curves(&state).iter().enumerate() {
             assert_eq!(*flag, d[j].iter().any(|p| *p != DVec3::ZERO), "curve {}", j + 1);
+        }
+    }
+
+    /// Issue 17: the midline check looks along y alone, and let through
+    /// lip-line curves 7 and 8 crossing sideways (a kink in the render):
+    /// one lip corner pulled (`au12-right`) while the jaw shifts the other
+    /// way (`au30-left`), or the lower lip does. Refused now; no control
+    /// alone at full intensity folds, on either face.
+    #[test]
+    fn lip_lines_crossing_seen_from_the_front_are_refused() {
+        for model in ["james", "mediapipe-canonical"] {
+            let neutral = face::builtin(model).unwrap();
+            for text in ["au12-right, au30-left", "au15-left, lip-shift-left", "au12-left, lip-shift-right"] {
+                let err = Expression::parse(text).unwrap().apply(&neutral).unwrap_err();
+                assert!(matches!(err, ExprError::Fold { curve: 8, below: 7, .. }), "{model}, {text}: {err}");
+                assert!(err.to_string().contains("seen from the front"), "{err}");
+            }
+            // No control alone, and no name (presets, emotions, ARKit) alone.
+            let names = Control::all().map(|c| c.name()).chain(Name::all().map(|n| n.as_str()));
+            for name in names {
+                let state = Expression::parse(name).unwrap();
+                let folds = matches!(state.apply(&neutral), Err(ExprError::Fold { .. }));
+                assert!(!folds, "{model}: {name} alone folds");
+            }
+            // The pairs of controls that fold, at full and at half strength:
+            // only the mouth's sideways ones, fewer at half.
+            let controls: Vec<Control> = Control::all().collect();
+            let folding = |t: f64| {
+                let mut pairs = Vec::new();
+                for (k, a) in controls.iter().enumerate() {
+                    for b in &controls[k + 1..] {
+                        let state = Expression::parse(&format!("{}:{t}, {}:{t}", a.name(), b.name())).unwrap();
+                        if matches!(state.apply(&neutral), Err(ExprError::Fold { .. })) {
+                            pairs.push(format!("{}, {}", a.name(), b.name()));
+                        }
+                    }
+                }
+                pairs
+            };
+            let (full, half) = (folding(1.0), folding(0.5));
+            let sideways = ["au30", "lip-shift"];
+            assert!(full.iter().all(|p| sideways.iter().any(|s| p.contains(s))), "{model}: {full:?}");
+            assert!(half.len() < full.len() && half.iter().all(|p| full.contains(p)), "{model}: {half:?}");
+            // The same movements, the same way, or at half strength, pass.
+            for text in ["au12-right, au30-right", "au12-right:0.5, au30-left:0.5"] {
+                Expression::parse(text).unwrap().apply(&neutral).unwrap_or_else(|e| panic!("{model}, {text}: {e}"));
+            }
         }
     }
 
