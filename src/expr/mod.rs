@@ -571,7 +571,8 @@ pub(crate) mod tests {
     /// alone at full intensity folds, on either face.
     #[test]
     fn lip_lines_crossing_seen_from_the_front_are_refused() {
-        for model in ["james", "mediapipe-canonical"] {
+        // The scanned faces (mediapipe-canonical only with its feature).
+        for model in face::BUILTIN_MODELS.iter().filter(|&&m| m != "analytic-test-face") {
             let neutral = face::builtin(model).unwrap();
             for text in ["au12-right, au30-left", "au15-left, lip-shift-left", "au12-left, lip-shift-right"] {
                 let err = Expression::parse(text).unwrap().apply(&neutral).unwrap_err();

@@ -5,7 +5,7 @@
 use js_sys::{Float32Array, Object, Reflect, Uint32Array};
 use wasm_bindgen::prelude::*;
 
-use crate::expr::{quoted, Blinker, Easing, ExprError, Expression, Rig, Timeline};
+use crate::expr::{quoted, Blinker, Easing, ExprError, Expression, Rig, Timeline, MAX_EXPRESSION_LENGTH, QUOTED_CHARS};
 use crate::face::{self, FaceMesher, FaceModel};
 #[cfg(feature = "gltf-export")]
 use crate::pde::{write_glb, GlbTexture, MeshArrays};
@@ -65,6 +65,22 @@ fn whole(name: &str, value: f64) -> Result<u32, JsError> {
     }
 }
 
+/// The text of an expression given from JS, its length checked before the
+/// string is copied into wasm memory (a megabyte's copy alone took 37 ms).
+fn expression_text(spec: &js_sys::JsString) -> Result<String, JsError> {
+    if !spec.is_string() {
+        return Err(JsError::new("the expression must be a string"));
+    }
+    let length = spec.length() as usize;
+    if length > MAX_EXPRESSION_LENGTH {
+        let start = String::from(spec.slice(0, QUOTED_CHARS as u32));
+        return Err(JsError::new(&format!(
+            "the expression starting {start:?} is {length} characters long; the longest read is {MAX_EXPRESSION_LENGTH} bytes"
+        )));
+    }
+    Ok(String::from(spec))
+}
+
 /// The expression in `spec`, with where it went wrong.
 fn parse(spec: &str) -> Result<Expression, JsError> {
     Expression::parse(spec).map_err(|e| JsError::new(&format!("the expression {}: {e}", quoted(spec))))
@@ -85,6 +101,9 @@ impl Face {
     /// A face from a model file's text (the JSON of `src/face/FORMAT.md`).
     #[wasm_bindgen(js_name = fromJson)]
     pub fn from_json(text: js_sys::JsString) -> Result<Face, JsError> {
+        if !text.is_string() {
+            return Err(JsError::new("the model is invalid: it must be given as a string of JSON"));
+        }
         // Measured before the text is copied into wasm memory: each UTF-16
         // unit is a byte or more of UTF-8.
         if text.length() as usize > face::MAX_MODEL_BYTES {
@@ -127,9 +146,10 @@ impl Face {
     /// Sets the expression at once (stopping a morph). On an error (a bad
     /// string, or a state whose curves would cross) nothing changes.
     #[wasm_bindgen(js_name = setExpression)]
-    pub fn set_expression(&mut self, spec: &str) -> Result<(), JsError> {
-        let state = parse(spec)?;
-        self.show(&state).map_err(|e| JsError::new(&format!("the expression {}: {e}", quoted(spec))))?;
+    pub fn set_expression(&mut self, spec: js_sys::JsString) -> Result<(), JsError> {
+        let spec = expression_text(&spec)?;
+        let state = parse(&spec)?;
+        self.show(&state).map_err(|e| JsError::new(&format!("the expression {}: {e}", quoted(&spec))))?;
         self.target = state;
         self.morph = None;
         Ok(())
@@ -140,10 +160,11 @@ impl Face {
     /// starting at `now` (seconds, the clock later given to `tick`). The
     /// target is checked first; on an error nothing changes.
     #[wasm_bindgen(js_name = animateTo)]
-    pub fn animate_to(&mut self, spec: &str, duration: f64, easing: &str, now: f64) -> Result<(), JsError> {
-        let to = parse(spec)?;
+    pub fn animate_to(&mut self, spec: js_sys::JsString, duration: f64, easing: &str, now: f64) -> Result<(), JsError> {
+        let spec = expression_text(&spec)?;
+        let to = parse(&spec)?;
         let easing: Easing = easing.parse().map_err(js_error)?;
-        self.rig.face(&to).map_err(|e| JsError::new(&format!("the expression {}: {e}", quoted(spec))))?;
+        self.rig.face(&to).map_err(|e| JsError::new(&format!("the expression {}: {e}", quoted(&spec))))?;
         let from = self.current(now);
         let timeline = Timeline::morph(from, to.clone(), duration, easing).map_err(js_error)?;
         self.target = to;

@@ -82,6 +82,8 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glT
         () => face.setExpression('a'.repeat(1 << 20)),
         () => face.setExpression('smile:' + '9'.repeat(4000)),
         () => Face.fromJson(' '.repeat(200 << 20)),
+        () => face.setExpression(42),
+        () => Face.fromJson({}),
       ].map((call) => {
         const t0 = performance.now();
         let message = null;
@@ -111,14 +113,15 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glT
   assert.equal(r.glb, 'glTF');
   assert.ok(r.glbOf, 'meshToGlb of the face\'s arrays is its toGlb');
   assert.match(r.glbError, /texture coordinates/);
-  const wanted = [/nu must be a whole number/, /nu must be a whole number/, /at most 262144 points per patch/, /modes must be a whole number/, /order must be a whole number/, /order must be a whole number/, /1048576 bytes long/, /intensity of smile/, /at most 1048576 bytes/];
+  const wanted = [/nu must be a whole number/, /nu must be a whole number/, /at most 262144 points per patch/, /modes must be a whole number/, /order must be a whole number/, /order must be a whole number/, /1048576 characters long/, /intensity of smile/, /at most 1048576 bytes/, /must be a string/, /must be given as a string/];
   r.refused.forEach((o, k) => {
     assert.match(o.message ?? 'accepted', wanted[k], `refused call ${k}`);
     assert.ok(o.message.length < 300, `refused call ${k}: a ${o.message.length}-character message`);
     assert.ok(o.works, `after refused call ${k} the same face still works`);
     assert.deepEqual(o.grid, [31, 41], `refused call ${k} changed nothing`);
   });
-  // A generous ceiling, not a benchmark: the megabyte expression took 10.6 s.
+  // A generous ceiling, not a benchmark: the megabyte expression took 10.6 s
+  // (now well under a millisecond: its length is read before it is copied).
   assert.ok(r.refused.every((o) => o.ms < 1000), JSON.stringify(r.refused.map((o) => o.ms)));
 });
 
