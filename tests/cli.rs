@@ -25,6 +25,17 @@ fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
     path
 }
 
+/// A folder `pdeface-{name}-{pid}` holding james's model as `face.json`,
+/// naming its texture `face.jpg` (not there yet).
+fn james_in_a_folder(name: &str) -> (std::path::PathBuf, std::path::PathBuf) {
+    let dir = std::env::temp_dir().join(format!("pdeface-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let model = dir.join("face.json");
+    let text = include_str!("../src/face/models/james/james.json").replace("\"james.jpg\"", "\"face.jpg\"");
+    std::fs::write(&model, text).unwrap();
+    (dir, model)
+}
+
 #[test]
 fn curves_prints_28_curves_of_23_points_and_the_mirror() {
     let doc = json(&pdeface(&["curves", "--model", "analytic-test-face"]));
@@ -208,11 +219,7 @@ fn the_expression_list_gives_facs_numbers_sides_and_other_names() {
 
 #[test]
 fn render_writes_a_png_and_finds_a_model_files_texture_beside_it() {
-    let dir = std::env::temp_dir().join(format!("pdeface-render-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let model = dir.join("face.json");
-    let text = include_str!("../src/face/models/james/james.json").replace("\"james.jpg\"", "\"face.jpg\"");
-    std::fs::write(&model, text).unwrap();
+    let (dir, model) = james_in_a_folder("render");
     let png = dir.join("face.png");
     let (model_arg, png_arg) = (model.to_str().unwrap(), png.to_str().unwrap());
 
@@ -317,11 +324,7 @@ fn render_refuses_sizes_and_cameras_beyond_their_bounds() {
 /// there is left as it was; a good export replaces it whole.
 #[test]
 fn a_failed_export_leaves_no_partial_file() {
-    let dir = std::env::temp_dir().join(format!("pdeface-atomic-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let model = dir.join("face.json");
-    let text = include_str!("../src/face/models/james/james.json").replace("\"james.jpg\"", "\"face.jpg\"");
-    std::fs::write(&model, text).unwrap();
+    let (dir, model) = james_in_a_folder("atomic");
     std::fs::write(dir.join("face.jpg"), "not an image").unwrap();
     let glb = dir.join("face.glb");
     let args = |glb: &str| ["mesh", "--model", model.to_str().unwrap(), "--format", "glb", "-o", glb].map(String::from);

@@ -226,7 +226,8 @@ impl FaceModel {
                 return Err(ModelError::NotAscending { curve: j + 1, below: j, y, below_y });
             }
         }
-        let (size, extent) = (self.size(), self.extent());
+        let extent = self.extent();
+        let size = extent.length();
         for (axis, extent) in ['x', 'y', 'z'].into_iter().zip(extent.to_array()) {
             if extent < FLAT_TOLERANCE * size {
                 return Err(ModelError::Flat { axis, extent, size });
