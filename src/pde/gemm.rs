@@ -5,7 +5,11 @@
 //! Measured on the update benchmark (james, 31 × 41, median µs): in Node,
 //! `by_rows` takes the re-solve from 370 to 240; natively (AVX2 + FMA through
 //! `multiversion`) it would take it from 116 to 171, so native keeps
-//! matrixmultiply.
+//! matrixmultiply for its large products. The mesher's products, whose
+//! inner dimension is 10 or 12, go through [`Gemm::small_product`].
+
+#[cfg(not(target_arch = "wasm32"))]
+use crate::pde::kernels;
 
 /// `C = α A B + β C` for dense row-major matrices: A is `m × k`, B `k × n`,
 /// C `m × n`.
@@ -32,10 +36,18 @@ pub trait Gemm: Sized + Copy {
 
     /// `C = A B`.
     fn gemm(m: usize, k: usize, n: usize, a: &[Self], b: &[Self], c: &mut [Self]);
+
+    /// `C = A B` for a small inner dimension k (the mesher's products): A
+    /// `rows × k` column-major, B `k × width` and C `rows × width`
+    /// row-major, with `rows`
+    /// a multiple of [`kernels::PRODUCT_ROWS`] and `width` of
+    /// [`kernels::PRODUCT_COLUMNS`]. Natively [`kernels::product_f64`] and
+    /// `product_f32`; in wasm [`by_rows`].
+    fn small_product(k: usize, a: &[Self], b: &[Self], c: &mut [Self]);
 }
 
 macro_rules! impl_gemm {
-    ($t:ty, $f:path) => {
+    ($t:ty, $f:path, $small:path) => {
         impl Gemm for $t {
             fn gemm_strided(
                 m: usize,
@@ -51,7 +63,7 @@ macro_rules! impl_gemm {
                 let b_len = if k == 0 { 0 } else { (k - 1) * rsb + n };
                 assert!(a.len() == m * k && b.len() >= b_len && rsb >= n && c.len() == m * n, "gemm shapes");
                 #[cfg(target_arch = "wasm32")]
-                by_rows(m, k, n, alpha, a, b, rsb, beta, c);
+                by_rows(m, k, n, alpha, (a, (k, 1)), b, rsb, beta, c);
                 #[cfg(not(target_arch = "wasm32"))]
                 // SAFETY: the three slices were just checked to hold row-major
                 // matrices of the dimensions and strides passed.
@@ -78,20 +90,43 @@ macro_rules! impl_gemm {
             fn gemm(m: usize, k: usize, n: usize, a: &[$t], b: &[$t], c: &mut [$t]) {
                 Self::gemm_into(m, k, n, 1.0, a, b, 0.0, c)
             }
+
+            fn small_product(k: usize, a: &[$t], b: &[$t], c: &mut [$t]) {
+                #[cfg(target_arch = "wasm32")]
+                {
+                    let width = if k == 0 { 0 } else { b.len() / k };
+                    let rows = if width == 0 { 0 } else { c.len() / width };
+                    assert!(a.len() == rows * k && b.len() == k * width, "small product shapes");
+                    by_rows(rows, k, width, 1.0, (a, (1, rows)), b, width, 0.0, c);
+                }
+                #[cfg(not(target_arch = "wasm32"))]
+                $small(k, a, b, c);
+            }
         }
     };
 }
-impl_gemm!(f64, matrixmultiply::dgemm);
-impl_gemm!(f32, matrixmultiply::sgemm);
+impl_gemm!(f64, matrixmultiply::dgemm, kernels::product_f64);
+impl_gemm!(f32, matrixmultiply::sgemm, kernels::product_f32);
 
 /// `C = α A B + β C` two rows of C at a time: row i is
 /// `β c_i + Σ_l α a_il b_l`, taken four rows of B per pass ([`Elem::pass2`]),
 /// each loaded once for both rows of C. No packing: at the mesher's sizes
-/// (`31 × 28` by `28 × 3nv P`) the rows of C stay in cache. Where β is 0,
-/// C's old values are never read (a NaN there does not survive).
+/// the rows of C stay in cache. A's element `a_il` is at `a[i sa.0 + l sa.1]`
+/// (row-major: `(k, 1)`; column-major: `(1, m)`). Where β is 0, C's old
+/// values are never read (a NaN there does not survive).
 #[cfg(any(target_arch = "wasm32", test))]
 #[allow(clippy::too_many_arguments)]
-fn by_rows<T: Elem>(m: usize, k: usize, n: usize, alpha: T, a: &[T], b: &[T], rsb: usize, beta: T, c: &mut [T]) {
+fn by_rows<T: Elem>(
+    m: usize,
+    k: usize,
+    n: usize,
+    alpha: T,
+    (a, sa): (&[T], (usize, usize)),
+    b: &[T],
+    rsb: usize,
+    beta: T,
+    c: &mut [T],
+) {
     let zero = T::default();
     let row = |l: usize| &b[l * rsb..l * rsb + n];
     let c = &mut c[..m * n];
@@ -100,28 +135,27 @@ fn by_rows<T: Elem>(m: usize, k: usize, n: usize, alpha: T, a: &[T], b: &[T], rs
     } else {
         c.iter_mut().for_each(|x| *x = beta * *x);
     }
-    let weights = |r: &[T], l: usize| [0, 1, 2, 3].map(|d| alpha * r[l + d]);
+    let at = |i: usize, l: usize| alpha * a[i * sa.0 + l * sa.1];
+    let weights = |i: usize, l: usize| [0, 1, 2, 3].map(|d| at(i, l + d));
     let four = |l: usize| [row(l), row(l + 1), row(l + 2), row(l + 3)];
     let mut pairs = c.chunks_exact_mut(2 * n);
     for (i, pair) in (0..).step_by(2).zip(&mut pairs) {
         let (c0, c1) = pair.split_at_mut(n);
-        let (r0, r1) = (&a[i * k..(i + 1) * k], &a[(i + 1) * k..(i + 2) * k]);
         for l in (0..k - k % 4).step_by(4) {
-            T::pass2(c0, c1, weights(r0, l), weights(r1, l), four(l));
+            T::pass2(c0, c1, weights(i, l), weights(i + 1, l), four(l));
         }
         for l in k - k % 4..k {
-            axpy(c0, alpha * r0[l], row(l));
-            axpy(c1, alpha * r1[l], row(l));
+            axpy(c0, at(i, l), row(l));
+            axpy(c1, at(i + 1, l), row(l));
         }
     }
     let last = pairs.into_remainder();
     if !last.is_empty() {
-        let r = &a[(m - 1) * k..m * k];
         for l in (0..k - k % 4).step_by(4) {
-            T::pass(last, weights(r, l), four(l));
+            T::pass(last, weights(m - 1, l), four(l));
         }
-        for (l, &r) in r.iter().enumerate().skip(k - k % 4) {
-            axpy(last, alpha * r, row(l));
+        for l in k - k % 4..k {
+            axpy(last, at(m - 1, l), row(l));
         }
     }
 }
@@ -268,7 +302,7 @@ mod tests {
                 // C's old values are never read where β = 0.
                 let start: Vec<f64> = c0.iter().map(|&x| if beta == 0.0 { f64::NAN } else { x }).collect();
                 let (mut rows, mut native) = (start.clone(), start.clone());
-                by_rows(m, k, n, alpha, &a, &b, rsb, beta, &mut rows);
+                by_rows(m, k, n, alpha, (&a, (k, 1)), &b, rsb, beta, &mut rows);
                 f64::gemm_strided(m, k, n, alpha, &a, &b, rsb, beta, &mut native);
                 for (q, ((r, g), w)) in rows.iter().zip(&native).zip(&want).enumerate() {
                     assert!(
@@ -279,10 +313,36 @@ mod tests {
                 let (a32, b32): (Vec<f32>, Vec<f32>) =
                     (a.iter().map(|&x| x as f32).collect(), b.iter().map(|&x| x as f32).collect());
                 let mut r32: Vec<f32> = c0.iter().map(|&x| x as f32).collect();
-                by_rows(m, k, n, alpha as f32, &a32, &b32, rsb, beta as f32, &mut r32);
+                by_rows(m, k, n, alpha as f32, (&a32, (k, 1)), &b32, rsb, beta as f32, &mut r32);
                 for (q, (r, w)) in r32.iter().zip(&want).enumerate() {
                     assert!((*r as f64 - w).abs() < 1e-5, "f32 {m}×{k}×{n} at {q}: {r} {w}");
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn the_small_products_agree_with_the_definition() {
+        let mut rng = fastrand::Rng::with_seed(9);
+        // The mesher's shapes at both orders and at N = 0, and one larger.
+        for (rows, k, width) in [(8, 4, 16), (32, 10, 48), (32, 12, 48), (16, 7, 32), (128, 20, 176)] {
+            let a: Vec<f64> = (0..rows * k).map(|_| rng.f64() - 0.5).collect();
+            let b: Vec<f64> = (0..k * width).map(|_| rng.f64() - 0.5).collect();
+            // A is column-major: element (i, l) at l rows + i.
+            let row_major: Vec<f64> = (0..rows * k).map(|q| a[(q % k) * rows + q / k]).collect();
+            let want = naive(rows, k, width, 1.0, &row_major, &b, width, 0.0, &[]);
+            let (mut native, mut by_row) = (vec![f64::NAN; rows * width], vec![f64::NAN; rows * width]);
+            f64::small_product(k, &a, &b, &mut native);
+            by_rows(rows, k, width, 1.0, (&a, (1, rows)), &b, width, 0.0, &mut by_row);
+            for (q, ((x, y), w)) in native.iter().zip(&by_row).zip(&want).enumerate() {
+                assert!((x - w).abs() < 1e-13 && (y - w).abs() < 1e-13, "{rows}×{k}×{width} at {q}: {x} {y} {w}");
+            }
+            let (a32, b32): (Vec<f32>, Vec<f32>) =
+                (a.iter().map(|&x| x as f32).collect(), b.iter().map(|&x| x as f32).collect());
+            let mut native32 = vec![f32::NAN; rows * width];
+            f32::small_product(k, &a32, &b32, &mut native32);
+            for (q, (x, w)) in native32.iter().zip(&want).enumerate() {
+                assert!((*x as f64 - w).abs() < 1e-5, "f32 {rows}×{k}×{width} at {q}: {x} {w}");
             }
         }
     }

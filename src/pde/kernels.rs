@@ -1,22 +1,136 @@
 //! The mesher's inner loops, as free functions over slices so that each is
-//! compiled twice: for the baseline target and for AVX2 + FMA, chosen at run
-//! time (the `multiversion` crate). They are plain arithmetic; what they
-//! compute is documented where [`Mesher`](crate::pde::Mesher) calls them.
+//! compiled for the baseline target and for AVX2 + FMA and AVX-512, chosen
+//! at run time (the `multiversion` crate). They are plain arithmetic; what
+//! they compute is documented where [`Mesher`](crate::pde::Mesher) calls
+//! them.
 
 use multiversion::multiversion;
+use multiversion::target::target_cfg_f;
 
-/// One mode's row of the v-tables: `h_j = a cos_j + b sin_j` (in f64 and
-/// f32) and `hv_j = n (b cos_j − a sin_j)`.
-#[multiversion(targets("x86_64+avx2+fma"))]
-#[allow(clippy::too_many_arguments)]
-pub fn trig_row(a: f64, b: f64, n: f64, cos: &[f64], sin: &[f64], h: &mut [f64], h32: &mut [f32], hv32: &mut [f32]) {
-    let len = h.len();
-    let (cos, sin, h32, hv32) = (&cos[..len], &sin[..len], &mut h32[..len], &mut hv32[..len]);
-    for j in 0..len {
-        let value = a * cos[j] + b * sin[j];
-        h[j] = value;
-        h32[j] = value as f32;
-        hv32[j] = ((b * cos[j] - a * sin[j]) * n) as f32;
+/// Rows of the product that [`product_f64`] and [`product_f32`] take at once.
+pub const PRODUCT_ROWS: usize = 8;
+/// Columns they take at once (one AVX-512 register of f32, two of f64): the
+/// right factor's rows are padded to a multiple of this.
+pub const PRODUCT_COLUMNS: usize = 16;
+
+/// `C = A B` for a small inner dimension k: A is `rows × k` column-major
+/// (its columns are the mesher's u-functions), B is `k × width` row-major,
+/// C `rows × width` row-major, with `rows` a multiple of
+/// [`PRODUCT_ROWS`] and `width` of [`PRODUCT_COLUMNS`]. A block of C of
+/// 8 rows by 16 columns stays in registers while the k terms are added
+/// into it, each term one column of A (broadcast) times one row of B; with
+/// FMA the terms are fused multiply-adds.
+///
+/// For the mesher's products (k = 2N + L, 10 or 12) this is about three
+/// times as fast as `matrixmultiply`, whose packing and tiles are made for
+/// large k (measured in `benches/update.rs`).
+macro_rules! small_product {
+    ($name:ident, $t:ty) => {
+        #[cfg(not(target_arch = "wasm32"))]
+        #[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+        pub fn $name(k: usize, a: &[$t], b: &[$t], c: &mut [$t]) {
+            const R: usize = PRODUCT_ROWS;
+            const W: usize = PRODUCT_COLUMNS;
+            let width = if k == 0 { 0 } else { b.len() / k };
+            let rows = if width == 0 { 0 } else { c.len() / width };
+            assert!(
+                rows % R == 0 && width % W == 0 && a.len() == rows * k && b.len() == k * width,
+                "small product shapes"
+            );
+            let fused = target_cfg_f!(target_feature = "fma");
+            // One row of the block: `acc += w · row`.
+            #[inline(always)]
+            fn term(acc: &mut [$t; W], w: $t, row: &[$t; W], fused: bool) {
+                for (x, y) in acc.iter_mut().zip(row) {
+                    *x = if fused { w.mul_add(*y, *x) } else { *x + w * *y };
+                }
+            }
+            for i0 in (0..rows).step_by(R) {
+                for j0 in (0..width).step_by(W) {
+                    // Eight named rows rather than an array of them, so that
+                    // LLVM keeps each in registers.
+                    let zero = [0.0 as $t; W];
+                    let (mut c0, mut c1, mut c2, mut c3) = (zero, zero, zero, zero);
+                    let (mut c4, mut c5, mut c6, mut c7) = (zero, zero, zero, zero);
+                    for (b, a) in b.chunks_exact(width).zip(a.chunks_exact(rows)) {
+                        let row: &[$t; W] = b[j0..j0 + W].try_into().unwrap();
+                        let a: &[$t; R] = a[i0..i0 + R].try_into().unwrap();
+                        term(&mut c0, a[0], row, fused);
+                        term(&mut c1, a[1], row, fused);
+                        term(&mut c2, a[2], row, fused);
+                        term(&mut c3, a[3], row, fused);
+                        term(&mut c4, a[4], row, fused);
+                        term(&mut c5, a[5], row, fused);
+                        term(&mut c6, a[6], row, fused);
+                        term(&mut c7, a[7], row, fused);
+                    }
+                    for (r, acc) in [c0, c1, c2, c3, c4, c5, c6, c7].iter().enumerate() {
+                        c[(i0 + r) * width + j0..(i0 + r) * width + j0 + W].copy_from_slice(acc);
+                    }
+                }
+            }
+        }
+    };
+}
+small_product!(product_f64, f64);
+small_product!(product_f32, f32);
+
+/// The modes' coefficient columns of one patch's coordinate: column t of
+/// `value` (and of `slope`, from `dbasis`) is `Σ_l w[l 2N + t] basis_{l n}`
+/// with n = t mod N, each column `rows` long; `basis` holds the columns
+/// `basis_{l n}` at `[(l N + n) rows ..]`, `rows` a multiple of
+/// [`PRODUCT_ROWS`]. For L conditions (4 or 6).
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+pub fn coefficient_columns(
+    w: &[f64],
+    basis: &[f64],
+    dbasis: &[f64],
+    modes: usize,
+    value: &mut [f64],
+    slope: &mut [f64],
+) {
+    if modes == 0 {
+        return;
+    }
+    match w.len() / (2 * modes) {
+        4 => columns::<4>(w, basis, dbasis, modes, value, slope),
+        6 => columns::<6>(w, basis, dbasis, modes, value, slope),
+        l => panic!("{l} conditions per patch"),
+    }
+}
+
+/// [`coefficient_columns`] for L conditions, each element of a column
+/// summed in registers.
+#[inline(always)]
+fn columns<const L: usize>(
+    w: &[f64],
+    basis: &[f64],
+    dbasis: &[f64],
+    modes: usize,
+    value: &mut [f64],
+    slope: &mut [f64],
+) {
+    let columns = 2 * modes;
+    let rows = value.len() / columns.max(1);
+    for t in 0..columns {
+        let n = t % modes;
+        let weights: [f64; L] = std::array::from_fn(|l| w[l * columns + t]);
+        let x: [&[f64]; L] = std::array::from_fn(|l| &basis[(l * modes + n) * rows..(l * modes + n + 1) * rows]);
+        let dx: [&[f64]; L] = std::array::from_fn(|l| &dbasis[(l * modes + n) * rows..(l * modes + n + 1) * rows]);
+        let (value, slope) = (&mut value[t * rows..(t + 1) * rows], &mut slope[t * rows..(t + 1) * rows]);
+        for i0 in (0..rows).step_by(PRODUCT_ROWS) {
+            let (mut v, mut s) = ([0.0; PRODUCT_ROWS], [0.0; PRODUCT_ROWS]);
+            for l in 0..L {
+                let x: &[f64; PRODUCT_ROWS] = x[l][i0..i0 + PRODUCT_ROWS].try_into().unwrap();
+                let dx: &[f64; PRODUCT_ROWS] = dx[l][i0..i0 + PRODUCT_ROWS].try_into().unwrap();
+                for q in 0..PRODUCT_ROWS {
+                    v[q] += weights[l] * x[q];
+                    s[q] += weights[l] * dx[q];
+                }
+            }
+            value[i0..i0 + PRODUCT_ROWS].copy_from_slice(&v);
+            slope[i0..i0 + PRODUCT_ROWS].copy_from_slice(&s);
+        }
     }
 }
 
@@ -32,14 +146,15 @@ pub fn combine_four(rows: [&[f64]; 4], weights: [f64; 4], slopes: [f64; 4], out:
     }
 }
 
-/// `X_v × X_u / |X_v × X_u|` along one row, from coordinate-major rows
-/// `[x_j…, y_j…, z_j…]` of `X_u` (plus the constant `du0`) and `X_v`, into
-/// `out` laid out alike; zero where the two are parallel.
-#[multiversion(targets("x86_64+avx2+fma"))]
-pub fn unit_normals(xu: &[f32], du0: [f32; 3], xv: &[f32], out: &mut [f32]) {
-    let (ux, uy, uz) = split3(xu);
-    let (vx, vy, vz) = split3(xv);
+/// `X_v × X_u / |X_v × X_u|` along one row, from the coordinates of `X_u`
+/// (plus the constant `du0`) and `X_v`, into `out` laid out coordinate-major
+/// `[x_j…, y_j…, z_j…]`; zero where the two are parallel.
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+pub fn unit_normals(xu: [&[f32]; 3], du0: [f32; 3], xv: [&[f32]; 3], out: &mut [f32]) {
+    let [ux, uy, uz] = xu;
+    let [vx, vy, vz] = xv;
     let nv = ux.len();
+    let (uy, uz) = (&uy[..nv], &uz[..nv]);
     let (nx, rest) = out.split_at_mut(nv);
     let (ny, nz) = rest.split_at_mut(nv);
     let (vx, vy, vz, ny, nz) = (&vx[..nv], &vy[..nv], &vz[..nv], &mut ny[..nv], &mut nz[..nv]);
@@ -58,11 +173,12 @@ pub fn unit_normals(xu: &[f32], du0: [f32; 3], xv: &[f32], out: &mut [f32]) {
     }
 }
 
-/// One row of the mesh: positions `x + offset` rounded to f32 and normals,
-/// from coordinate-major rows into interleaved vertices.
-#[multiversion(targets("x86_64+avx2+fma"))]
-pub fn write_row(x: &[f64], offset: [f64; 3], n: &[f32], positions: &mut [[f32; 3]], normals: &mut [[f32; 3]]) {
-    let (xs, ys, zs) = split3(x);
+/// One row of the mesh: positions `x + offset` rounded to f32 (from the
+/// coordinates `x`) and normals (from a coordinate-major row), into
+/// interleaved vertices.
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+pub fn write_row(x: [&[f64]; 3], offset: [f64; 3], n: &[f32], positions: &mut [[f32; 3]], normals: &mut [[f32; 3]]) {
+    let [xs, ys, zs] = x;
     for (out, ((x, y), z)) in positions.iter_mut().zip(xs.iter().zip(ys).zip(zs)) {
         *out = [(x + offset[0]) as f32, (y + offset[1]) as f32, (z + offset[2]) as f32];
     }
