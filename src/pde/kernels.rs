@@ -75,61 +75,66 @@ macro_rules! small_product {
 small_product!(product_f64, f64);
 small_product!(product_f32, f32);
 
-/// The modes' coefficient columns of one patch's coordinate: column t of
-/// `value` (and of `slope`, from `dbasis`) is `Σ_l w[l 2N + t] basis_{l n}`
-/// with n = t mod N, each column `rows` long; `basis` holds the columns
-/// `basis_{l n}` at `[(l N + n) rows ..]`, `rows` a multiple of
-/// [`PRODUCT_ROWS`]. For L conditions (4 or 6).
+/// The modes' coefficient columns of one patch, for its three coordinates
+/// at once: column t of coordinate a's `value` (and of `slope`, from
+/// `dbasis`) is `Σ_l w[2N (L a + l) + t] basis_{l n}` with n = t mod N,
+/// each column `rows` long (a multiple of [`PRODUCT_ROWS`]), coordinate a's
+/// columns from `a · stride`; `basis` holds the columns `basis_{l n}` at
+/// `[(l N + n) rows ..]`. For L conditions (4 or 6).
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
 pub fn coefficient_columns(
     w: &[f64],
     basis: &[f64],
     dbasis: &[f64],
-    modes: usize,
+    (modes, rows, stride): (usize, usize, usize),
     value: &mut [f64],
     slope: &mut [f64],
 ) {
     if modes == 0 {
         return;
     }
-    match w.len() / (2 * modes) {
-        4 => columns::<4>(w, basis, dbasis, modes, value, slope),
-        6 => columns::<6>(w, basis, dbasis, modes, value, slope),
+    match w.len() / (3 * 2 * modes) {
+        4 => columns::<4>(w, basis, dbasis, (modes, rows, stride), value, slope),
+        6 => columns::<6>(w, basis, dbasis, (modes, rows, stride), value, slope),
         l => panic!("{l} conditions per patch"),
     }
 }
 
-/// [`coefficient_columns`] for L conditions, each element of a column
-/// summed in registers.
+/// [`coefficient_columns`] for L conditions: eight rows of a column of all
+/// three coordinates, values and slopes, summed in registers.
 #[inline(always)]
 fn columns<const L: usize>(
     w: &[f64],
     basis: &[f64],
     dbasis: &[f64],
-    modes: usize,
+    (modes, rows, stride): (usize, usize, usize),
     value: &mut [f64],
     slope: &mut [f64],
 ) {
+    const R: usize = PRODUCT_ROWS;
     let columns = 2 * modes;
-    let rows = value.len() / columns.max(1);
     for t in 0..columns {
         let n = t % modes;
-        let weights: [f64; L] = std::array::from_fn(|l| w[l * columns + t]);
+        let weights: [[f64; L]; 3] = std::array::from_fn(|a| std::array::from_fn(|l| w[columns * (L * a + l) + t]));
         let x: [&[f64]; L] = std::array::from_fn(|l| &basis[(l * modes + n) * rows..(l * modes + n + 1) * rows]);
         let dx: [&[f64]; L] = std::array::from_fn(|l| &dbasis[(l * modes + n) * rows..(l * modes + n + 1) * rows]);
-        let (value, slope) = (&mut value[t * rows..(t + 1) * rows], &mut slope[t * rows..(t + 1) * rows]);
-        for i0 in (0..rows).step_by(PRODUCT_ROWS) {
-            let (mut v, mut s) = ([0.0; PRODUCT_ROWS], [0.0; PRODUCT_ROWS]);
+        for i0 in (0..rows).step_by(R) {
+            let (mut v, mut s) = ([[0.0; R]; 3], [[0.0; R]; 3]);
             for l in 0..L {
-                let x: &[f64; PRODUCT_ROWS] = x[l][i0..i0 + PRODUCT_ROWS].try_into().unwrap();
-                let dx: &[f64; PRODUCT_ROWS] = dx[l][i0..i0 + PRODUCT_ROWS].try_into().unwrap();
-                for q in 0..PRODUCT_ROWS {
-                    v[q] += weights[l] * x[q];
-                    s[q] += weights[l] * dx[q];
+                let x: &[f64; R] = x[l][i0..i0 + R].try_into().unwrap();
+                let dx: &[f64; R] = dx[l][i0..i0 + R].try_into().unwrap();
+                for a in 0..3 {
+                    for q in 0..R {
+                        v[a][q] += weights[a][l] * x[q];
+                        s[a][q] += weights[a][l] * dx[q];
+                    }
                 }
             }
-            value[i0..i0 + PRODUCT_ROWS].copy_from_slice(&v);
-            slope[i0..i0 + PRODUCT_ROWS].copy_from_slice(&s);
+            for a in 0..3 {
+                let at = a * stride + t * rows + i0;
+                value[at..at + R].copy_from_slice(&v[a]);
+                slope[at..at + R].copy_from_slice(&s[a]);
+            }
         }
     }
 }

@@ -258,12 +258,13 @@ pub struct Mesher {
     tangent_fit: CurveFit,
     tangent_residual: Vec<f64>,
     tangent_dresidual: Vec<f64>,
-    /// The left factor of one patch's coordinate, `rows × K` column-major:
-    /// the columns `A_1..A_N(u_i)`, `B_1..B_N(u_i)`, then `R_0..R_{L−1}(u_i)`
-    /// (fixed).
+    /// The left factors of one patch's coordinates, each `rows × K`
+    /// column-major: the columns `A_1..A_N(u_i)`, `B_1..B_N(u_i)`, then
+    /// `R_0..R_{L−1}(u_i)` (fixed).
     lhs: Vec<f64>,
-    /// The modes' coefficients of one patch's coordinate: `a_{ln}` at
-    /// `[2N l + n − 1]`, `b_{ln}` at `[2N l + N + n − 1]`.
+    /// The modes' coefficients of one patch, coordinate by coordinate:
+    /// `a_{ln}` at `[2N (L axis + l) + n − 1]`, `b_{ln}` at
+    /// `[2N (L axis + l) + N + n − 1]`.
     coefficients: Vec<f64>,
     /// `lhs` in f32, for `X_v`.
     lhs32: Vec<f32>,
@@ -271,8 +272,8 @@ pub struct Mesher {
     dlhs: Vec<f64>,
     /// `dlhs` in f32.
     dlhs32: Vec<f32>,
-    /// The right factor, `K × width`: `cos n v_j` (n = 1..N), `sin n v_j`
-    /// (fixed), then the conditions' `d_l(v_j)`.
+    /// The right factors, one per coordinate, each `K × width`: `cos n v_j`
+    /// (n = 1..N), `sin n v_j` (fixed), then the conditions' `d_l(v_j)`.
     rhs: Vec<f64>,
     /// `rhs` in f32, for `X_u`.
     rhs32: Vec<f32>,
@@ -284,7 +285,8 @@ pub struct Mesher {
     x: Vec<f64>,
     xu: Vec<f32>,
     xv: Vec<f32>,
-    /// Unit normals of the row being written, coordinate-major.
+    /// Unit normals of the row being written, coordinate-major, each
+    /// coordinate `width` long.
     normal_row: Vec<f32>,
     /// `normal_row` of the last row of the previous patch.
     seam: Vec<f32>,
@@ -369,6 +371,8 @@ impl Mesher {
                 (vrhs[(n - 1) * width + j], vrhs[(modes + n - 1) * width + j]) = (-(n as f64) * s, n as f64 * c);
             }
         }
+        // One copy of each factor per coordinate.
+        let (lhs, dlhs, rhs, vrhs) = (lhs.repeat(3), dlhs.repeat(3), rhs.repeat(3), vrhs.repeat(3));
         let to32 = |v: &[f64]| -> Vec<f32> { v.iter().map(|&b| b as f32).collect() };
         let tangent_rows = nv * 3 * tangents.as_ref().map_or(0, TangentPlan::count);
         let products = 3 * rows * width;
@@ -394,7 +398,7 @@ impl Mesher {
             fit: CurveFit::default(),
             residual: vec![0.0; nv * 3 * curves],
             dresidual: vec![0.0; nv * 3 * curves],
-            coefficients: vec![0.0; 2 * modes * conditions],
+            coefficients: vec![0.0; 3 * 2 * modes * conditions],
             lhs32: to32(&lhs),
             dlhs32: to32(&dlhs),
             dlhs,
@@ -405,9 +409,9 @@ impl Mesher {
             x: vec![0.0; products],
             xu: vec![0.0; products],
             xv: vec![0.0; products],
-            normal_row: vec![0.0; 3 * nv],
-            seam: vec![0.0; 3 * nv],
-            inner: vec![0.0; 3 * nv],
+            normal_row: vec![0.0; 3 * width],
+            seam: vec![0.0; 3 * width],
+            inner: vec![0.0; 3 * width],
         })
     }
 
@@ -537,9 +541,7 @@ impl Mesher {
         }
         self.interpolate_residuals();
         for p in 0..self.patches {
-            for axis in 0..3 {
-                self.products(p, axis);
-            }
+            self.products(p);
             self.write_patch(p, mesh);
         }
     }
@@ -571,15 +573,16 @@ impl Mesher {
         }
     }
 
-    /// Coordinate `axis` of patch p's `X`, `X_u` and `X_v`, less mode 0, as
+    /// Patch p's `X`, `X_u` and `X_v`, less mode 0, each coordinate as
     /// three products `lhs · rhs`, `dlhs · rhs` and `lhs · vrhs`. First the
     /// factors' changing parts: the modes' coefficients
     /// `A_n(u_i) = Σ_l B_{ln}(u_i) a_{ln}` and `B_n(u_i) = Σ_l B_{ln}(u_i) b_{ln}`
     /// (and with `B'`) in the left factor, the conditions' residuals
     /// `d_l(v_j)` and `d_l'(v_j)` in the right.
-    fn products(&mut self, p: usize, axis: usize) {
+    fn products(&mut self, p: usize) {
         let (nv, modes, rows, width) = (self.mesh_options.nv, self.options.modes, self.rows, self.width);
         let k = 2 * modes + self.conditions;
+        let (left, right) = (k * rows, k * width);
         let condition = |l: usize| {
             if l < CURVES_PER_PATCH {
                 (&self.fit, 3 * p + l, &self.residual, &self.dresidual)
@@ -588,31 +591,49 @@ impl Mesher {
             }
         };
         let coefficients = &mut self.coefficients;
+        let per_axis = 2 * modes * self.conditions;
         for l in 0..self.conditions {
             let (fit, c, residual, dresidual) = condition(l);
             let stride = 3 * fit.curves();
             let row = (2 * modes + l) * width;
             for j in 0..nv {
-                let (d, dd) = (residual[j * stride + 3 * c + axis], dresidual[j * stride + 3 * c + axis]);
-                (self.rhs[row + j], self.rhs32[row + j], self.vrhs32[row + j]) = (d, d as f32, dd as f32);
+                let (d, dd) = (&residual[j * stride + 3 * c..][..3], &dresidual[j * stride + 3 * c..][..3]);
+                for axis in 0..3 {
+                    let at = axis * right + row + j;
+                    (self.rhs[at], self.rhs32[at], self.vrhs32[at]) = (d[axis], d[axis] as f32, dd[axis] as f32);
+                }
             }
             for n in 1..=modes {
                 let (a, b) = fit.mode(c, n);
-                (coefficients[l * 2 * modes + n - 1], coefficients[l * 2 * modes + modes + n - 1]) = (a[axis], b[axis]);
+                for axis in 0..3 {
+                    let at = axis * per_axis + l * 2 * modes;
+                    (coefficients[at + n - 1], coefficients[at + modes + n - 1]) = (a[axis], b[axis]);
+                }
             }
         }
-        let columns = 0..2 * modes * rows;
-        let (value, slope) = (&mut self.lhs[columns.clone()], &mut self.dlhs[columns]);
-        kernels::coefficient_columns(&self.coefficients, &self.modes_basis, &self.modes_dbasis, modes, value, slope);
-        for ((value, slope), (v32, s32)) in
-            value.iter().zip(slope.iter()).zip(self.lhs32.iter_mut().zip(self.dlhs32.iter_mut()))
-        {
-            (*v32, *s32) = (*value as f32, *slope as f32);
+        kernels::coefficient_columns(
+            &self.coefficients,
+            &self.modes_basis,
+            &self.modes_dbasis,
+            (modes, rows, left),
+            &mut self.lhs,
+            &mut self.dlhs,
+        );
+        for axis in 0..3 {
+            let columns = axis * left..axis * left + 2 * modes * rows;
+            let (value, slope) = (&self.lhs[columns.clone()], &self.dlhs[columns.clone()]);
+            let (v32, s32) = (&mut self.lhs32[columns.clone()], &mut self.dlhs32[columns]);
+            for ((value, slope), (v32, s32)) in value.iter().zip(slope).zip(v32.iter_mut().zip(s32.iter_mut())) {
+                (*v32, *s32) = (*value as f32, *slope as f32);
+            }
         }
-        let at = axis * rows * width..(axis + 1) * rows * width;
-        f64::small_product(k, &self.lhs, &self.rhs, &mut self.x[at.clone()]);
-        f32::small_product(k, &self.dlhs32, &self.rhs32, &mut self.xu[at.clone()]);
-        f32::small_product(k, &self.lhs32, &self.vrhs32, &mut self.xv[at]);
+        for axis in 0..3 {
+            let (l, r, at) = (axis * left..(axis + 1) * left, axis * right..(axis + 1) * right, axis * rows * width);
+            let at = at..at + rows * width;
+            f64::small_product(k, &self.lhs[l.clone()], &self.rhs[r.clone()], &mut self.x[at.clone()]);
+            f32::small_product(k, &self.dlhs32[l.clone()], &self.rhs32[r.clone()], &mut self.xu[at.clone()]);
+            f32::small_product(k, &self.lhs32[l], &self.vrhs32[r], &mut self.xv[at]);
+        }
     }
 
     /// Copies patch p's products into the welded mesh, adding mode 0, with
@@ -637,10 +658,12 @@ impl Mesher {
         let sixth = self.tangents.is_some();
         for i in 0..nu {
             let (mode0, dmode0) = mode0_at(i);
+            // Over the padded width (whole vectors; the padding's normals
+            // are zero and never written out).
             kernels::unit_normals(
-                coordinates(&self.xu, rows, width, nv, i),
+                coordinates(&self.xu, rows, width, width, i),
                 dmode0,
-                coordinates(&self.xv, rows, width, nv, i),
+                coordinates(&self.xv, rows, width, width, i),
                 &mut self.normal_row,
             );
             if sixth && nu > 2 {
@@ -649,17 +672,16 @@ impl Mesher {
                 } else if i == 0 || i == nu - 1 {
                     if i == 0 {
                         kernels::unit_normals(
-                            coordinates(&self.xu, rows, width, nv, 1),
+                            coordinates(&self.xu, rows, width, width, 1),
                             mode0_at(1).1,
-                            coordinates(&self.xv, rows, width, nv, 1),
+                            coordinates(&self.xv, rows, width, width, 1),
                             &mut self.inner,
                         );
                     }
                     replace_where_the_tangent_vanishes(
                         coordinates(&self.xu, rows, width, nv, i),
                         dmode0,
-                        &self.inner,
-                        &mut self.normal_row,
+                        (&self.inner, &mut self.normal_row, width),
                     );
                 }
             }
@@ -670,11 +692,12 @@ impl Mesher {
             }
             let n = &mut self.normal_row;
             if i == 0 && p > 0 {
+                let (seam, w) = (&self.seam, width);
                 for j in 0..nv {
-                    let sum = Vec3::new(n[j], n[nv + j], n[2 * nv + j])
-                        + Vec3::new(self.seam[j], self.seam[nv + j], self.seam[2 * nv + j]);
+                    let sum =
+                        Vec3::new(n[j], n[w + j], n[2 * w + j]) + Vec3::new(seam[j], seam[w + j], seam[2 * w + j]);
                     let sum = sum.normalize_or_zero();
-                    (n[j], n[nv + j], n[2 * nv + j]) = (sum.x, sum.y, sum.z);
+                    (n[j], n[w + j], n[2 * w + j]) = (sum.x, sum.y, sum.z);
                 }
             }
             let first = mesh.vertex(p, i, 0);
@@ -696,15 +719,20 @@ fn coordinates<T>(products: &[T], rows: usize, width: usize, nv: usize, i: usize
 }
 
 /// Where `X_u` (the coordinates `xu` plus `du0`) is shorter than
-/// [`VANISHING_TANGENT`] of the row's longest, the normal becomes `inner`'s.
-fn replace_where_the_tangent_vanishes(xu: [&[f32]; 3], du0: [f32; 3], inner: &[f32], normals: &mut [f32]) {
+/// [`VANISHING_TANGENT`] of the row's longest, the normal becomes `inner`'s
+/// (both coordinate-major rows, each coordinate `width` long).
+fn replace_where_the_tangent_vanishes(
+    xu: [&[f32]; 3],
+    du0: [f32; 3],
+    (inner, normals, width): (&[f32], &mut [f32], usize),
+) {
     let [ux, uy, uz] = xu;
     let length2 = |j: usize| (ux[j] + du0[0]).powi(2) + (uy[j] + du0[1]).powi(2) + (uz[j] + du0[2]).powi(2);
     let nv = ux.len();
     let limit = (0..nv).map(length2).fold(0.0f32, f32::max) * VANISHING_TANGENT * VANISHING_TANGENT;
     for j in (0..nv).filter(|&j| length2(j) <= limit) {
         for axis in 0..3 {
-            normals[axis * nv + j] = inner[axis * nv + j];
+            normals[axis * width + j] = inner[axis * width + j];
         }
     }
 }
