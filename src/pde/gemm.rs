@@ -47,7 +47,7 @@ pub trait Gemm: Sized + Copy {
 }
 
 macro_rules! impl_gemm {
-    ($t:ty, $f:path, $small:path) => {
+    ($t:ty, $f:path, $small:path, $wasm_small:path) => {
         impl Gemm for $t {
             fn gemm_strided(
                 m: usize,
@@ -97,6 +97,9 @@ macro_rules! impl_gemm {
                     let width = if k == 0 { 0 } else { b.len() / k };
                     let rows = if width == 0 { 0 } else { c.len() / width };
                     assert!(a.len() == rows * k && b.len() == k * width, "small product shapes");
+                    #[cfg(target_feature = "simd128")]
+                    $wasm_small(k, rows, width, a, b, c);
+                    #[cfg(not(target_feature = "simd128"))]
                     by_rows(rows, k, width, 1.0, (a, (1, rows)), b, width, 0.0, c);
                 }
                 #[cfg(not(target_arch = "wasm32"))]
@@ -105,8 +108,8 @@ macro_rules! impl_gemm {
         }
     };
 }
-impl_gemm!(f64, matrixmultiply::dgemm, kernels::product_f64);
-impl_gemm!(f32, matrixmultiply::sgemm, kernels::product_f32);
+impl_gemm!(f64, matrixmultiply::dgemm, kernels::product_f64, simd_small::product_f64);
+impl_gemm!(f32, matrixmultiply::sgemm, kernels::product_f32, simd_small::product_f32);
 
 /// `C = α A B + β C` two rows of C at a time: row i is
 /// `β c_i + Σ_l α a_il b_l`, taken four rows of B per pass ([`Elem::pass2`]),
@@ -158,6 +161,54 @@ fn by_rows<T: Elem>(
             axpy(last, at(m - 1, l), row(l));
         }
     }
+}
+
+/// [`Gemm::small_product`] in wasm's 128-bit SIMD: four rows of C by one
+/// vector of columns summed in registers over the k terms, one call per
+/// product (`by_rows`, four terms per call, spent more on its calls than on
+/// its sums at the mesher's 12 terms by 48 columns). The same sums in the
+/// same order as the definition, so the same results as natively without
+/// FMA.
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+mod simd_small {
+    use core::arch::wasm32::*;
+
+    macro_rules! small {
+        ($name:ident, $t:ty, $lanes:literal, $splat:ident, $mul:ident, $add:ident) => {
+            /// C (`rows × width`) = A (`rows × k`, column-major) B (`k × width`),
+            /// rows a multiple of 4 and width of the lanes (checked by the caller's shapes).
+            pub fn $name(k: usize, rows: usize, width: usize, a: &[$t], b: &[$t], c: &mut [$t]) {
+                assert!(rows % 4 == 0 && width % $lanes == 0 && c.len() == rows * width, "small product shapes");
+                let (pa, pb, pc) = (a.as_ptr(), b.as_ptr(), c.as_mut_ptr());
+                for i in (0..rows).step_by(4) {
+                    for j in (0..width).step_by($lanes) {
+                        // SAFETY: i + 3 < rows and j + lanes ≤ width, so every
+                        // read is within A (rows × k) and B (k × width) and
+                        // every write within C (rows × width), as asserted;
+                        // v128_load and v128_store need no alignment.
+                        unsafe {
+                            let zero = $splat(0.0);
+                            let (mut c0, mut c1, mut c2, mut c3) = (zero, zero, zero, zero);
+                            for t in 0..k {
+                                let row = v128_load(pb.add(t * width + j) as *const v128);
+                                let w = pa.add(t * rows + i);
+                                c0 = $add(c0, $mul($splat(*w), row));
+                                c1 = $add(c1, $mul($splat(*w.add(1)), row));
+                                c2 = $add(c2, $mul($splat(*w.add(2)), row));
+                                c3 = $add(c3, $mul($splat(*w.add(3)), row));
+                            }
+                            v128_store(pc.add(i * width + j) as *mut v128, c0);
+                            v128_store(pc.add((i + 1) * width + j) as *mut v128, c1);
+                            v128_store(pc.add((i + 2) * width + j) as *mut v128, c2);
+                            v128_store(pc.add((i + 3) * width + j) as *mut v128, c3);
+                        }
+                    }
+                }
+            }
+        };
+    }
+    small!(product_f64, f64, 2, f64x2_splat, f64x2_mul, f64x2_add);
+    small!(product_f32, f32, 4, f32x4_splat, f32x4_mul, f32x4_add);
 }
 
 /// `c += p b`.

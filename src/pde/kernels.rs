@@ -5,6 +5,7 @@
 //! them.
 
 use multiversion::multiversion;
+#[cfg(not(target_arch = "wasm32"))]
 use multiversion::target::target_cfg_f;
 
 /// Rows of the product that [`product_f64`] and [`product_f32`] take at once.
@@ -80,7 +81,8 @@ small_product!(product_f32, f32);
 /// `dbasis`) is `Σ_l w[2N (L a + l) + t] basis_{l n}` with n = t mod N,
 /// each column `rows` long (a multiple of [`PRODUCT_ROWS`]), coordinate a's
 /// columns from `a · stride`; `basis` holds the columns `basis_{l n}` at
-/// `[(l N + n) rows ..]`. For L conditions (4 or 6).
+/// `[(l N + n) rows ..]`. Eight rows of a column of all three coordinates,
+/// values and slopes, are summed in registers.
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
 pub fn coefficient_columns(
     w: &[f64],
@@ -90,43 +92,25 @@ pub fn coefficient_columns(
     value: &mut [f64],
     slope: &mut [f64],
 ) {
-    if modes == 0 {
-        return;
-    }
-    match w.len() / (3 * 2 * modes) {
-        4 => columns::<4>(w, basis, dbasis, (modes, rows, stride), value, slope),
-        6 => columns::<6>(w, basis, dbasis, (modes, rows, stride), value, slope),
-        l => panic!("{l} conditions per patch"),
-    }
-}
-
-/// [`coefficient_columns`] for L conditions: eight rows of a column of all
-/// three coordinates, values and slopes, summed in registers.
-#[inline(always)]
-fn columns<const L: usize>(
-    w: &[f64],
-    basis: &[f64],
-    dbasis: &[f64],
-    (modes, rows, stride): (usize, usize, usize),
-    value: &mut [f64],
-    slope: &mut [f64],
-) {
     const R: usize = PRODUCT_ROWS;
     let columns = 2 * modes;
+    if columns == 0 {
+        return;
+    }
+    let conditions = w.len() / (3 * columns);
     for t in 0..columns {
         let n = t % modes;
-        let weights: [[f64; L]; 3] = std::array::from_fn(|a| std::array::from_fn(|l| w[columns * (L * a + l) + t]));
-        let x: [&[f64]; L] = std::array::from_fn(|l| &basis[(l * modes + n) * rows..(l * modes + n + 1) * rows]);
-        let dx: [&[f64]; L] = std::array::from_fn(|l| &dbasis[(l * modes + n) * rows..(l * modes + n + 1) * rows]);
         for i0 in (0..rows).step_by(R) {
             let (mut v, mut s) = ([[0.0; R]; 3], [[0.0; R]; 3]);
-            for l in 0..L {
-                let x: &[f64; R] = x[l][i0..i0 + R].try_into().unwrap();
-                let dx: &[f64; R] = dx[l][i0..i0 + R].try_into().unwrap();
+            for l in 0..conditions {
+                let at = (l * modes + n) * rows + i0;
+                let x: &[f64; R] = basis[at..at + R].try_into().unwrap();
+                let dx: &[f64; R] = dbasis[at..at + R].try_into().unwrap();
                 for a in 0..3 {
+                    let weight = w[columns * (conditions * a + l) + t];
                     for q in 0..R {
-                        v[a][q] += weights[a][l] * x[q];
-                        s[a][q] += weights[a][l] * dx[q];
+                        v[a][q] += weight * x[q];
+                        s[a][q] += weight * dx[q];
                     }
                 }
             }
