@@ -200,26 +200,13 @@ impl CurveFit {
             for (r, (from, to)) in table.chunks_exact(width).zip(to.chunks_exact_mut(out_width)).enumerate() {
                 let rows = set(if residual { modes + 1 } else { coefficient_group(r) });
                 for (q, weights) in rows.iter().enumerate() {
-                    // Four sums in turn, so that the additions do not wait
-                    // on each other; then theirs.
-                    let mut sums = [[0.0; 3]; 4];
-                    let four = weights.chunks_exact(4);
-                    let rest = four.remainder();
-                    for four in four {
-                        for (sum, &(c, w)) in sums.iter_mut().zip(four) {
-                            for (s, x) in sum.iter_mut().zip(&from[3 * c..3 * c + 3]) {
-                                *s += w * x;
-                            }
-                        }
-                    }
-                    for (sum, &(c, w)) in sums.iter_mut().zip(rest) {
+                    let mut sum = [0.0; 3];
+                    for &(c, w) in weights {
                         for (s, x) in sum.iter_mut().zip(&from[3 * c..3 * c + 3]) {
                             *s += w * x;
                         }
                     }
-                    for a in 0..3 {
-                        to[3 * q + a] = (sums[0][a] + sums[1][a]) + (sums[2][a] + sums[3][a]);
-                    }
+                    to[3 * q..3 * q + 3].copy_from_slice(&sum);
                 }
             }
         }

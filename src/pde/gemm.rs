@@ -39,10 +39,10 @@ pub trait Gemm: Sized + Copy {
 
     /// `C = A B` for a small inner dimension k (the mesher's products): A
     /// `rows × k` column-major, B `k × width` and C `rows × width`
-    /// row-major, with `rows`
-    /// a multiple of [`kernels::PRODUCT_ROWS`] and `width` of
-    /// [`kernels::PRODUCT_COLUMNS`]. Natively [`kernels::product_f64`] and
-    /// `product_f32`; in wasm [`by_rows`].
+    /// row-major, with `rows` a multiple of `kernels::PRODUCT_ROWS` and
+    /// `width` of `kernels::PRODUCT_COLUMNS`. Natively `kernels::product_f64`
+    /// and `product_f32`; in wasm `simd_small` (or [`by_rows`] without
+    /// simd128).
     fn small_product(k: usize, a: &[Self], b: &[Self], c: &mut [Self]);
 }
 

@@ -243,10 +243,6 @@ pub struct Mesher {
     /// `B'_{ln}(u_i)`, laid out as `modes_basis`.
     modes_dbasis: Vec<f64>,
     stencils: Vec<Stencil>,
-    /// `cos n v_j` at `[(n − 1) nv + j]`.
-    cos: Vec<f64>,
-    /// `sin n v_j`, laid out as `cos`.
-    sin: Vec<f64>,
     /// The fit being meshed.
     fit: CurveFit,
     /// `d(v_j)` of every curve, `nv × 3C`, as [`SeriesPlan::residual_rows`].
@@ -268,7 +264,8 @@ pub struct Mesher {
     coefficients: Vec<f64>,
     /// `lhs` in f32, for `X_v`.
     lhs32: Vec<f32>,
-    /// `lhs` with `B'` for `B`, for `X_u`.
+    /// `lhs` with `B'` for `B`, in f64 only as the coefficients' scratch:
+    /// `X_u`'s product takes `dlhs32`.
     dlhs: Vec<f64>,
     /// `dlhs` in f32.
     dlhs32: Vec<f32>,
@@ -359,14 +356,10 @@ impl Mesher {
         }
         let vs: Vec<f64> = (0..nv).map(|j| mesh_options.v_at(j)).collect();
         let stencils = vs.iter().map(|&v| Stencil::at(v, samples)).collect();
-        let trig = |f: fn(f64) -> f64| -> Vec<f64> {
-            (1..=modes).flat_map(|n| vs.iter().map(move |&v| f(n as f64 * v))).collect()
-        };
-        let (cos, sin) = (trig(f64::cos), trig(f64::sin));
         let (mut rhs, mut vrhs) = (vec![0.0; k * width], vec![0.0; k * width]);
         for n in 1..=modes {
-            for j in 0..nv {
-                let (c, s) = (cos[(n - 1) * nv + j], sin[(n - 1) * nv + j]);
+            for (j, &v) in vs.iter().enumerate() {
+                let (s, c) = (n as f64 * v).sin_cos();
                 (rhs[(n - 1) * width + j], rhs[(modes + n - 1) * width + j]) = (c, s);
                 (vrhs[(n - 1) * width + j], vrhs[(modes + n - 1) * width + j]) = (-(n as f64) * s, n as f64 * c);
             }
@@ -393,8 +386,6 @@ impl Mesher {
             modes_basis,
             modes_dbasis,
             stencils,
-            cos,
-            sin,
             fit: CurveFit::default(),
             residual: vec![0.0; nv * 3 * curves],
             dresidual: vec![0.0; nv * 3 * curves],
@@ -505,9 +496,11 @@ impl Mesher {
             for j in 0..nv {
                 let d = &self.residual[j * width + 3 * c..j * width + 3 * c + 3];
                 let mut p = mean + DVec3::new(d[0], d[1], d[2]);
+                // The right factor's trig rows: cos n v_j, then sin n v_j.
+                let trig = |t: usize| self.rhs[t * self.width + j];
                 for n in 1..=modes {
                     let (a, b) = self.fit.mode(c, n);
-                    p += a * self.cos[(n - 1) * nv + j] + b * self.sin[(n - 1) * nv + j];
+                    p += a * trig(n - 1) + b * trig(modes + n - 1);
                 }
                 out.push(p.as_vec3().to_array());
             }
