@@ -5,6 +5,7 @@ use std::f64::consts::TAU;
 use glam::DVec3;
 
 use crate::pde::gemm::Gemm;
+use crate::pde::kernels;
 use crate::pde::SolveError;
 
 /// A closed boundary curve given by `S` samples at the parameters
@@ -94,6 +95,57 @@ impl CurveSeries {
     }
 }
 
+/// Weights that make new curves from a chain's, `Σ_c w_qc c` for each
+/// output q, dense, for [`CurveFit::combine_into`]: one set per group of
+/// u-functions ([`UBasis`](crate::pde::UBasis)), group 0 for mode 0, n for
+/// mode n and N + 1 for the remainder; where fewer sets are given, the last
+/// serves the rest. Each set is stored `C × lanes`, transposed and padded
+/// with zeros to a whole number of the kernel's lanes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Combination {
+    curves: usize,
+    count: usize,
+    lanes: usize,
+    groups: Vec<Vec<f64>>,
+}
+
+impl Combination {
+    /// From sparse rows: `groups[g][q]` lists the curves (from 0) and
+    /// weights of output q in group g.
+    ///
+    /// # Panics
+    /// If `groups` is empty, its sets differ in length, or a row names a
+    /// curve past `curves`.
+    pub fn new(curves: usize, groups: &[Vec<Vec<(usize, f64)>>]) -> Self {
+        let count = groups[0].len();
+        assert!(groups.iter().all(|g| g.len() == count), "every group combines as many rows");
+        let lanes = count.div_ceil(kernels::COMBINE_LANES) * kernels::COMBINE_LANES;
+        let groups = groups
+            .iter()
+            .map(|rows| {
+                let mut dense = vec![0.0; curves * lanes];
+                for (q, row) in rows.iter().enumerate() {
+                    for &(c, w) in row {
+                        assert!(c < curves, "a combination names curve {c} of {curves}");
+                        dense[c * lanes + q] += w;
+                    }
+                }
+                dense
+            })
+            .collect();
+        Self { curves, count, lanes, groups }
+    }
+
+    /// Number of outputs.
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
+    fn group(&self, g: usize) -> &[f64] {
+        &self.groups[g.min(self.groups.len() - 1)]
+    }
+}
+
 /// The fitted series of a chain of C closed curves of S samples each: the
 /// coefficients `A` of the truncated series (`(2N + 1) × 3C`: the means, then
 /// `a_n`, then `b_n`) and the residuals `d_m` (`S × 3C`), each row holding
@@ -174,40 +226,28 @@ impl CurveFit {
         }
     }
 
-    /// Into `out`, the fit of the curves `Σ_c w c` for each list of
-    /// `(c, w)` in a set of rows (by linearity, the same sums of this fit's
-    /// columns), reusing `out`'s storage. `groups` holds one set of rows
-    /// per group of u-functions ([`UBasis`](crate::pde::UBasis)): mode 0's
-    /// coefficients are combined by `groups[0]`, mode n's `a_n` and `b_n`
-    /// by `groups[n]`, the residual by `groups[N + 1]`; where `groups` is
-    /// shorter, its last set serves the rest.
+    /// Into `out`, the fit of the curves `Σ_c w c` for each row of weights
+    /// of `combination` (by linearity, the same sums of this fit's
+    /// columns), reusing `out`'s storage: mode 0's coefficients are
+    /// combined by its group 0, mode n's `a_n` and `b_n` by group n, the
+    /// residual by group N + 1 (see [`Combination`]).
     ///
     /// # Panics
-    /// If a row names a curve this fit does not have, or `groups` is empty
-    /// or its sets differ in length.
-    pub fn combine_into(&self, groups: &[Vec<Vec<(usize, f64)>>], out: &mut CurveFit) {
-        let count = groups[0].len();
-        assert!(groups.iter().all(|g| g.len() == count), "every group combines as many rows");
-        let set = |g: usize| &groups[g.min(groups.len() - 1)];
+    /// If `combination` was made for another number of curves.
+    pub fn combine_into(&self, combination: &Combination, out: &mut CurveFit) {
+        assert_eq!(combination.curves, self.curves, "a combination of as many curves");
+        let count = combination.count;
         (out.curves, out.samples, out.modes) = (count, self.samples, self.modes);
         let (width, out_width, modes) = (3 * self.curves, 3 * count, self.modes);
-        let coefficient_group = |r: usize| if r > modes { r - modes } else { r };
+        let group = |r: usize| if r > modes { r - modes } else { r };
         for (table, to, residual) in
             [(&self.coefficients, &mut out.coefficients, false), (&self.residual, &mut out.residual, true)]
         {
             to.clear();
             to.resize(table.len() / width.max(1) * out_width, 0.0);
             for (r, (from, to)) in table.chunks_exact(width).zip(to.chunks_exact_mut(out_width)).enumerate() {
-                let rows = set(if residual { modes + 1 } else { coefficient_group(r) });
-                for (q, weights) in rows.iter().enumerate() {
-                    let mut sum = [0.0; 3];
-                    for &(c, w) in weights {
-                        for (s, x) in sum.iter_mut().zip(&from[3 * c..3 * c + 3]) {
-                            *s += w * x;
-                        }
-                    }
-                    to[3 * q..3 * q + 3].copy_from_slice(&sum);
-                }
+                let weights = combination.group(if residual { modes + 1 } else { group(r) });
+                kernels::combine_row(from, weights, combination.lanes, to);
             }
         }
     }
@@ -387,6 +427,54 @@ mod tests {
             blend.coefficients.iter().chain(&blend.residual).zip(direct.coefficients.iter().chain(&direct.residual))
         {
             assert!((x - y).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn a_combination_is_the_fit_of_the_combined_curves() {
+        // Eleven outputs (more than one block of lanes, not a whole one) of
+        // five curves, one set of rows for mode 0 and another for the rest.
+        let curves: Vec<BoundaryCurve> = (0..5)
+            .map(|c| {
+                let c = c as f64;
+                curve(move |v| DVec3::new((v + c).cos(), (c * v).sin() + c, (2.0 * v).sin() * c), 46)
+            })
+            .collect();
+        let rows = |g: usize| -> Vec<Vec<(usize, f64)>> {
+            (0..11).map(|q| vec![(q % 5, 1.0 + q as f64), ((q + g + 2) % 5, 0.5 - g as f64), (q % 5, 0.25)]).collect()
+        };
+        let groups = [rows(0), rows(1)];
+        let plan = SeriesPlan::new(46, 3);
+        let mut combined = plan.fit(&curves[..1]);
+        plan.fit(&curves).combine_into(&Combination::new(5, &groups), &mut combined);
+        assert_eq!((combined.curves(), combined.samples(), combined.modes()), (11, 46, 3));
+        for (g, rows) in groups.iter().enumerate() {
+            let sums: Vec<BoundaryCurve> = rows
+                .iter()
+                .map(|row| {
+                    let sum = |m: usize| row.iter().map(|&(c, w)| w * curves[c].samples()[m]).sum();
+                    BoundaryCurve::new((0..46).map(sum).collect())
+                })
+                .collect();
+            let direct = plan.fit(&sums);
+            for q in 0..11 {
+                let close = |a: DVec3, b: DVec3| (a - b).length() < 1e-12;
+                if g == 0 {
+                    assert!(close(combined.mean(q), direct.mean(q)), "output {q}'s mode 0");
+                } else {
+                    let (ours, theirs) = (combined.series(q), direct.series(q));
+                    assert!(ours
+                        .cos
+                        .iter()
+                        .chain(&ours.sin)
+                        .zip(theirs.cos.iter().chain(&theirs.sin))
+                        .all(|(a, b)| close(*a, *b)));
+                    assert!(
+                        ours.residual.iter().zip(&theirs.residual).all(|(a, b)| close(*a, *b)),
+                        "output {q}'s residual"
+                    );
+                }
+            }
         }
     }
 

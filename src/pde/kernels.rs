@@ -123,6 +123,53 @@ pub fn coefficient_columns(
     }
 }
 
+/// Lanes that [`combine_row`] sums at once: its weights' rows are padded
+/// to a multiple of this. Eight natively (one AVX-512 register of f64);
+/// four in wasm, whose registers hold two, so that the tangents' ten
+/// outputs are padded to 12 there, not 16 (Node's re-solve: about 300 µs at
+/// eight, 287 at four).
+#[cfg(not(target_arch = "wasm32"))]
+pub const COMBINE_LANES: usize = 8;
+#[cfg(target_arch = "wasm32")]
+pub const COMBINE_LANES: usize = 4;
+
+/// One row of a combination of curves: `to[3q + a] = Σ_c w[c lanes + q]
+/// from[3c + a]` for the `to.len() / 3` outputs q and the three
+/// coordinates a, with `from` holding `3 C` values (curve-major) and `w`
+/// the weights `C × lanes`, `lanes` a multiple of [`COMBINE_LANES`] and
+/// zero past the outputs. [`COMBINE_LANES`] outputs of all three
+/// coordinates are summed in registers, one curve (broadcast) at a time.
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+pub fn combine_row(from: &[f64], w: &[f64], lanes: usize, to: &mut [f64]) {
+    const Q: usize = COMBINE_LANES;
+    let (curves, count) = (from.len() / 3, to.len() / 3);
+    assert!(lanes.is_multiple_of(Q) && count <= lanes && w.len() == curves * lanes, "combination shapes");
+    #[cfg(not(target_arch = "wasm32"))]
+    let fused = target_cfg_f!(target_feature = "fma");
+    #[cfg(target_arch = "wasm32")]
+    let fused = false;
+    #[inline(always)]
+    fn term(acc: &mut [f64; Q], f: f64, w: &[f64; Q], fused: bool) {
+        for (x, w) in acc.iter_mut().zip(w) {
+            *x = if fused { f.mul_add(*w, *x) } else { *x + f * w };
+        }
+    }
+    for q0 in (0..count).step_by(Q) {
+        // Three named accumulators rather than an array of them, so that
+        // LLVM keeps each in registers.
+        let (mut x, mut y, mut z) = ([0.0; Q], [0.0; Q], [0.0; Q]);
+        for (f, w) in from.chunks_exact(3).zip(w.chunks_exact(lanes)) {
+            let w: &[f64; Q] = w[q0..q0 + Q].try_into().unwrap();
+            term(&mut x, f[0], w, fused);
+            term(&mut y, f[1], w, fused);
+            term(&mut z, f[2], w, fused);
+        }
+        for q in q0..count.min(q0 + Q) {
+            to[3 * q..3 * q + 3].copy_from_slice(&[x[q - q0], y[q - q0], z[q - q0]]);
+        }
+    }
+}
+
 /// `out = Σ_k w_k rows[k]` and `dout = Σ_k s_k rows[k]` for four rows.
 #[multiversion(targets("x86_64+avx2+fma"))]
 pub fn combine_four(rows: [&[f64]; 4], weights: [f64; 4], slopes: [f64; 4], out: &mut [f64], dout: &mut [f64]) {

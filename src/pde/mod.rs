@@ -30,7 +30,7 @@ pub(crate) mod test_curves;
 pub use basis::{Cardinal, Group, GroupKind, UBasis, MAX_CONDITIONS};
 pub use error::SolveError;
 pub use export::{write_obj, MeshDocument};
-pub use fourier::{sample_parameter, BoundaryCurve, CurveFit, CurveSeries, SeriesPlan, SparseFit};
+pub use fourier::{sample_parameter, BoundaryCurve, Combination, CurveFit, CurveSeries, SeriesPlan, SparseFit};
 #[cfg(feature = "gltf-export")]
 pub use glb::{write_glb, GlbTexture, GltfError, MeshArrays};
 pub use mesh::{push_run, Mesh, Mesher, VANISHING_TANGENT};

@@ -18,7 +18,7 @@
 //! carries its tangents with it.
 
 use crate::pde::basis::{Group, UBasis};
-use crate::pde::{CurveFit, Tangents};
+use crate::pde::{Combination, CurveFit, Tangents};
 
 /// Weights below this fraction of a row's largest are dropped: the
 /// spline's reach decays by a factor of about 3.7 per curve (the C2
@@ -37,6 +37,8 @@ pub struct TangentPlan {
     /// The rows of each group of u-functions: one set shared by every
     /// group, or at [`Tangents::C2`] one per group (`N + 2`).
     groups: Vec<TangentRows>,
+    /// The same weights, dense, as [`CurveFit::combine_into`] takes them.
+    combination: Combination,
 }
 
 impl TangentPlan {
@@ -62,7 +64,8 @@ impl TangentPlan {
             }
             Tangents::C2 => basis.groups().iter().map(|g| c2_rows(g, curves, &central)).collect(),
         };
-        Self { scheme, groups }
+        let combination = Combination::new(curves, &groups);
+        Self { scheme, groups, combination }
     }
 
     pub fn scheme(&self) -> Tangents {
@@ -83,7 +86,7 @@ impl TangentPlan {
     /// The fit of the tangents (as `P + 1` curves) from the fit of the
     /// curves, into `out`, reusing its storage.
     pub fn fit_into(&self, curves: &CurveFit, out: &mut CurveFit) {
-        curves.combine_into(&self.groups, out);
+        curves.combine_into(&self.combination, out);
     }
 }
 
