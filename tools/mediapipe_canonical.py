@@ -20,8 +20,13 @@ import sys
 
 ASSET = "geometry_pipeline_metadata_landmarks.binarypb"
 
-# Named points of pde-face's importer, as MediaPipe face-mesh vertices. "right"
-# is the face's own right; sides are checked again by the importer.
+# Named points of pde-face's importer, as MediaPipe face-mesh vertices (a list
+# is averaged). "right" is the face's own right; sides are checked again by the
+# importer. The brows' ends are the middle of each end (MediaPipe's lower brow
+# contour, 46/55 and 276/285, with the upper, 70/107 and 300/336), their tops
+# on the upper contour: from the upper contour alone the brows were 3.3 mm
+# tall, curves 23-26 crowded into that, and the surface made a ridge along the
+# brows' top; the forehead's top is vertex 151, where the mask ends.
 NAMED = {
     "chin": [152],
     "ear-right": [234], "ear-left": [454],
@@ -33,9 +38,10 @@ NAMED = {
     "eye-inner-left": [362], "eye-outer-left": [263],
     "upper-lid-right": [159], "lower-lid-right": [145],
     "upper-lid-left": [386], "lower-lid-left": [374],
-    "brow-outer-right": [70], "brow-inner-right": [107],
-    "brow-inner-left": [336], "brow-outer-left": [300],
+    "brow-outer-right": [46, 70], "brow-inner-right": [55, 107],
+    "brow-inner-left": [285, 336], "brow-outer-left": [276, 300],
     "brow-top-right": [105], "brow-top-left": [334],
+    "forehead-top": [151],
 }
 
 

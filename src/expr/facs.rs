@@ -101,14 +101,16 @@ const AU2: &[Bump] =
     &[Bump { curves: BROW_CURVES, centre: 6.0, inward: 4.0, outward: 4.0, motion: [0.0, 0.45, 0.0], unit: BROW }];
 
 /// AU4, brow lowerer: the brow down and towards the midline, most at point
-/// 9, with the skin above the lid pushed down by nearly as much (less, and
-/// the join of patches 7 and 8 at curve 22 creases); the midline
-/// stays, so that one side lowers alone. FACS at E: the brows low and
-/// drawn together, the skin between them bunched; at 0.3 of the lid-to-brow
-/// height (3.6 mm on james) it read only faintly beside a smile, so 0.45
-/// (5.4 mm) down and 0.15 in.
+/// 9; the skin between the upper lid (20, still) and the brow (23) follows
+/// by about its height there (curve 21 by 0.3, 22 by 0.65), so that it
+/// folds evenly: pushed down by nearly as much as the brow, the skin just
+/// above the lid took the whole fold, and with AU5 (anger) curve 21 met the
+/// lid on mediapipe-canonical. The midline stays, so that one side lowers
+/// alone. FACS at E: the brows low and drawn together, the skin between
+/// them bunched; at 0.3 of the lid-to-brow height (3.6 mm on james) it read
+/// only faintly beside a smile, so 0.45 (5.4 mm) down and 0.15 in.
 const AU4: &[Bump] = &[Bump {
-    curves: &[(21, 0.45), (22, 0.85), (23, 1.0), (24, 1.0), (25, 1.0), (26, 1.0), (27, 0.5), (28, 0.1)],
+    curves: &[(21, 0.3), (22, 0.65), (23, 1.0), (24, 1.0), (25, 1.0), (26, 1.0), (27, 0.5), (28, 0.1)],
     centre: 9.0,
     inward: 3.0,
     outward: 4.0,

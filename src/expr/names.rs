@@ -86,7 +86,10 @@ const NAMED: &[Entry] = &[
         &[("au1", 1.0), ("au2", 1.0), ("au4", 1.0), ("au5", 1.0), ("au7", 1.0), ("au20", 1.0), ("au26", 1.0)],
         "AU1+2+4+5+7+20+26",
     ),
-    ("anger", Emfacs, &[("au4", 1.0), ("au5", 1.0), ("au7", 1.0), ("au23", 1.0)], "AU4+5+7+23"),
+    // The lid raised at C, not E: AU4 at E already folds the lid-to-brow
+    // skin to about half its height, and with AU5 at E too the brow sat on the
+    // lid (on mediapipe-canonical, curve 21 met curve 20).
+    ("anger", Emfacs, &[("au4", 1.0), ("au5", 0.6), ("au7", 1.0), ("au23", 1.0)], "AU4+5C+7+23"),
     ("disgust", Emfacs, &[("au9", 1.0), ("au15", 1.0), ("au16", 1.0)], "AU9+15+16"),
     // ARKit's 52 blendshapes (also MediaPipe Face Landmarker's). Left and
     // right are the face's own, as in Apple's documentation.
