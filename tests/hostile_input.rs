@@ -1,7 +1,8 @@
-//! Hostile input, fuzzed (issue 7): the model parser, the expression
-//! grammar and the importer's OBJ and landmark readers take arbitrary and
-//! mutated text and never panic, never hang, and answer each bad input
-//! with an error that says what was wrong.
+//! Hostile input, fuzzed (issues 7 and 17): the model parser, the
+//! expression grammar and the importer's OBJ and landmark readers take
+//! arbitrary and mutated text, and its glTF reader mutated binary glTF, and
+//! never panic, never hang, and answer each bad input with an error that
+//! says what was wrong.
 //!
 //! proptest rather than `cargo fuzz`, so that the test command runs them on
 //! the stable toolchain: `PDE_FACE_FUZZ_CASES` cases per target (see
@@ -223,4 +224,105 @@ fn an_obj_naming_a_billionth_vertex_is_refused_before_allocating_for_it() {
     // A relative index counts back from the elements before its line, not from the file's total.
     let early = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/-3 2/1 3/1\nvt 1 1\nvt 1 0\n";
     assert!(Scan::from_obj_text(early.as_bytes(), Path::new("x.obj")).is_err());
+}
+
+/// A small textured face as a binary glTF (the exporter's own), split into
+/// its JSON and binary chunks.
+fn glb_seed() -> (String, Vec<u8>) {
+    let options = pde_face::pde::MeshOptions::default().with_grid(4, 5);
+    let mut mesher = pde_face::face::FaceMesher::new(&pde_face::pde::SolverOptions::default(), &options).unwrap();
+    let mesh = mesher.mesh(&pde_face::face::analytic_test_face()).unwrap();
+    let glb = pde_face::pde::write_glb((&mesh).into(), "fuzz", None).unwrap();
+    let chunk = |at: usize| {
+        let len = u32::from_le_bytes(glb[at..at + 4].try_into().unwrap()) as usize;
+        (&glb[at + 8..at + 8 + len], at + 8 + len)
+    };
+    let (json, next) = chunk(12);
+    let (bin, _) = chunk(next);
+    (String::from_utf8(json.to_vec()).unwrap(), bin.to_vec())
+}
+
+/// A binary glTF of these chunks, each padded to 4 bytes as the format wants.
+fn glb_of(json: &str, bin: &[u8]) -> Vec<u8> {
+    let pad = |bytes: &[u8], with: u8| {
+        let mut v = bytes.to_vec();
+        v.resize(v.len().next_multiple_of(4), with);
+        v
+    };
+    let (json, bin) = (pad(json.as_bytes(), b' '), pad(bin, 0));
+    let mut out = b"glTF".to_vec();
+    out.extend(2u32.to_le_bytes());
+    out.extend(((12 + 8 + json.len() + 8 + bin.len()) as u32).to_le_bytes());
+    for (chunk, kind) in [(&json, 0x4E4F_534Au32), (&bin, 0x004E_4942)] {
+        out.extend((chunk.len() as u32).to_le_bytes());
+        out.extend(kind.to_le_bytes());
+        out.extend_from_slice(chunk);
+    }
+    out
+}
+
+#[test]
+fn the_gltf_reader_refuses_junk_with_a_reason() {
+    let path = Path::new("fuzz.glb");
+    let (json, bin) = glb_seed();
+    let seed = glb_of(&json, &bin);
+    assert!(Scan::from_glb_bytes(&seed, path).is_ok(), "the seed reads");
+    // The document mutated (counts, offsets, indices, types), the chunks re-packed.
+    proptest!(config(5), |(at in any::<usize>(), cut in 0usize..24, insert in jsonish())| {
+        if let Err(e) = Scan::from_glb_bytes(&glb_of(&mutate(&json, at, cut, &insert), &bin), path) {
+            says_why(&e.to_string());
+        }
+    });
+    // One of its numbers (a count, offset, length, index, component type
+    // or mode) replaced by one that a hostile file would hold.
+    let numbers: Vec<(usize, usize)> = {
+        let b = json.as_bytes();
+        let mut runs = Vec::new();
+        let mut i = 0;
+        while i < b.len() {
+            let start = i;
+            while i < b.len() && b[i].is_ascii_digit() {
+                i += 1;
+            }
+            if i > start {
+                runs.push((start, i));
+            }
+            i += 1;
+        }
+        runs
+    };
+    let hostile = prop_oneof![
+        Just("0".to_string()),
+        Just("4294967295".to_string()),
+        Just("2147483648".to_string()),
+        Just("1000000000".to_string()),
+        Just("18446744073709551616".to_string()),
+        Just("-1".to_string()),
+        Just("5125".to_string()),
+        Just("5126".to_string()),
+        (0u32..300).prop_map(|n| n.to_string()),
+    ];
+    proptest!(config(5), |(k in any::<usize>(), value in hostile, also in any::<usize>(), other in (0u32..70).prop_map(|n| n.to_string()))| {
+        let mut text = json.clone();
+        // Two numbers, the later first so that the earlier's place holds.
+        let (a, b) = (numbers[k % numbers.len()], numbers[also % numbers.len()]);
+        let (first, second) = if a.0 > b.0 { ((a, value), (b, other)) } else { ((b, other), (a, value)) };
+        for ((start, end), with) in [first, second] {
+            if text.is_char_boundary(start) && start < text.len() {
+                text.replace_range(start..end.min(text.len()), &with);
+            }
+        }
+        if let Err(e) = Scan::from_glb_bytes(&glb_of(&text, &bin), path) {
+            says_why(&e.to_string());
+        }
+    });
+    // The bytes themselves: cut, spliced and overwritten anywhere, headers included.
+    proptest!(config(5), |(at in any::<usize>(), cut in 0usize..32, insert in prop::collection::vec(any::<u8>(), 0..16))| {
+        let at = at % (seed.len() + 1);
+        let end = (at + cut).min(seed.len());
+        let bytes = [&seed[..at], &insert[..], &seed[end..]].concat();
+        if let Err(e) = Scan::from_glb_bytes(&bytes, path) {
+            says_why(&e.to_string());
+        }
+    });
 }

@@ -72,7 +72,25 @@ impl Scan {
     /// image's bottom) and its base colour texture.
     pub fn from_gltf(path: &Path) -> Result<Self, ImportError> {
         let bad = |message: String| ImportError::Mesh { path: path.to_path_buf(), message };
-        let (doc, buffers, images) = gltf::import(path).map_err(|e| bad(e.to_string()))?;
+        let bytes = std::fs::read(path).map_err(|e| bad(format!("cannot read it: {e}")))?;
+        check_position_accessors(&bytes).map_err(bad)?;
+        Self::from_gltf_import(gltf::import(path), path)
+    }
+
+    /// Reads a binary glTF (`.glb`) held in memory, whose buffers and images
+    /// are inside it (or `data:` URIs), as [`Scan::from_gltf`] reads a file;
+    /// `path` names it in errors.
+    pub fn from_glb_bytes(bytes: &[u8], path: &Path) -> Result<Self, ImportError> {
+        check_position_accessors(bytes).map_err(|message| ImportError::Mesh { path: path.to_path_buf(), message })?;
+        Self::from_gltf_import(gltf::import_slice(bytes), path)
+    }
+
+    fn from_gltf_import(
+        imported: gltf::Result<(gltf::Document, Vec<gltf::buffer::Data>, Vec<gltf::image::Data>)>,
+        path: &Path,
+    ) -> Result<Self, ImportError> {
+        let bad = |message: String| ImportError::Mesh { path: path.to_path_buf(), message };
+        let (doc, buffers, images) = imported.map_err(|e| bad(e.to_string()))?;
         let scene = doc.default_scene().or_else(|| doc.scenes().next()).ok_or_else(|| bad("no scene".into()))?;
         let (mut positions, mut uvs, mut triangles) = (Vec::new(), Vec::new(), Vec::new());
         let mut texture_index = None;
@@ -83,6 +101,7 @@ impl Scan {
             stack.extend(node.children().map(|c| (c, world)));
             let Some(mesh) = node.mesh() else { continue };
             for primitive in mesh.primitives().filter(|p| p.mode() == gltf::mesh::Mode::Triangles) {
+                check_accessor_types(&primitive).map_err(|e| bad(format!("mesh {}: {e}", mesh.index())))?;
                 let reader = primitive.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
                 let Some(points) = reader.read_positions() else { continue };
                 let base = positions.len() as u32;
@@ -299,6 +318,103 @@ fn check_obj_indices(text: &[u8]) -> Result<(), String> {
 }
 
 /// A glTF image as RGB, for the 8-bit formats a photo texture comes in.
+/// What the gltf crate (1.4.1) takes on trust before it validates a file,
+/// checked first (found by `tests/hostile_input.rs`): a binary header's
+/// length, and that every primitive's `POSITION` names an accessor the file
+/// has (its validation looks that accessor up unchecked and panics). A file
+/// that does not parse is left to the import, which says why.
+fn check_position_accessors(bytes: &[u8]) -> Result<(), String> {
+    // A binary glTF's header length below the header's own 12 bytes: the
+    // gltf crate subtracts 12 from it unchecked.
+    if let (Some(b"glTF"), Some(length)) = (bytes.get(..4), bytes.get(8..12)) {
+        let length = u32::from_le_bytes(length.try_into().expect("four bytes"));
+        if length < 12 {
+            return Err(format!("its header gives a length of {length} bytes, less than the header's own 12"));
+        }
+    }
+    let Ok(gltf) = gltf::Gltf::from_slice_without_validation(bytes) else { return Ok(()) };
+    let root = gltf.document.as_json();
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            let position = gltf::json::validation::Checked::Valid(gltf::Semantic::Positions);
+            if let Some(index) = primitive.attributes.get(&position) {
+                if index.value() >= root.accessors.len() {
+                    return Err(format!(
+                        "mesh {m}, primitive {p}: its positions are accessor {}, but the file has {} accessors",
+                        index.value(),
+                        root.accessors.len()
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// That the accessors [`Scan::from_gltf`] reads have the types glTF allows
+/// them (positions three f32s, texture coordinates two f32s or normalised
+/// u8s or u16s, indices one unsigned integer) and lie inside their buffer
+/// views: at least one element, dense (no sparse storage), a stride no
+/// shorter than an element, and the last element's end within the view.
+/// The gltf crate's readers assume all this, and panic or overflow
+/// otherwise (found by `tests/hostile_input.rs`).
+fn check_accessor_types(primitive: &gltf::Primitive) -> Result<(), String> {
+    let accessors = primitive.attributes().map(|(_, a)| a).chain(primitive.indices());
+    for accessor in accessors {
+        let at = || format!("primitive {}, accessor {}", primitive.index(), accessor.index());
+        let (size, count) = (accessor.size(), accessor.count());
+        if accessor.sparse().is_some() {
+            return Err(format!("{}: sparse accessors are not read", at()));
+        }
+        let Some(view) = accessor.view() else { return Err(format!("{}: no buffer view", at())) };
+        let stride = view.stride().unwrap_or(size);
+        let end = count
+            .checked_sub(1)
+            .and_then(|last| last.checked_mul(stride))
+            .and_then(|x| x.checked_add(accessor.offset()))
+            .and_then(|x| x.checked_add(size));
+        match end {
+            _ if count == 0 => return Err(format!("{}: no elements", at())),
+            _ if stride < size => return Err(format!("{}: a stride of {stride} bytes for {size}-byte elements", at())),
+            Some(end) if end <= view.length() => {}
+            _ => {
+                return Err(format!(
+                    "{}: {count} elements of {size} bytes (stride {stride}, offset {}) do not fit its view's {} bytes",
+                    at(),
+                    accessor.offset(),
+                    view.length()
+                ))
+            }
+        }
+    }
+    use gltf::accessor::{DataType, Dimensions};
+    use gltf::Semantic;
+    let of = |accessor: &gltf::Accessor| (accessor.data_type(), accessor.dimensions());
+    let named = |what: &str, accessor: &gltf::Accessor| {
+        let (t, d) = of(accessor);
+        format!("primitive {}: its {what} (accessor {}) are {d:?} of {t:?}", primitive.index(), accessor.index())
+    };
+    for (semantic, accessor) in primitive.attributes() {
+        match semantic {
+            Semantic::Positions if of(&accessor) != (DataType::F32, Dimensions::Vec3) => {
+                return Err(format!("{}, not Vec3 of F32", named("positions", &accessor)));
+            }
+            Semantic::TexCoords(0)
+                if !matches!(of(&accessor), (DataType::F32 | DataType::U8 | DataType::U16, Dimensions::Vec2)) =>
+            {
+                return Err(format!("{}, not Vec2 of F32, U8 or U16", named("texture coordinates", &accessor)));
+            }
+            _ => {}
+        }
+    }
+    match primitive.indices() {
+        Some(a) if !matches!(of(&a), (DataType::U8 | DataType::U16 | DataType::U32, Dimensions::Scalar)) => {
+            Err(format!("{}, not one U8, U16 or U32", named("indices", &a)))
+        }
+        _ => Ok(()),
+    }
+}
+
 fn rgb_image(data: &gltf::image::Data) -> Option<RgbImage> {
     use gltf::image::Format;
     let channels = match data.format {
