@@ -209,36 +209,66 @@ impl Timeline {
 /// A natural blink, seeded: blinks start at random intervals (1 s plus an
 /// exponential wait of mean 2.8 s, so about 16 a minute, as people at rest),
 /// one in eight is followed by a second 0.35 s later; each closes in 80 ms,
-/// stays shut 30 ms and opens in 170 ms. The same seed gives the same blinks.
+/// stays shut 30 ms and opens in 170 ms. The same seed gives the same blinks,
+/// drawn in order from time 0, for a clock that never jumps by more than
+/// [`BLINK_REDRAW_AFTER`].
 #[derive(Clone, Debug)]
 pub struct Blinker {
     rng: fastrand::Rng,
-    /// Start times of the blinks drawn so far, increasing.
+    /// Start times of the blinks drawn so far, increasing (the last
+    /// [`BLINKS_KEPT`] at most).
     starts: Vec<f64>,
+    /// Where the next wait is counted from: the last blink drawn, or where
+    /// the draw started again after a jump.
+    from: f64,
 }
 
 /// A blink's closing, shut and opening times, in seconds.
 pub const BLINK_PHASES: [f64; 3] = [0.08, 0.03, 0.17];
 
+/// The longest stretch of time (s) the blinker draws its blinks through: a
+/// clock that jumps further past the last blink (a page woken after a day,
+/// or a hostile `tick(1e308)`) draws again from a minute before the new
+/// time. Drawing through every blink in between took time and memory in
+/// proportion to the jump (`tick(2³²)` ran wasm out of memory).
+pub const BLINK_REDRAW_AFTER: f64 = 3600.0;
+
+/// Times beyond this many seconds (about 31 years) have no blinks: there
+/// f64 seconds no longer resolve a blink's phases.
+pub const BLINK_TIME_LIMIT: f64 = 1e9;
+
+/// How many blink starts the blinker keeps: about two hours of them.
+pub const BLINKS_KEPT: usize = 2048;
+
 impl Blinker {
     pub fn new(seed: u64) -> Self {
-        Self { rng: fastrand::Rng::with_seed(seed), starts: Vec::new() }
+        Self { rng: fastrand::Rng::with_seed(seed), starts: Vec::new(), from: 0.0 }
     }
 
     fn draw_until(&mut self, t: f64) {
+        if t - self.from > BLINK_REDRAW_AFTER {
+            self.starts.clear();
+            self.from = t - 60.0;
+        }
         while self.starts.last().is_none_or(|&s| s <= t) {
-            let last = self.starts.last().copied().unwrap_or(0.0);
             let wait = 1.0 - 2.8 * (1.0 - self.rng.f64()).ln();
-            self.starts.push(last + wait);
+            self.from += wait;
+            self.starts.push(self.from);
             if self.rng.f64() < 0.125 {
-                self.starts.push(last + wait + 0.35);
+                self.from += 0.35;
+                self.starts.push(self.from);
             }
+        }
+        if self.starts.len() > BLINKS_KEPT {
+            self.starts.drain(..self.starts.len() - BLINKS_KEPT / 2);
         }
     }
 
-    /// The start times of the blinks before t.
+    /// The start times of the blinks before t (those drawn and kept: see
+    /// [`BLINK_REDRAW_AFTER`] and [`BLINKS_KEPT`]); none for a t that is
+    /// not finite or beyond [`BLINK_TIME_LIMIT`].
     pub fn blinks_before(&mut self, t: f64) -> &[f64] {
-        if !t.is_finite() {
+        if !(t.is_finite() && t.abs() <= BLINK_TIME_LIMIT) {
             return &[];
         }
         self.draw_until(t);
@@ -361,5 +391,31 @@ mod tests {
         }
         let blinked = a.apply(&state("smile"), t0 + 0.1);
         assert_eq!(blinked, state("smile, au45"));
+    }
+
+    #[test]
+    fn a_clock_that_jumps_costs_no_more_than_a_minute_of_blinks() {
+        let mut a = Blinker::new(7);
+        a.blinks_before(10.0);
+        // Years on, and beyond f64's resolution of a blink: no draw through
+        // the time between, nothing kept of it.
+        for t in [4294967296.0, 1e9, 1e12, 1e308, -1e308] {
+            let starts = a.blinks_before(t).to_vec();
+            assert!(starts.len() <= 40, "{t}: {} blinks kept", starts.len());
+            assert!(starts.iter().all(|s| (t - s).abs() <= 60.0), "{t}: blinks from before the jump");
+            assert!((0.0..=1.0).contains(&a.sample(t)));
+        }
+        assert!(a.blinks_before(1e12).is_empty() && a.blinks_before(f64::NAN).is_empty());
+        // After a jump the blinks are as natural: about 16 a minute.
+        let mut b = Blinker::new(9);
+        b.blinks_before(1e6);
+        let after = b.blinks_before(1e6 + 600.0).iter().filter(|&&s| s > 1e6).count();
+        assert!((120..=200).contains(&after), "{after} blinks in the 10 min after a jump");
+        // Hours of ticking keep a bounded list.
+        let mut c = Blinker::new(3);
+        for k in 0..20_000 {
+            c.blinks_before(k as f64 * 3.0);
+        }
+        assert!(c.blinks_before(60_000.0).len() <= BLINKS_KEPT);
     }
 }

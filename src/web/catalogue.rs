@@ -79,9 +79,10 @@ impl Face {
     }
 
     /// The FACS intensity letter of `intensity` (A trace … E maximum; see
-    /// `expr::FACS_LETTERS`), or null for 0 and below.
+    /// `expr::FACS_LETTERS`), or null for 0 and below (and for NaN): null as
+    /// the declarations say, not the `undefined` that an `Option` becomes.
     #[wasm_bindgen(js_name = facsLetter)]
-    pub fn facs_letter(intensity: f64) -> Option<String> {
-        facs_letter(intensity).map(String::from)
+    pub fn facs_letter(intensity: f64) -> JsValue {
+        facs_letter(intensity).map_or(JsValue::NULL, |c| JsValue::from_str(&String::from(c)))
     }
 }
