@@ -71,26 +71,26 @@ impl Scan {
     /// first texture coordinates (flipped to OBJ's way up, t = 0 at the
     /// image's bottom) and its base colour texture.
     pub fn from_gltf(path: &Path) -> Result<Self, ImportError> {
-        let bad = |message: String| ImportError::Mesh { path: path.to_path_buf(), message };
-        let bytes = std::fs::read(path).map_err(|e| bad(format!("cannot read it: {e}")))?;
-        check_position_accessors(&bytes).map_err(bad)?;
-        Self::from_gltf_import(gltf::import(path), path)
+        let bytes = std::fs::read(path)
+            .map_err(|e| ImportError::Mesh { path: path.to_path_buf(), message: format!("cannot read it: {e}") })?;
+        Self::from_gltf_bytes(&bytes, path.parent(), path)
     }
 
     /// Reads a binary glTF (`.glb`) held in memory, whose buffers and images
     /// are inside it (or `data:` URIs), as [`Scan::from_gltf`] reads a file;
     /// `path` names it in errors.
     pub fn from_glb_bytes(bytes: &[u8], path: &Path) -> Result<Self, ImportError> {
-        check_position_accessors(bytes).map_err(|message| ImportError::Mesh { path: path.to_path_buf(), message })?;
-        Self::from_gltf_import(gltf::import_slice(bytes), path)
+        Self::from_gltf_bytes(bytes, None, path)
     }
 
-    fn from_gltf_import(
-        imported: gltf::Result<(gltf::Document, Vec<gltf::buffer::Data>, Vec<gltf::image::Data>)>,
-        path: &Path,
-    ) -> Result<Self, ImportError> {
+    /// A glTF file's bytes, its external buffers and images read from
+    /// `base` (as `gltf::import` reads them).
+    fn from_gltf_bytes(bytes: &[u8], base: Option<&Path>, path: &Path) -> Result<Self, ImportError> {
         let bad = |message: String| ImportError::Mesh { path: path.to_path_buf(), message };
-        let (doc, buffers, images) = imported.map_err(|e| bad(e.to_string()))?;
+        check_what_gltf_trusts(bytes).map_err(bad)?;
+        let gltf::Gltf { document: doc, blob } = gltf::Gltf::from_slice(bytes).map_err(|e| bad(e.to_string()))?;
+        let buffers = gltf::import_buffers(&doc, base, blob).map_err(|e| bad(e.to_string()))?;
+        let images = gltf::import_images(&doc, base, &buffers).map_err(|e| bad(e.to_string()))?;
         let scene = doc.default_scene().or_else(|| doc.scenes().next()).ok_or_else(|| bad("no scene".into()))?;
         let (mut positions, mut uvs, mut triangles) = (Vec::new(), Vec::new(), Vec::new());
         let mut texture_index = None;
@@ -101,7 +101,7 @@ impl Scan {
             stack.extend(node.children().map(|c| (c, world)));
             let Some(mesh) = node.mesh() else { continue };
             for primitive in mesh.primitives().filter(|p| p.mode() == gltf::mesh::Mode::Triangles) {
-                check_accessor_types(&primitive).map_err(|e| bad(format!("mesh {}: {e}", mesh.index())))?;
+                check_accessors(&primitive).map_err(|e| bad(format!("mesh {}: {e}", mesh.index())))?;
                 let reader = primitive.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
                 let Some(points) = reader.read_positions() else { continue };
                 let base = positions.len() as u32;
@@ -317,13 +317,12 @@ fn check_obj_indices(text: &[u8]) -> Result<(), String> {
     Ok(())
 }
 
-/// A glTF image as RGB, for the 8-bit formats a photo texture comes in.
 /// What the gltf crate (1.4.1) takes on trust before it validates a file,
 /// checked first (found by `tests/hostile_input.rs`): a binary header's
 /// length, and that every primitive's `POSITION` names an accessor the file
 /// has (its validation looks that accessor up unchecked and panics). A file
 /// that does not parse is left to the import, which says why.
-fn check_position_accessors(bytes: &[u8]) -> Result<(), String> {
+fn check_what_gltf_trusts(bytes: &[u8]) -> Result<(), String> {
     // A binary glTF's header length below the header's own 12 bytes: the
     // gltf crate subtracts 12 from it unchecked.
     if let (Some(b"glTF"), Some(length)) = (bytes.get(..4), bytes.get(8..12)) {
@@ -358,15 +357,29 @@ fn check_position_accessors(bytes: &[u8]) -> Result<(), String> {
 /// shorter than an element, and the last element's end within the view.
 /// The gltf crate's readers assume all this, and panic or overflow
 /// otherwise (found by `tests/hostile_input.rs`).
-fn check_accessor_types(primitive: &gltf::Primitive) -> Result<(), String> {
-    let accessors = primitive.attributes().map(|(_, a)| a).chain(primitive.indices());
-    for accessor in accessors {
-        let at = || format!("primitive {}, accessor {}", primitive.index(), accessor.index());
+fn check_accessors(primitive: &gltf::Primitive) -> Result<(), String> {
+    use gltf::accessor::{DataType as T, Dimensions as D};
+    use gltf::Semantic;
+    let attributes = primitive.attributes().map(|(semantic, a)| (Some(semantic), a));
+    for (semantic, accessor) in attributes.chain(primitive.indices().map(|a| (None, a))) {
+        let at = format!("primitive {}, accessor {}", primitive.index(), accessor.index());
+        let kind = (accessor.data_type(), accessor.dimensions());
+        let (what, allowed, fits) = match semantic {
+            Some(Semantic::Positions) => ("positions", "Vec3 of F32", kind == (T::F32, D::Vec3)),
+            Some(Semantic::TexCoords(0)) => {
+                ("texture coordinates", "Vec2 of F32, U8 or U16", matches!(kind, (T::F32 | T::U8 | T::U16, D::Vec2)))
+            }
+            Some(_) => ("", "", true),
+            None => ("indices", "one U8, U16 or U32", matches!(kind, (T::U8 | T::U16 | T::U32, D::Scalar))),
+        };
+        if !fits {
+            return Err(format!("{at}: its {what} are {:?} of {:?}, not {allowed}", kind.1, kind.0));
+        }
         let (size, count) = (accessor.size(), accessor.count());
         if accessor.sparse().is_some() {
-            return Err(format!("{}: sparse accessors are not read", at()));
+            return Err(format!("{at}: sparse accessors are not read"));
         }
-        let Some(view) = accessor.view() else { return Err(format!("{}: no buffer view", at())) };
+        let Some(view) = accessor.view() else { return Err(format!("{at}: no buffer view")) };
         let stride = view.stride().unwrap_or(size);
         let end = count
             .checked_sub(1)
@@ -374,47 +387,22 @@ fn check_accessor_types(primitive: &gltf::Primitive) -> Result<(), String> {
             .and_then(|x| x.checked_add(accessor.offset()))
             .and_then(|x| x.checked_add(size));
         match end {
-            _ if count == 0 => return Err(format!("{}: no elements", at())),
-            _ if stride < size => return Err(format!("{}: a stride of {stride} bytes for {size}-byte elements", at())),
+            _ if count == 0 => return Err(format!("{at}: no elements")),
+            _ if stride < size => return Err(format!("{at}: a stride of {stride} bytes for {size}-byte elements")),
             Some(end) if end <= view.length() => {}
             _ => {
                 return Err(format!(
-                    "{}: {count} elements of {size} bytes (stride {stride}, offset {}) do not fit its view's {} bytes",
-                    at(),
-                    accessor.offset(),
-                    view.length()
-                ))
+                "{at}: {count} elements of {size} bytes (stride {stride}, offset {}) do not fit its view's {} bytes",
+                accessor.offset(),
+                view.length()
+            ))
             }
         }
     }
-    use gltf::accessor::{DataType, Dimensions};
-    use gltf::Semantic;
-    let of = |accessor: &gltf::Accessor| (accessor.data_type(), accessor.dimensions());
-    let named = |what: &str, accessor: &gltf::Accessor| {
-        let (t, d) = of(accessor);
-        format!("primitive {}: its {what} (accessor {}) are {d:?} of {t:?}", primitive.index(), accessor.index())
-    };
-    for (semantic, accessor) in primitive.attributes() {
-        match semantic {
-            Semantic::Positions if of(&accessor) != (DataType::F32, Dimensions::Vec3) => {
-                return Err(format!("{}, not Vec3 of F32", named("positions", &accessor)));
-            }
-            Semantic::TexCoords(0)
-                if !matches!(of(&accessor), (DataType::F32 | DataType::U8 | DataType::U16, Dimensions::Vec2)) =>
-            {
-                return Err(format!("{}, not Vec2 of F32, U8 or U16", named("texture coordinates", &accessor)));
-            }
-            _ => {}
-        }
-    }
-    match primitive.indices() {
-        Some(a) if !matches!(of(&a), (DataType::U8 | DataType::U16 | DataType::U32, Dimensions::Scalar)) => {
-            Err(format!("{}, not one U8, U16 or U32", named("indices", &a)))
-        }
-        _ => Ok(()),
-    }
+    Ok(())
 }
 
+/// A glTF image as RGB, for the 8-bit formats a photo texture comes in.
 fn rgb_image(data: &gltf::image::Data) -> Option<RgbImage> {
     use gltf::image::Format;
     let channels = match data.format {

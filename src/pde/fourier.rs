@@ -136,11 +136,6 @@ impl Combination {
         Self { curves, count, lanes, groups }
     }
 
-    /// Number of outputs.
-    pub fn count(&self) -> usize {
-        self.count
-    }
-
     fn group(&self, g: usize) -> &[f64] {
         &self.groups[g.min(self.groups.len() - 1)]
     }
