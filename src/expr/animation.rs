@@ -233,9 +233,12 @@ pub const BLINK_PHASES: [f64; 3] = [0.08, 0.03, 0.17];
 /// proportion to the jump (`tick(2³²)` ran wasm out of memory).
 pub const BLINK_REDRAW_AFTER: f64 = 3600.0;
 
-/// Times beyond this many seconds (about 31 years) have no blinks: there
-/// f64 seconds no longer resolve a blink's phases.
-pub const BLINK_TIME_LIMIT: f64 = 1e9;
+/// The clock's range, in seconds either side of 0 (about 31 700 years):
+/// times beyond it have no blinks, and the JS API refuses them. Within it
+/// f64 seconds resolve a blink's phases to 0.1 ms, and it holds the clocks
+/// a page uses (`performance.now() / 1000`, and `Date.now() / 1000`, now
+/// about 1.8e9).
+pub const BLINK_TIME_LIMIT: f64 = 1e12;
 
 /// How many blink starts the blinker keeps: about two hours of them.
 pub const BLINKS_KEPT: usize = 2048;
@@ -399,13 +402,18 @@ mod tests {
         a.blinks_before(10.0);
         // Years on, and beyond f64's resolution of a blink: no draw through
         // the time between, nothing kept of it.
-        for t in [4294967296.0, 1e9, 1e12, 1e308, -1e308] {
+        for t in [4294967296.0, 1.8e9, 1e12, 1e13, 1e308, -1e308] {
             let starts = a.blinks_before(t).to_vec();
             assert!(starts.len() <= 40, "{t}: {} blinks kept", starts.len());
             assert!(starts.iter().all(|s| (t - s).abs() <= 60.0), "{t}: blinks from before the jump");
             assert!((0.0..=1.0).contains(&a.sample(t)));
         }
-        assert!(a.blinks_before(1e12).is_empty() && a.blinks_before(f64::NAN).is_empty());
+        assert!(a.blinks_before(1e13).is_empty() && a.blinks_before(f64::NAN).is_empty());
+        // A clock of seconds since 1970 (`Date.now() / 1000`) blinks as any other.
+        let mut d = Blinker::new(5);
+        let now = 1.8e9;
+        let blinks = d.blinks_before(now + 60.0).iter().filter(|&&s| s > now).count();
+        assert!((8..=30).contains(&blinks), "{blinks} blinks in the minute after {now} s");
         // After a jump the blinks are as natural: about 16 a minute.
         let mut b = Blinker::new(9);
         b.blinks_before(1e6);

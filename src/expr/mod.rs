@@ -23,7 +23,7 @@ use glam::DVec3;
 
 use crate::face::{FaceModel, ModelError, CURVES, POINTS};
 
-pub use animation::{Blinker, Easing, Keyframe, Timeline};
+pub use animation::{Blinker, Easing, Keyframe, Timeline, BLINK_TIME_LIMIT};
 pub use controls::{Control, Side};
 pub use designed::{eye_close, eye_profile, lip_shift, Bump, Span, EYE_CLOSE, LIP_SHIFT, LIP_SHIFT_WIDTH};
 pub use facs::{facs_letter, ActionUnit, Design, Sides, ACTION_UNITS, FACS_LETTERS};
@@ -506,6 +506,14 @@ pub(crate) mod tests {
         assert_eq!(d("au25", 7, 6), DVec3::ZERO, "not at the corners");
         assert!(d("au30-left", 1, 12).x > 0.5, "the jaw to the face's left");
         assert!(d("au5", 20, 7).y > 0.0 && d("au7", 18, 7).y > 0.0 && d("au43", 20, 7).y < 0.0);
+        // The prototypes as FACS describes them. Sadness: the brows' inner
+        // ends raised and drawn in, their outer parts not (the oblique brow;
+        // AU4 at E cancelled AU1's lift), the corners down.
+        let (inner, outer) = (d("sadness", 24, 10), d("sadness", 24, 6));
+        assert!(inner.y > 0.25 && inner.x > 0.0 && outer.y < 0.05, "sadness's brow: {inner} {outer}");
+        assert!(d("sadness", 7, 6).y < -0.3);
+        // Frown: the corners down and the lower lip's middle pushed up by the chin (☹).
+        assert!(d("frown", 7, 6).y < -0.3 && d("frown", 5, 12).y > 0.1 && d("frown", 2, 12).z > 0.0);
     }
 
     #[test]

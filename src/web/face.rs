@@ -5,7 +5,10 @@
 use js_sys::{Float32Array, Object, Reflect, Uint32Array};
 use wasm_bindgen::prelude::*;
 
-use crate::expr::{quoted, Blinker, Easing, ExprError, Expression, Rig, Timeline, MAX_EXPRESSION_LENGTH, QUOTED_CHARS};
+use crate::expr::{
+    quoted, Blinker, Easing, ExprError, Expression, Rig, Timeline, BLINK_TIME_LIMIT, MAX_EXPRESSION_LENGTH,
+    QUOTED_CHARS,
+};
 use crate::face::{self, FaceMesher, FaceModel};
 #[cfg(feature = "gltf-export")]
 use crate::pde::{write_glb, GlbTexture, MeshArrays};
@@ -62,6 +65,18 @@ fn whole(name: &str, value: f64) -> Result<u32, JsError> {
         Ok(value as u32)
     } else {
         Err(JsError::new(&format!("{name} must be a whole number from 0 to {MAX_WHOLE}, not {value}")))
+    }
+}
+
+/// `now`, the animation clock given to the JS API, as the time it must be:
+/// finite seconds within [`BLINK_TIME_LIMIT`] (1e12) of 0 (a NaN clock
+/// started a morph that never ended, and showed no blink).
+fn clock(now: f64) -> Result<f64, JsError> {
+    const _: () = assert!(BLINK_TIME_LIMIT == 1e12, "the message below names the limit");
+    if now.is_finite() && now.abs() <= BLINK_TIME_LIMIT {
+        Ok(now)
+    } else {
+        Err(JsError::new(&format!("the clock `now` must be a finite number of seconds within ±1e12, not {now}")))
     }
 }
 
@@ -157,10 +172,11 @@ impl Face {
 
     /// Starts a morph from what is shown now to `spec`, over `duration`
     /// seconds with a CSS easing ("ease", "linear", "cubic-bezier(…)"),
-    /// starting at `now` (seconds, the clock later given to `tick`). The
-    /// target is checked first; on an error nothing changes.
+    /// starting at `now` (seconds within ±1e12, the clock later given to
+    /// `tick`). The target is checked first; on an error nothing changes.
     #[wasm_bindgen(js_name = animateTo)]
     pub fn animate_to(&mut self, spec: js_sys::JsString, duration: f64, easing: &str, now: f64) -> Result<(), JsError> {
+        let now = clock(now)?;
         let spec = expression_text(&spec)?;
         let to = parse(&spec)?;
         let easing: Easing = easing.parse().map_err(js_error)?;
@@ -185,9 +201,11 @@ impl Face {
     }
 
     /// Moves the animation to time `now` (seconds): the morph's frame and
-    /// any blink. Returns whether the mesh changed. On an error (a frame
-    /// that cannot be shown) the morph stops at the last good frame.
+    /// any blink. Returns whether the mesh changed. A clock that is not a
+    /// finite time within ±1e12 s is refused and changes nothing; on a frame
+    /// that cannot be shown the morph stops at the last good frame.
     pub fn tick(&mut self, now: f64) -> Result<bool, JsError> {
+        let now = clock(now)?;
         let mut state = self.current(now);
         if self.morph.as_ref().is_some_and(|m| now - m.start >= m.timeline.duration()) {
             self.morph = None;

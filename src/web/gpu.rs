@@ -276,14 +276,16 @@ impl Gpu {
         self.stage.lost().is_some()
     }
 
-    /// Frees what views let go of and the GPU has finished with. wgpu
-    /// frees a WebGL2 buffer or texture that a submitted frame may still
-    /// read at its next poll, and each frame polls; a page whose last face
-    /// went would otherwise keep them. (WebGPU frees them itself.)
-    pub fn collect(&self) {
-        if self.stage.lost().is_none() {
-            let _ = self.stage.gpu.device().poll(wgpu::PollType::Poll);
-        }
+    /// Frees what views let go of and the GPU has finished with, and says
+    /// whether the GPU has finished everything submitted (so that nothing
+    /// let go of is left to free). wgpu frees a WebGL2 buffer or texture
+    /// that a submitted frame may still read at its next poll, and each
+    /// frame polls; a page whose last face went would otherwise keep them.
+    /// (WebGPU frees them itself, and this is always `true` there.) A lost
+    /// GPU has nothing left to free: `true`.
+    pub fn collect(&self) -> bool {
+        self.stage.lost().is_some()
+            || self.stage.gpu.device().poll(wgpu::PollType::Poll).is_ok_and(|s| s.is_queue_empty())
     }
 
     /// Faces' textures alive on this device, for tests and diagnostics.

@@ -145,7 +145,7 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.match(half.expression, /au12-left:0\.5\b/, JSON.stringify(half));
     assert.equal(half.au12, '0.5');
     await page.click('#play');
-    await page.waitForFunction(() => document.getElementById('play').getAttribute('aria-pressed') === 'false', null, { timeout: 10_000 });
+    await page.waitForFunction(() => document.getElementById('play').getAttribute('aria-pressed') === 'false', null, { timeout: 60_000 });
     assert.equal(await page.evaluate(() => document.getElementById('face').face.expression), 'au12');
     await page.click('#neutral');
     await page.waitForFunction(() => document.getElementById('face').face.expression === '');

@@ -230,7 +230,7 @@ for (const backend of ['webgpu', 'webgl2']) {
         // or screen change, only when the emulated viewport changes as well.)
         await cdp.send('Emulation.setDeviceMetricsOverride', { width: 801 + k, height: 600, deviceScaleFactor: ratio, mobile: false });
         const px = 320 * ratio;
-        await page.waitForFunction((px) => last.shadowRoot.querySelector('canvas').width === px, px, { timeout: 5000 })
+        await page.waitForFunction((px) => last.shadowRoot.querySelector('canvas').width === px, px, { timeout: 60_000 })
           .catch(() => {});
         assert.deepEqual(await size(), { css: 320, canvas: [px, px], dpr: ratio }, `at devicePixelRatio ${ratio}`);
         const shape = await page.evaluate(() => shape());

@@ -99,12 +99,30 @@ test(`the JS API's numeric arguments, ${CASES} cases: work or say why, and the f
     }
   }
   stillWorks(face, 'the end');
-  // The calls with arguments to refuse were refused somewhere (`tick`, the
-  // blinker's seed and `facsLetter` take any number: a clock that is not
-  // finite shows a morph's first frame and no blink, a seed is any bits, a
+  // The calls with arguments to refuse were refused somewhere (the
+  // blinker's seed and `facsLetter` take any number: a seed is any bits, a
   // letter is null or A–E).
-  for (const call of [0, 1, 2]) {
+  for (const call of [0, 1, 2, 3]) {
     assert.ok((refused.get(call) ?? 0) > 0, `call ${call} was never refused: the fuzz is not reaching its checks`);
   }
+  face.free();
+});
+
+test('the animation clock: a time that is not finite is refused and changes nothing; seconds since 1970 work', () => {
+  const face = new Face();
+  face.animateTo('smile', 1, 'linear', 100);
+  for (const now of [NaN, Infinity, -Infinity, 1e13]) {
+    assert.throws(() => face.tick(now), /clock `now` must be a finite number of seconds/, `tick(${now})`);
+    assert.throws(() => face.animateTo('frown', 1, 'linear', now), /clock `now`/, `animateTo(…, ${now})`);
+  }
+  assert.equal(face.animating, true, 'the refused clocks left the morph running');
+  assert.equal(face.expression, 'smile');
+  assert.equal(face.tick(100.5), true, 'and it goes on from the good clock');
+  assert.equal(face.tick(101), true);
+  assert.equal(face.animating, false);
+  // A page's wall clock in seconds is inside the range.
+  const now = Date.now() / 1000;
+  face.animateTo('frown', 0.5, 'linear', now);
+  assert.equal(face.tick(now + 0.25), true);
   face.free();
 });

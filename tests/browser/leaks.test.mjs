@@ -45,8 +45,16 @@ for (const backend of ['webgpu', 'webgl2']) {
     const cycles = async (n) => {
       const done = await page.evaluate(([rounds, batch, a]) => cycle(rounds, batch, a), [n / BATCH, BATCH, attrs]);
       assert.equal(done.event, 'done', JSON.stringify(done));
-      // The GPU frees what the last faces let go of in a few polls (stage.js).
-      await page.waitForFunction((b) => collected(b), backend, { timeout: 60000, polling: 100 });
+      // The GPU frees what the last faces let go of in a few polls (stage.js),
+      // more on a busy machine: wait for the census to come back to the bare
+      // page's, and for the stage's polls to end; a leak fails at the ceiling.
+      const settled = await page
+        .waitForFunction(([b, want]) => collected(b) && JSON.stringify(gpuCensus.live()) === want, [backend, JSON.stringify(bare.live)], { timeout: 120000, polling: 100 })
+        .then(() => true, () => false);
+      if (!settled) {
+        const live = await page.evaluate(() => gpuCensus.live());
+        assert.deepEqual(live, bare.live, `two minutes after ${n} faces went, the GPU still holds more than the bare page`);
+      }
       return done;
     };
     // The allocator's high-water mark settles over the first hundred or so.

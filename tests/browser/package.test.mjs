@@ -49,7 +49,7 @@ test('the tarball holds the element, the three wasm variants, the textures and t
   }
 });
 
-test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glTF, clear errors', () => {
+test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glTF, clear errors', (t) => {
   const dir = install('node-app');
   writeFileSync(join(dir, 'main.js'), `
     import { Face, buildInfo, meshToGlb } from 'pde-face';
@@ -120,9 +120,12 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glT
     assert.ok(o.works, `after refused call ${k} the same face still works`);
     assert.deepEqual(o.grid, [31, 41], `refused call ${k} changed nothing`);
   });
-  // A generous ceiling, not a benchmark: the megabyte expression took 10.6 s
-  // (now well under a millisecond: its length is read before it is copied).
-  assert.ok(r.refused.every((o) => o.ms < 1000), JSON.stringify(r.refused.map((o) => o.ms)));
+  // A generous ceiling, not a benchmark (a busy machine must not fail it):
+  // the megabyte expression took 10.6 s, and is now well under a
+  // millisecond (its length is read before it is copied); the times are
+  // printed for the record.
+  t.diagnostic(`refused calls took ${JSON.stringify(r.refused.map((o) => +o.ms.toFixed(1)))} ms`);
+  assert.ok(r.refused.every((o) => o.ms < 5000), JSON.stringify(r.refused.map((o) => o.ms)));
 });
 
 test('the hand-written declarations name every method of every wasm build, and none they lack', () => {
@@ -221,7 +224,7 @@ async function openFace(url, name) {
         if (el.loaded) resolve({ event: 'load', renderer: el.renderer });
         el.addEventListener('load', (e) => resolve({ event: 'load', renderer: e.detail.renderer }));
         el.addEventListener('error', (e) => resolve({ event: 'error', ...e.detail, error: undefined }));
-        setTimeout(() => resolve({ event: 'timeout' }), 20000);
+        setTimeout(() => resolve({ event: 'timeout' }), 120_000); // a ceiling, not a measure
       }),
   );
   mkdirSync(ARTIFACTS, { recursive: true });

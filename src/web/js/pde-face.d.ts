@@ -25,13 +25,13 @@ export declare class Face {
   readonly vertexCount: number;
   /** Sets the expression at once; throws (and changes nothing) for a bad string (at most 16 KiB) or a state whose curves would cross. */
   setExpression(spec: string): void;
-  /** Morphs to `spec` over `duration` seconds with a CSS easing, from time `now` (s, the clock given to `tick`). */
+  /** Morphs to `spec` over `duration` seconds with a CSS easing, from time `now` (s, the clock given to `tick`: finite, within ±1e12). */
   animateTo(spec: string, duration: number, easing: string, now: number): void;
   /** Idle blinking on or off, seeded. */
   setBlinking(on: boolean, seed: number): void;
   /** Re-solves the mesh the long way, for comparison and benchmarks: the expression's curves moved, refitted (eqs. 2–6) and meshed, not the rig's fits blended. The same mesh to rounding. */
   solve(): void;
-  /** Advances the animation to `now` (s); true when the mesh changed. */
+  /** Advances the animation to `now` (s; throws, changing nothing, unless finite and within ±1e12, which holds `performance.now() / 1000` and `Date.now() / 1000`); true when the mesh changed. */
   tick(now: number): boolean;
   /**
    * Re-rigs for Fourier modes N, the PDE's a, nu × nv points per patch, and the PDE's order (4, or 6 by
@@ -90,8 +90,12 @@ export declare class Gpu {
   readonly isLost: boolean;
   /** Face textures alive on it (shared by key, see `View.setTexture`). */
   readonly textureCount: number;
-  /** Frees what views let go of and the GPU has finished with (WebGL2 frees such buffers at a later poll). */
-  collect(): void;
+  /**
+   * Frees what views let go of and the GPU has finished with (WebGL2 frees
+   * such buffers at a later poll); `true` when the GPU has finished all that
+   * was submitted, so nothing let go of is left to free.
+   */
+  collect(): boolean;
   free(): void;
 }
 

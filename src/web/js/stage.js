@@ -48,6 +48,10 @@ export async function loadBackend(preference = 'auto') {
 /** The method a `Stage` calls on each member when its GPU is lost: `member[GPU_LOST](gpu, message)`. */
 export const GPU_LOST = Symbol('pde-face GPU lost');
 
+/** Polls after a member leaves, a quarter second apart: the fewest, and the most while the GPU still has work in flight (a minute). */
+const COLLECT_POLLS = 4;
+const COLLECT_POLLS_MAX = 240;
+
 /**
  * The page's GPU for one backend, shared by the faces that `join` it.
  * When it is lost, each member's `[GPU_LOST](gpu, message)` is called; the
@@ -91,20 +95,24 @@ class Stage {
 
   leave(member) {
     this.#members.delete(member);
-    this.#collect(4);
+    this.#collect();
   }
 
   /**
-   * Polls the GPU `times` times, a quarter second apart, so that what a
-   * member's view let go of is freed once the GPU is done with it (on
-   * WebGL2 each poll frees what the last one found finished).
+   * Polls the GPU a quarter second apart, so that what a member's view let
+   * go of is freed once the GPU is done with it: at least `COLLECT_POLLS`
+   * times (on WebGL2 each poll frees what the last one found finished),
+   * then on while the GPU still has work in flight (a busy machine's GPU
+   * process may lag seconds behind), up to `COLLECT_POLLS_MAX` in all.
+   * `polled` counts the polls made so far.
    */
-  #collect(times) {
+  #collect(polled = 0) {
     clearTimeout(this.#collecting);
     this.#collecting = setTimeout(() => {
       this.#collecting = 0;
-      this.#current?.collect();
-      if (times > 1) this.#collect(times - 1);
+      const settled = this.#current?.collect() ?? true;
+      const next = polled + 1;
+      if (next < COLLECT_POLLS_MAX && (next < COLLECT_POLLS || !settled)) this.#collect(next);
     }, 250);
   }
 
