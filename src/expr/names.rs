@@ -68,7 +68,9 @@ const NAMED: &[Entry] = &[
     ("smile", Everyday, &[("au6", 1.0), ("au12", 1.0)], "AU6+12"),
     ("smile-right", Everyday, &[("au6-right", 1.0), ("au12-right", 1.0)], "AU6+12 on the face's right"),
     ("smile-left", Everyday, &[("au6-left", 1.0), ("au12-left", 1.0)], "AU6+12 on the face's left"),
-    ("frown", Everyday, &[("au15", 1.0), ("au4", 0.4)], "AU15 with AU4 at 0.4"),
+    // The chin raised (AU17) under the lowered corners arches the lower lip,
+    // the frown's ☹: the corners alone read faintly.
+    ("frown", Everyday, &[("au15", 1.0), ("au17", 1.0), ("au4", 0.4)], "AU15+17 with AU4 at 0.4"),
     ("frown-right", Everyday, &[("au15-right", 1.0), ("au4-right", 0.4)], "AU15+4 on the face's right"),
     ("frown-left", Everyday, &[("au15-left", 1.0), ("au4-left", 0.4)], "AU15+4 on the face's left"),
     ("mouth-open", Everyday, &[("au25", 1.0), ("au26", 1.0)], "AU25+26"),
@@ -78,7 +80,10 @@ const NAMED: &[Entry] = &[
     ("brow-raise-smile", Paper, &[("brow-raise", 1.0), ("smile", 1.0)], "the paper's Figure 7"),
     ("brow-raise-frown", Paper, &[("brow-raise", 1.0), ("frown", 1.0)], "the paper's Figure 7"),
     ("happiness", Emfacs, &[("au6", 1.0), ("au12", 1.0)], "AU6+12"),
-    ("sadness", Emfacs, &[("au1", 1.0), ("au4", 1.0), ("au15", 1.0)], "AU1+4+15"),
+    // AU4 at B: in FACS, 1+4 raises the brows' inner corners and draws them
+    // together (the oblique, sad brow); our bumps sum, and AU4 at E cancelled
+    // AU1's lift at the inner end and lowered the rest, which read as anger.
+    ("sadness", Emfacs, &[("au1", 1.0), ("au4", 0.4), ("au15", 1.0)], "AU1+4B+15"),
     ("surprise", Emfacs, &[("au1", 1.0), ("au2", 1.0), ("au5", 0.4), ("au26", 1.0)], "AU1+2+5B+26"),
     (
         "fear",
