@@ -93,6 +93,9 @@ fn bad_options_are_refused_with_a_reason() {
     assert!(err.contains("modes N = 23"), "{err}");
     let err = stderr(&pdeface(&["mesh", "--a", "-2"]));
     assert!(err.contains("a = -2"), "{err}");
+    // Issue 17: at a = 40 the mesh reached 1e20 and its normals were NaN.
+    let err = stderr(&pdeface(&["mesh", "--order", "4", "--a", "40"]));
+    assert!(err.contains("a = 40 and N = 3") && err.contains("at most 100"), "{err}");
     let err = stderr(&pdeface(&["mesh", "--nu", "1"]));
     assert!(err.contains("1 × 41"), "{err}");
     let err = stderr(&pdeface(&["mesh", "--format", "stl"]));

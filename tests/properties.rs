@@ -74,7 +74,7 @@ proptest! {
             }
             Err(e) => prop_assert!(matches!(
                 e,
-                SolveError::ModesOutOfRange { .. } | SolveError::InvalidA { .. } | SolveError::InvalidGrid { .. } | SolveError::BasisOverflow { .. }
+                SolveError::ModesOutOfRange { .. } | SolveError::InvalidA { .. } | SolveError::InvalidGrid { .. } | SolveError::BasisOverflow { .. } | SolveError::Overshoot { .. }
             ), "{e}"),
         }
     }

@@ -429,6 +429,51 @@ mod tests {
         assert!(matches!(err, ModelError::NonFiniteMirror { .. }));
     }
 
+    /// Issue 17: with `a` large the u-functions overshoot so far that a
+    /// mesh reached 1e20 and its normals overflowed (NaN at order 4, N = 3,
+    /// a = 40 on james). At the largest a each order and N take (found by
+    /// bisection), a face scaled out to `MAX_COORDINATE` meshes finite with
+    /// unit normals; just above it the options are refused, naming a and N.
+    #[test]
+    fn at_the_largest_a_taken_the_largest_face_meshes_finite() {
+        use crate::face::FaceMesher;
+        use crate::pde::{MeshOptions, Order, SolveError, SolverOptions};
+        let face = crate::face::builtin("james").unwrap();
+        let far = face.curves().iter().flatten().map(|p| p.abs().max_element()).fold(face.z_mirror().abs(), f64::max);
+        let k = 0.999 * MAX_COORDINATE / far;
+        let curves = face.curves().iter().map(|c| c.map(|p| p * k)).collect();
+        let big = FaceModel::new(face.meta().clone(), face.z_mirror() * k, curves).unwrap();
+        let mesh_options = MeshOptions::default();
+        for order in [Order::Fourth, Order::Sixth] {
+            for modes in [1, 3, 6, 12, 22] {
+                let options = |a: f64| SolverOptions::default().with_order(order).with_modes(modes).with_a(a);
+                let (mut good, mut bad) = (1e-3, 100.0);
+                assert!(FaceMesher::new(&options(good), &mesh_options).is_ok(), "{order:?} N = {modes}");
+                for _ in 0..40 {
+                    let a = 0.5 * (good + bad);
+                    if FaceMesher::new(&options(a), &mesh_options).is_ok() {
+                        good = a;
+                    } else {
+                        bad = a;
+                    }
+                }
+                let mesh = FaceMesher::new(&options(good), &mesh_options).unwrap().mesh(&big).unwrap();
+                assert!(mesh.positions().iter().flatten().all(|x| x.is_finite()), "{order:?} N = {modes} a = {good}");
+                for n in mesh.normals() {
+                    let length = n.iter().map(|x| x * x).sum::<f32>().sqrt();
+                    assert!((length - 1.0).abs() < 1e-3, "{order:?} N = {modes} a = {good}: normal {n:?}");
+                }
+                let err = FaceMesher::new(&options(bad), &mesh_options).unwrap_err();
+                assert!(matches!(err, SolveError::Overshoot { .. }), "{order:?} N = {modes} a = {bad}: {err}");
+                assert!(err.to_string().contains(&format!("a = {bad} and N = {modes}")), "{err}");
+            }
+        }
+        // The defaults are far inside the bound.
+        assert!(
+            FaceMesher::new(&SolverOptions::default().with_a(3.0 * SolverOptions::default().a), &mesh_options).is_ok()
+        );
+    }
+
     /// Issue 17: a coordinate of 1e308 is finite, valid JSON, and gave a
     /// mesh of infinities; a face of 28 nearly identical curves, or of zero
     /// width, drew a blank picture. Each is refused, naming where.

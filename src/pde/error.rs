@@ -41,10 +41,23 @@ pub enum SolveError {
     /// the interpolating functions overflow between the curves.
     #[error("the exponential basis with decay rate {rate} cannot be represented in f64; lower a or N")]
     BasisOverflow { rate: f64 },
+    /// The u-functions sum to more than [`crate::pde::MAX_OVERSHOOT`] on
+    /// some row of the mesh: the surface would balloon far past its curves.
+    #[error("with a = {a} and N = {modes} the surface would reach {} times its curves' size between them (at most 100 is taken); lower a or N", times(*.factor))]
+    Overshoot { a: f64, modes: usize, factor: f64 },
     /// The solver was planned for other curves than those it was given.
     #[error("this mesher was planned for {expected_curves} curves of {expected_samples} samples, but got {curves} curves of {samples} samples")]
     PlanMismatch { expected_curves: usize, expected_samples: usize, curves: usize, samples: usize },
     /// A fit was made with another number of Fourier modes than the mesher's.
     #[error("this mesher was planned for {expected} Fourier modes, but the fit has {modes}")]
     ModesMismatch { expected: usize, modes: usize },
+}
+
+/// A large factor in words: whole up to a billion, then "over a billion".
+fn times(factor: f64) -> String {
+    if factor < 1e9 {
+        format!("{}", factor.round() as u64)
+    } else {
+        "over a billion".to_string()
+    }
 }

@@ -33,7 +33,7 @@ pub use export::{write_obj, MeshDocument};
 pub use fourier::{sample_parameter, BoundaryCurve, Combination, CurveFit, CurveSeries, SeriesPlan, SparseFit};
 #[cfg(feature = "gltf-export")]
 pub use glb::{write_glb, GlbTexture, GltfError, MeshArrays};
-pub use mesh::{push_run, Mesh, Mesher, VANISHING_TANGENT};
+pub use mesh::{push_run, Mesh, Mesher, MAX_OVERSHOOT, VANISHING_TANGENT};
 pub use options::{
     MeshOptions, Order, SolverOptions, Tangents, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV, DEFAULT_ORDER,
     DEFAULT_TANGENTS, DEFAULT_U_KNOTS, DEFAULT_V_RANGE, MAX_GRID, MAX_GRID_POINTS,

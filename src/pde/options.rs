@@ -175,7 +175,10 @@ pub struct SolverOptions {
     pub modes: usize,
     /// The parameter a of eq. 1, which sets the decay rate `a n` of mode n in
     /// eqs. 4–5 and `w = a (N + 1)` of eq. 6. Default [`DEFAULT_A`] (0.5). Any
-    /// finite a > 0 is accepted; the paper uses a ≥ 1. Small a costs
+    /// finite a > 0 is valid here; a mesher takes a up to where the surface
+    /// would overshoot its curves a hundredfold (see
+    /// [`MAX_OVERSHOOT`](crate::pde::MAX_OVERSHOOT): a ≤ 5.75 at N = 3, order 4;
+    /// 7.33 at order 6). The paper uses a ≥ 1. Small a costs
     /// digits: as `a n → 0` a group's exponentials merge and its system
     /// grows ill-conditioned (at sixth order its conditions are met to 2e-11
     /// at `a n` = 0.5, 4e-10 at 0.25, 6e-8 at 0.1).
