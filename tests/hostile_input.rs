@@ -37,6 +37,9 @@ fn config(scale: u32) -> Config {
 
 const JAMES: &str = include_str!("../src/face/models/james/james.json");
 const LANDMARKS: &str = include_str!("../src/face/models/james/james.landmarks.json");
+/// Where the fuzzed OBJ text claims to come from: a folder that does not
+/// exist, so nothing beside it (its `mtllib`) is found.
+const OBJ_PATH: &str = "/nonexistent/fuzz.obj";
 const OBJ: &str = "mtllib none.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0.5\nvt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n\
                    vn 0 0 1\nf 1/1/1 2/2/1 3/3/1\nf 2/2/1 4/4/1 3/3/1\n";
 
@@ -165,6 +168,10 @@ fn the_landmark_reader_refuses_junk_with_a_reason() {
             says_why(&e.to_string());
         }
     });
+}
+
+#[test]
+fn the_landmark_reader_survives_a_mutated_landmark_file() {
     proptest!(config(10), |(at in any::<usize>(), cut in 0usize..64, insert in jsonish())| {
         if let Err(e) = LandmarkSet::from_json(&mutate(LANDMARKS, at, cut, &insert), "fuzz.json") {
             says_why(&e.to_string());
@@ -197,13 +204,18 @@ fn objish() -> impl Strategy<Value = String> {
 
 #[test]
 fn the_obj_reader_refuses_junk_with_a_reason() {
-    let path = Path::new("/nonexistent/fuzz.obj");
+    let path = Path::new(OBJ_PATH);
     assert!(Scan::from_obj_text(OBJ.as_bytes(), path).is_ok(), "the seed reads");
     proptest!(config(1), |(text in objish())| {
         if let Err(e) = Scan::from_obj_text(text.as_bytes(), path) {
             says_why(&e.to_string());
         }
     });
+}
+
+#[test]
+fn the_obj_reader_survives_a_mutated_obj() {
+    let path = Path::new(OBJ_PATH);
     proptest!(config(10), |(at in any::<usize>(), cut in 0usize..16, insert in objish())| {
         if let Err(e) = Scan::from_obj_text(mutate(OBJ, at, cut, &insert).as_bytes(), path) {
             says_why(&e.to_string());
