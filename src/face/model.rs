@@ -78,10 +78,15 @@ pub enum ModelError {
 pub const MAX_MODEL_BYTES: usize = 1 << 20;
 
 /// The largest coordinate (and `z_mirror`) a model may have, in absolute
-/// value: 10 km in the model's centimetres, far past any face, and small
+/// value: 2.5 km in the model's centimetres, far past any face, and small
 /// enough that every product the solver forms stays finite (a model with a
-/// coordinate of 1e308, valid JSON, gave a mesh of infinities).
-pub const MAX_COORDINATE: f64 = 1e6;
+/// coordinate of 1e308, valid JSON, gave a mesh of infinities). A quarter
+/// of the solver's [`MAX_SAMPLE`](crate::pde::MAX_SAMPLE), since a mirror
+/// image `2 z_mirror − z` reaches three times this, and an expression moves
+/// points by lengths of the face; checked here, so that an error names the
+/// model's curve, point and axis.
+pub const MAX_COORDINATE: f64 = crate::pde::MAX_SAMPLE / 4.0;
+const _: () = assert!(3.0 * MAX_COORDINATE < crate::pde::MAX_SAMPLE, "a mirror image stays within the solver's bound");
 
 /// A face whose points span less than this fraction of its size (the
 /// diagonal of their bounding box) along an axis is flat there: a face of
@@ -432,46 +437,61 @@ mod tests {
     /// Issue 17: with `a` large the u-functions overshoot so far that a
     /// mesh reached 1e20 and its normals overflowed (NaN at order 4, N = 3,
     /// a = 40 on james). At the largest a each order and N take (found by
-    /// bisection), a face scaled out to `MAX_COORDINATE` meshes finite with
-    /// unit normals; just above it the options are refused, naming a and N.
+    /// bisection), james's curves scaled out to the solver's `MAX_SAMPLE`
+    /// mesh finite with unit normals, and the point-by-point `Surface`
+    /// evaluates finite; just above, both refuse the options, naming a and N.
     #[test]
-    fn at_the_largest_a_taken_the_largest_face_meshes_finite() {
-        use crate::face::FaceMesher;
-        use crate::pde::{MeshOptions, Order, SolveError, SolverOptions};
-        let face = crate::face::builtin("james").unwrap();
-        let far = face.curves().iter().flatten().map(|p| p.abs().max_element()).fold(face.z_mirror().abs(), f64::max);
-        let k = 0.999 * MAX_COORDINATE / far;
-        let curves = face.curves().iter().map(|c| c.map(|p| p * k)).collect();
-        let big = FaceModel::new(face.meta().clone(), face.z_mirror() * k, curves).unwrap();
+    fn at_the_largest_a_taken_the_largest_curves_mesh_finite() {
+        use crate::pde::{MeshOptions, Mesher, Order, SolveError, SolverOptions, Surface, MAX_SAMPLE};
+        let curves = crate::face::builtin("james").unwrap().boundary_curves();
+        let far = curves.iter().flat_map(|c| c.samples()).map(|p| p.abs().max_element()).fold(0.0, f64::max);
+        let curves: Vec<_> = curves
+            .iter()
+            .map(|c| BoundaryCurve::new(c.samples().iter().map(|&p| p * (MAX_SAMPLE / far)).collect()))
+            .collect();
         let mesh_options = MeshOptions::default();
+        let mesher =
+            |options: &SolverOptions| Mesher::new(curves.len(), curves[0].samples().len(), options, &mesh_options);
+        let largest = |taken: &dyn Fn(f64) -> bool| {
+            let (mut good, mut bad) = (1e-3, 100.0);
+            for _ in 0..40 {
+                let a = 0.5 * (good + bad);
+                *if taken(a) { &mut good } else { &mut bad } = a;
+            }
+            (good, bad)
+        };
+        let says_why = |err: SolveError, a: f64, modes: usize| {
+            assert!(matches!(err, SolveError::Overshoot { .. }), "a = {a}, N = {modes}: {err}");
+            assert!(err.to_string().contains(&format!("a = {a} and N = {modes}")), "{err}");
+        };
         for order in [Order::Fourth, Order::Sixth] {
             for modes in [1, 3, 6, 12, 22] {
                 let options = |a: f64| SolverOptions::default().with_order(order).with_modes(modes).with_a(a);
-                let (mut good, mut bad) = (1e-3, 100.0);
-                assert!(FaceMesher::new(&options(good), &mesh_options).is_ok(), "{order:?} N = {modes}");
-                for _ in 0..40 {
-                    let a = 0.5 * (good + bad);
-                    if FaceMesher::new(&options(a), &mesh_options).is_ok() {
-                        good = a;
-                    } else {
-                        bad = a;
-                    }
-                }
-                let mesh = FaceMesher::new(&options(good), &mesh_options).unwrap().mesh(&big).unwrap();
+                let (good, bad) = largest(&|a| mesher(&options(a)).is_ok());
+                let mesh = mesher(&options(good)).unwrap().mesh(&curves).unwrap();
                 assert!(mesh.positions().iter().flatten().all(|x| x.is_finite()), "{order:?} N = {modes} a = {good}");
                 for n in mesh.normals() {
                     let length = n.iter().map(|x| x * x).sum::<f32>().sqrt();
                     assert!((length - 1.0).abs() < 1e-3, "{order:?} N = {modes} a = {good}: normal {n:?}");
                 }
-                let err = FaceMesher::new(&options(bad), &mesh_options).unwrap_err();
-                assert!(matches!(err, SolveError::Overshoot { .. }), "{order:?} N = {modes} a = {bad}: {err}");
-                assert!(err.to_string().contains(&format!("a = {bad} and N = {modes}")), "{err}");
+                says_why(mesher(&options(bad)).unwrap_err(), bad, modes);
+                // The surface is bounded on a finer grid of u, which holds
+                // the default mesh's rows: what it takes, the mesher takes.
+                let (good, bad) = largest(&|a| Surface::new(&curves, &options(a)).is_ok());
+                let surface = Surface::new(&curves, &options(good)).unwrap();
+                for (patch, i, j) in (0..9).flat_map(|p| (0..=24).flat_map(move |i| (0..=12).map(move |j| (p, i, j)))) {
+                    let point = surface.eval(patch, i as f64 / 24.0, j as f64 * 0.5);
+                    assert!(
+                        point.position.is_finite() && point.normal().is_normalized(),
+                        "{order:?} N = {modes} a = {good}"
+                    );
+                }
+                says_why(Surface::new(&curves, &options(bad)).unwrap_err(), bad, modes);
+                assert!(mesher(&options(good)).is_ok(), "{order:?} N = {modes}: the mesher refuses a = {good}");
             }
         }
         // The defaults are far inside the bound.
-        assert!(
-            FaceMesher::new(&SolverOptions::default().with_a(3.0 * SolverOptions::default().a), &mesh_options).is_ok()
-        );
+        assert!(mesher(&SolverOptions::default().with_a(3.0 * SolverOptions::default().a)).is_ok());
     }
 
     /// Issue 17: a coordinate of 1e308 is finite, valid JSON, and gave a

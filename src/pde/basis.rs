@@ -286,8 +286,22 @@ fn raw_second(kind: GroupKind, order: Order, u: f64) -> Cardinal {
 #[derive(Clone, Debug)]
 pub struct UBasis {
     order: Order,
+    a: f64,
     groups: Vec<Group>,
 }
+
+/// The most the cardinal functions of one group may sum to in magnitude at
+/// a point of u, `Σ_l |ψ_l(u)|` (the basis's Lebesgue function): how many
+/// times its conditions' size (curves and tangents) the surface may reach
+/// there. Each group's functions are exact (eqs. 3–6 in the cardinal form),
+/// but at large rates `a n` they overshoot by about `e^{a n / 3} / (a n)`
+/// between knots a third of u apart: at order 4, N = 3, a = 6 james's mesh
+/// reached 17 times the size of its curves, at a = 15 a million times, and
+/// at larger rates its normals overflowed f32 (zeros, then NaN). Within this
+/// bound every surface of samples within [`MAX_SAMPLE`](crate::pde::MAX_SAMPLE)
+/// of the origin is finite (tested on the faces scaled out to it).
+pub const MAX_OVERSHOOT: f64 = 100.0;
+const _: () = assert!(MAX_OVERSHOOT == 100.0, "SolveError::Overshoot's message names the bound");
 
 impl UBasis {
     /// Plans the basis for validated options.
@@ -296,7 +310,24 @@ impl UBasis {
         let groups = std::iter::once(Group::new(GroupKind::Polynomial, order, knots))
             .chain(rates.map(|rate| Group::new(GroupKind::Exponential { rate }, order, knots)))
             .collect::<Result<_, _>>()?;
-        Ok(Self { order, groups })
+        Ok(Self { order, a, groups })
+    }
+
+    /// The largest `Σ_l |ψ_{g,l}(u)|` over the groups g and the points `us`
+    /// (see [`MAX_OVERSHOOT`]); refused as [`SolveError::Overshoot`] above
+    /// that bound. A NaN is left to the caller's finite checks.
+    pub fn bound_overshoot(&self, us: impl IntoIterator<Item = f64>) -> Result<f64, SolveError> {
+        let conditions = self.order.conditions();
+        let mut factor: f64 = 0.0;
+        for u in us {
+            for group in &self.groups {
+                factor = factor.max(group.eval(u).0[..conditions].iter().map(|p| p.abs()).sum());
+            }
+        }
+        if factor > MAX_OVERSHOOT {
+            return Err(SolveError::Overshoot { a: self.a, modes: self.groups.len() - 2, factor });
+        }
+        Ok(factor)
     }
 
     pub fn order(&self) -> Order {

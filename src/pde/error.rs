@@ -37,12 +37,17 @@ pub enum SolveError {
     /// A sample is NaN or infinite.
     #[error("curve {curve}, sample {sample} is not finite: {value:?}")]
     NonFiniteSample { curve: usize, sample: usize, value: [f64; 3] },
+    /// A sample lies farther than [`crate::pde::MAX_SAMPLE`] from the origin
+    /// along some axis.
+    #[error("curve {curve}, sample {sample} is {value:?}, beyond ±1e6 on some axis: past that the surface's sums may overflow")]
+    SampleOutOfRange { curve: usize, sample: usize, value: [f64; 3] },
     /// The exponential basis could not be represented: `a n` is so large that
     /// the interpolating functions overflow between the curves.
     #[error("the exponential basis with decay rate {rate} cannot be represented in f64; lower a or N")]
     BasisOverflow { rate: f64 },
-    /// The u-functions sum to more than [`crate::pde::MAX_OVERSHOOT`] on
-    /// some row of the mesh: the surface would balloon far past its curves.
+    /// One group's u-functions sum to more than [`crate::pde::MAX_OVERSHOOT`]
+    /// on some row of the mesh (for a [`crate::pde::Surface`], anywhere in
+    /// u): the surface would balloon far past its curves.
     #[error("with a = {a} and N = {modes} the surface would reach {} times its curves' size between them (at most 100 is taken); lower a or N", times(*.factor))]
     Overshoot { a: f64, modes: usize, factor: f64 },
     /// The solver was planned for other curves than those it was given.

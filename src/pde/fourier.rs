@@ -43,8 +43,17 @@ pub fn sample_parameter(m: usize, samples: usize) -> f64 {
     TAU * (m as f64 + 0.5) / samples as f64
 }
 
+/// The largest coordinate a sample may have, in absolute value. Within it,
+/// and within [`MAX_OVERSHOOT`](crate::pde::MAX_OVERSHOOT), every sum the
+/// solver forms and every f32 of its mesh (positions, and normals from
+/// products of derivatives) stays finite: samples of 1e38 gave a mesh of
+/// infinities. In a face's centimetres it is 10 km.
+pub const MAX_SAMPLE: f64 = 1e6;
+const _: () = assert!(MAX_SAMPLE == 1e6, "SolveError::SampleOutOfRange's message names the bound");
+
 /// Checks a chain of curves: `3 P + 1` of them, all with the same even number
-/// (at least 4) of finite samples. Returns the sample count.
+/// (at least 4) of finite samples within [`MAX_SAMPLE`] of the origin.
+/// Returns the sample count.
 pub fn validate_curves(curves: &[BoundaryCurve]) -> Result<usize, SolveError> {
     if curves.len() < 4 || !(curves.len() - 1).is_multiple_of(3) {
         return Err(SolveError::CurveCount { count: curves.len() });
@@ -60,6 +69,10 @@ pub fn validate_curves(curves: &[BoundaryCurve]) -> Result<usize, SolveError> {
         if let Some(m) = curve.samples.iter().position(|p| !p.is_finite()) {
             let value = curve.samples[m].to_array();
             return Err(SolveError::NonFiniteSample { curve: c + 1, sample: m + 1, value });
+        }
+        if let Some(m) = curve.samples.iter().position(|p| p.abs().max_element() > MAX_SAMPLE) {
+            let value = curve.samples[m].to_array();
+            return Err(SolveError::SampleOutOfRange { curve: c + 1, sample: m + 1, value });
         }
     }
     Ok(expected)
@@ -555,6 +568,18 @@ mod tests {
         let mut bad = vec![ok.clone(); 7];
         bad[2].samples[9].y = f64::NAN;
         assert!(matches!(validate_curves(&bad), Err(SolveError::NonFiniteSample { curve: 3, sample: 10, .. })));
+        // Finite but past the bound: 1e38 gave a mesh of f32 infinities.
+        for (x, refused) in [(MAX_SAMPLE, false), (-MAX_SAMPLE, false), (1.000001 * MAX_SAMPLE, true), (-1e38, true)] {
+            let mut far = vec![ok.clone(); 28];
+            far[26].samples[45].z = x;
+            match validate_curves(&far) {
+                Err(e @ SolveError::SampleOutOfRange { curve: 27, sample: 46, .. }) if refused => {
+                    assert!(e.to_string().contains("curve 27, sample 46") && e.to_string().contains("±1e6"), "{e}")
+                }
+                Ok(46) if !refused => {}
+                other => panic!("{x}: {other:?}"),
+            }
+        }
         let odd = curve(DVec3::splat, 5);
         assert!(matches!(validate_curves(&vec![odd; 4]), Err(SolveError::TooFewSamples { curve: 1, found: 5 })));
     }

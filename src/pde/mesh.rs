@@ -299,19 +299,6 @@ pub struct Mesher {
 /// reaches the join, to one step of the grid.
 pub const VANISHING_TANGENT: f32 = 1e-4;
 
-/// The most the u-functions of one term may sum to in magnitude on a row
-/// of the mesh (their Lebesgue constant there): how many times its curves'
-/// (and tangents') size the surface may reach between them. Each term's
-/// functions are exact (eqs. 3–6 in the cardinal form), but with rates
-/// `a n` this large they overshoot by about `e^{a n / 3} / (a n)` between
-/// curves a third of u apart: at order 4, N = 3, a = 6 a mesh reached 17
-/// times the size of its curves, at a = 15 a million times, and at larger
-/// rates its normals overflowed f32 (zeros, then NaN). Within this bound
-/// every mesh of curves within 1e6 of the origin is finite (tested on the
-/// faces, at their largest coordinates).
-pub const MAX_OVERSHOOT: f64 = 100.0;
-const _: () = assert!(MAX_OVERSHOOT == 100.0, "SolveError::Overshoot's message names the bound");
-
 impl Mesher {
     /// Plans meshes of `curves` curves of `samples` samples each.
     pub fn new(
@@ -329,6 +316,7 @@ impl Mesher {
         options.validate(samples)?;
         mesh_options.validate()?;
         let ubasis = UBasis::new(options.order, options.modes, options.a, options.u_knots)?;
+        ubasis.bound_overshoot((0..mesh_options.nu).map(|i| mesh_options.u_at(i)))?;
         let (nu, nv, modes) = (mesh_options.nu, mesh_options.nv, options.modes);
         let conditions = options.order.conditions();
         let patches = (curves - 1) / 3;
@@ -342,18 +330,11 @@ impl Mesher {
         let (mut modes_basis, mut modes_dbasis) =
             (vec![0.0; conditions * modes * rows], vec![0.0; conditions * modes * rows]);
         let (mut lhs, mut dlhs) = (vec![0.0; rows * k], vec![0.0; rows * k]);
-        // The most any term's u-functions sum to in magnitude on a row: how
-        // far past its conditions' values the surface can reach there (a NaN
-        // is left to the finite check below).
-        let mut overshoot: f64 = 0.0;
-        let mut reach = |psi: &[f64]| overshoot = overshoot.max(psi[..conditions].iter().map(|p| p.abs()).sum());
         for i in 0..nu {
             let u = mesh_options.u_at(i);
             lagrange.push(ubasis.group(0).eval(u));
-            reach(&lagrange[i].0);
             for (g, group) in ubasis.groups()[1..].iter().enumerate() {
                 let (psi, dpsi) = group.eval(u);
-                reach(&psi);
                 for l in 0..conditions {
                     if g < modes {
                         modes_basis[(l * modes + g) * rows + i] = psi[l];
@@ -364,9 +345,6 @@ impl Mesher {
                     }
                 }
             }
-        }
-        if overshoot > MAX_OVERSHOOT {
-            return Err(SolveError::Overshoot { a: options.a, modes, factor: overshoot });
         }
         if modes_basis
             .iter()

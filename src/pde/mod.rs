@@ -27,13 +27,15 @@ mod tangent;
 #[cfg(test)]
 pub(crate) mod test_curves;
 
-pub use basis::{Cardinal, Group, GroupKind, UBasis, MAX_CONDITIONS};
+pub use basis::{Cardinal, Group, GroupKind, UBasis, MAX_CONDITIONS, MAX_OVERSHOOT};
 pub use error::SolveError;
 pub use export::{write_obj, MeshDocument};
-pub use fourier::{sample_parameter, BoundaryCurve, Combination, CurveFit, CurveSeries, SeriesPlan, SparseFit};
+pub use fourier::{
+    sample_parameter, BoundaryCurve, Combination, CurveFit, CurveSeries, SeriesPlan, SparseFit, MAX_SAMPLE,
+};
 #[cfg(feature = "gltf-export")]
 pub use glb::{write_glb, GlbTexture, GltfError, MeshArrays};
-pub use mesh::{push_run, Mesh, Mesher, MAX_OVERSHOOT, VANISHING_TANGENT};
+pub use mesh::{push_run, Mesh, Mesher, VANISHING_TANGENT};
 pub use options::{
     MeshOptions, Order, SolverOptions, Tangents, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV, DEFAULT_ORDER,
     DEFAULT_TANGENTS, DEFAULT_U_KNOTS, DEFAULT_V_RANGE, MAX_GRID, MAX_GRID_POINTS,

@@ -12,6 +12,11 @@ use crate::pde::{sample_parameter, BoundaryCurve, Order, SolveError, SolverOptio
 /// Curves per patch: each patch meets four consecutive curves.
 pub const CURVES_PER_PATCH: usize = 4;
 
+/// A [`Surface`] bounds its overshoot ([`MAX_OVERSHOOT`](crate::pde::MAX_OVERSHOOT))
+/// at this many even steps of u: a multiple of 30 and of 40, so that the
+/// rows of meshes of 31 and 41 points are among them.
+const OVERSHOOT_STEPS: usize = 240;
+
 /// A surface point with its partial derivatives.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SurfacePoint {
@@ -79,11 +84,14 @@ pub struct Surface {
 }
 
 impl Surface {
-    /// Solves the surface through `curves` (validated: see [`SolveError`]).
+    /// Solves the surface through `curves` (validated: see [`SolveError`]; a
+    /// and N such that the surface would overshoot its curves a hundredfold
+    /// are refused as a mesher refuses them).
     pub fn new(curves: &[BoundaryCurve], options: &SolverOptions) -> Result<Self, SolveError> {
         let samples = validate_curves(curves)?;
         options.validate(samples)?;
         let basis = UBasis::new(options.order, options.modes, options.a, options.u_knots)?;
+        basis.bound_overshoot((0..=OVERSHOOT_STEPS).map(|i| i as f64 / OVERSHOOT_STEPS as f64))?;
         let fit = SeriesPlan::new(samples, options.modes).fit(curves);
         let series = (0..curves.len()).map(|c| fit.series(c)).collect();
         let tangents = match options.order {
