@@ -3,7 +3,7 @@
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
-use crate::pde::BoundaryCurve;
+use crate::pde::{BoundaryCurve, MIN_EXTENT, MIN_EXTENT_TO_REACH};
 
 /// Generating curves of a face model.
 pub const CURVES: usize = 28;
@@ -64,6 +64,8 @@ pub enum ModelError {
     MirrorTooLarge { z_mirror: f64 },
     #[error("the face is flat along {axis}: its points span {extent} there, under {FLAT_TOLERANCE} of the face's size {size}")]
     Flat { axis: char, extent: f64, size: f64 },
+    #[error("the face spans {size:?} (its points' bounding box, corner to corner), under {MIN_EXTENT:?} or under {MIN_EXTENT_TO_REACH:?} of its farthest coordinate {reach:?} (a mirror image's included): a mesh in f32 cannot resolve it")]
+    Unresolved { size: f64, reach: f64 },
     #[error("curve {curve} coincides with curve {below}: no point of one is {gap} or more from the same point of the other, under {COINCIDENT_TOLERANCE} of the face's size {size}")]
     Coincident { curve: usize, below: usize, gap: f64, size: f64 },
     #[error("curve {curve}, point {point} lies at z = {z}, not in front of the mirror plane z_mirror = {z_mirror}; the plane must lie behind every face point")]
@@ -233,6 +235,11 @@ impl FaceModel {
         }
         let extent = self.extent();
         let size = extent.length();
+        let points = self.curves.iter().flatten();
+        let reach = points.fold(0.0, |r: f64, p| r.max(p.abs().max_element()).max((2.0 * self.z_mirror - p.z).abs()));
+        if !crate::pde::resolvable(size, reach) {
+            return Err(ModelError::Unresolved { size, reach });
+        }
         for (axis, extent) in ['x', 'y', 'z'].into_iter().zip(extent.to_array()) {
             if extent < FLAT_TOLERANCE * size {
                 return Err(ModelError::Flat { axis, extent, size });
@@ -495,8 +502,9 @@ mod tests {
     }
 
     /// Issue 17: a coordinate of 1e308 is finite, valid JSON, and gave a
-    /// mesh of infinities; a face of 28 nearly identical curves, or of zero
-    /// width, drew a blank picture. Each is refused, naming where.
+    /// mesh of infinities; a face of 28 nearly identical curves, of zero
+    /// width, or too small for f32, drew a blank picture. Each is refused,
+    /// naming where.
     #[test]
     fn models_too_large_flat_or_of_coinciding_curves_are_refused() {
         let face = analytic_test_face();
@@ -514,6 +522,21 @@ mod tests {
         doc["curves"][0][0][1] = serde_json::json!(1e308);
         let err = FaceModel::from_json(&doc.to_string()).unwrap_err();
         assert!(err.to_string().contains("curve 1, point 1: coordinate y is 1e308"), "{err}");
+
+        // A face too small for f32, or too small for its distance from the
+        // origin: james's shape scaled to 1e-20 meshed with zero normals,
+        // and at 1e-9, 8 cm out, to a single point.
+        let scaled = |scale: f64, offset: f64| {
+            let curves = face.curves().iter().map(|c| c.map(|p| p * scale + DVec3::Z * offset)).collect();
+            FaceModel::new(face.meta().clone(), face.z_mirror() * scale + offset, curves)
+        };
+        for (scale, offset) in [(1e-20, 0.0), (1e-9, 8.0), (1.0, 1e5)] {
+            let err = scaled(scale, offset).unwrap_err();
+            assert!(matches!(err, ModelError::Unresolved { .. }), "{scale} at {offset}: {err}");
+        }
+        for (scale, offset) in [(1e-5, 0.0), (1.0, 1e3)] {
+            scaled(scale, offset).unwrap_or_else(|e| panic!("{scale} at {offset}: {e}"));
+        }
 
         // 28 copies of the midline curve, each 1e-9 above the last.
         let first = face.curves()[0];

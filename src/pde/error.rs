@@ -41,6 +41,10 @@ pub enum SolveError {
     /// along some axis.
     #[error("curve {curve}, sample {sample} is {value:?}, beyond ±1e6 on some axis: past that the surface's sums may overflow")]
     SampleOutOfRange { curve: usize, sample: usize, value: [f64; 3] },
+    /// The curves span too little, absolutely or against their distance
+    /// from the origin, for the mesh's f32 (see [`crate::pde::resolvable`]).
+    #[error("the curves span {size:?} (their samples' bounding box, corner to corner), under 1e-6 or under 1e-3 of their largest coordinate {reach:?}: a mesh in f32 cannot resolve them")]
+    Unresolved { size: f64, reach: f64 },
     /// The exponential basis could not be represented: `a n` is so large that
     /// the interpolating functions overflow between the curves.
     #[error("the exponential basis with decay rate {rate} cannot be represented in f64; lower a or N")]

@@ -51,8 +51,29 @@ pub fn sample_parameter(m: usize, samples: usize) -> f64 {
 pub const MAX_SAMPLE: f64 = 1e6;
 const _: () = assert!(MAX_SAMPLE == 1e6, "SolveError::SampleOutOfRange's message names the bound");
 
+/// The least size a chain of curves may have (the diagonal of its samples'
+/// bounding box): below it the normals' products of derivatives (size⁴)
+/// underflow f32, and a face scaled to 1e-20 meshed with every normal zero.
+pub const MIN_EXTENT: f64 = 1e-6;
+const _: () = assert!(MIN_EXTENT == 1e-6, "SolveError::Unresolved's message names the bound");
+
+/// The least size a chain of curves may have against its reach, the
+/// largest coordinate of any sample in absolute value: the mesh's f32
+/// positions then hold at least 1.6 × 10⁴ steps across it (a face of
+/// 2 × 10⁻⁸ cm, 8 cm from the origin, meshed to one f32 point and drew
+/// nothing).
+pub const MIN_EXTENT_TO_REACH: f64 = 1e-3;
+const _: () = assert!(MIN_EXTENT_TO_REACH == 1e-3, "SolveError::Unresolved's message names the bound");
+
+/// Whether a chain (or a face) of this size and reach can be meshed in f32
+/// (see [`MIN_EXTENT`] and [`MIN_EXTENT_TO_REACH`]).
+pub fn resolvable(size: f64, reach: f64) -> bool {
+    size >= MIN_EXTENT && size >= MIN_EXTENT_TO_REACH * reach
+}
+
 /// Checks a chain of curves: `3 P + 1` of them, all with the same even number
-/// (at least 4) of finite samples within [`MAX_SAMPLE`] of the origin.
+/// (at least 4) of finite samples within [`MAX_SAMPLE`] of the origin,
+/// spanning enough that f32 resolves them ([`resolvable`]).
 /// Returns the sample count.
 pub fn validate_curves(curves: &[BoundaryCurve]) -> Result<usize, SolveError> {
     if curves.len() < 4 || !(curves.len() - 1).is_multiple_of(3) {
@@ -74,6 +95,12 @@ pub fn validate_curves(curves: &[BoundaryCurve]) -> Result<usize, SolveError> {
             let value = curve.samples[m].to_array();
             return Err(SolveError::SampleOutOfRange { curve: c + 1, sample: m + 1, value });
         }
+    }
+    let samples = curves.iter().flat_map(|c| &c.samples);
+    let (lo, hi) = samples.fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+    let (size, reach) = ((hi - lo).length(), lo.abs().max(hi.abs()).max_element());
+    if !resolvable(size, reach) {
+        return Err(SolveError::Unresolved { size, reach });
     }
     Ok(expected)
 }
@@ -578,6 +605,39 @@ mod tests {
                 }
                 Ok(46) if !refused => {}
                 other => panic!("{x}: {other:?}"),
+            }
+        }
+        // Too small to mesh in f32, absolutely or against the distance from
+        // the origin: a face scaled to 1e-20 meshed with every normal zero,
+        // one of 2e-8 cm 8 cm out meshed to one point.
+        // The chain's box: x and z in [-1/8, 1/8], y in [0, 6/8], times scale.
+        let size = 44f64.sqrt() / 8.0;
+        let at = |size_wanted: f64| size_wanted / size;
+        for (scale, offset, refused) in [
+            (1.0, 0.0, false),
+            (at(1.001 * MIN_EXTENT), 0.0, false),
+            (at(0.999 * MIN_EXTENT), 0.0, true),
+            (1e-20, 0.0, true),
+            (1.0, 800.0, false),
+            (1.0, 850.0, true),
+            (1e-8, 8.0, true),
+        ] {
+            let chain: Vec<_> = vec![ok.clone(); 7]
+                .into_iter()
+                .enumerate()
+                .map(|(c, mut curve)| {
+                    for p in &mut curve.samples {
+                        *p = (*p + DVec3::Y * c as f64) * scale / 8.0 + DVec3::Z * offset;
+                    }
+                    curve
+                })
+                .collect();
+            match validate_curves(&chain) {
+                Err(e @ SolveError::Unresolved { .. }) if refused => {
+                    assert!(e.to_string().contains("under 1e-6 or under 1e-3 of their largest coordinate"), "{e}")
+                }
+                Ok(46) if !refused => {}
+                other => panic!("{scale} at {offset}: {other:?}"),
             }
         }
         let odd = curve(DVec3::splat, 5);

@@ -31,7 +31,8 @@ pub use basis::{Cardinal, Group, GroupKind, UBasis, MAX_CONDITIONS, MAX_OVERSHOO
 pub use error::SolveError;
 pub use export::{write_obj, MeshDocument};
 pub use fourier::{
-    sample_parameter, BoundaryCurve, Combination, CurveFit, CurveSeries, SeriesPlan, SparseFit, MAX_SAMPLE,
+    resolvable, sample_parameter, BoundaryCurve, Combination, CurveFit, CurveSeries, SeriesPlan, SparseFit, MAX_SAMPLE,
+    MIN_EXTENT, MIN_EXTENT_TO_REACH,
 };
 #[cfg(feature = "gltf-export")]
 pub use glb::{write_glb, GlbTexture, GltfError, MeshArrays};
