@@ -233,10 +233,12 @@ impl FaceModel {
                 return Err(ModelError::NotAscending { curve: j + 1, below: j, y, below_y });
             }
         }
-        let extent = self.extent();
+        let (lo, hi) = self.bounds();
+        let (extent, mirror) = (hi - lo, 2.0 * self.z_mirror);
         let size = extent.length();
-        let points = self.curves.iter().flatten();
-        let reach = points.fold(0.0, |r: f64, p| r.max(p.abs().max_element()).max((2.0 * self.z_mirror - p.z).abs()));
+        // The farthest coordinate, of a point or of a mirror image (whose
+        // z runs from 2 z_mirror − hi.z to 2 z_mirror − lo.z).
+        let reach = lo.abs().max(hi.abs()).max_element().max((mirror - lo.z).abs()).max((mirror - hi.z).abs());
         if !crate::pde::resolvable(size, reach) {
             return Err(ModelError::Unresolved { size, reach });
         }
@@ -308,10 +310,14 @@ impl FaceModel {
 
     /// The sides of the face points' bounding box.
     pub fn extent(&self) -> DVec3 {
-        let points = self.curves.iter().flatten();
-        let lo = points.clone().fold(DVec3::splat(f64::INFINITY), |a, &p| a.min(p));
-        let hi = points.fold(DVec3::splat(f64::NEG_INFINITY), |a, &p| a.max(p));
+        let (lo, hi) = self.bounds();
         hi - lo
+    }
+
+    /// The corners of the face points' bounding box, lowest and highest.
+    fn bounds(&self) -> (DVec3, DVec3) {
+        let points = self.curves.iter().flatten();
+        points.fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), &p| (lo.min(p), hi.max(p)))
     }
 }
 

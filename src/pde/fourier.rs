@@ -83,21 +83,30 @@ pub fn validate_curves(curves: &[BoundaryCurve]) -> Result<usize, SolveError> {
     if expected < 4 || !expected.is_multiple_of(2) {
         return Err(SolveError::TooFewSamples { curve: 1, found: expected });
     }
+    // One pass over the samples (this runs on every update): the chain's
+    // bounding box, and whether every sample is finite; a bad sample is
+    // looked for only once its curve is known to hold one.
+    let (mut lo, mut hi) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
     for (c, curve) in curves.iter().enumerate() {
         if curve.samples.len() != expected {
             return Err(SolveError::SampleCount { curve: c + 1, found: curve.samples.len(), expected });
         }
-        if let Some(m) = curve.samples.iter().position(|p| !p.is_finite()) {
+        let (curve_lo, curve_hi, finite) =
+            curve.samples.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY, true), |(lo, hi, finite), &p| {
+                (lo.min(p), hi.max(p), finite && p.is_finite())
+            });
+        if !finite {
+            let m = curve.samples.iter().position(|p| !p.is_finite()).expect("a sample is not finite");
             let value = curve.samples[m].to_array();
             return Err(SolveError::NonFiniteSample { curve: c + 1, sample: m + 1, value });
         }
-        if let Some(m) = curve.samples.iter().position(|p| p.abs().max_element() > MAX_SAMPLE) {
+        if curve_lo.abs().max(curve_hi.abs()).max_element() > MAX_SAMPLE {
+            let m = curve.samples.iter().position(|p| p.abs().max_element() > MAX_SAMPLE).expect("a sample is out");
             let value = curve.samples[m].to_array();
             return Err(SolveError::SampleOutOfRange { curve: c + 1, sample: m + 1, value });
         }
+        (lo, hi) = (lo.min(curve_lo), hi.max(curve_hi));
     }
-    let samples = curves.iter().flat_map(|c| &c.samples);
-    let (lo, hi) = samples.fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), &p| (lo.min(p), hi.max(p)));
     let (size, reach) = ((hi - lo).length(), lo.abs().max(hi.abs()).max_element());
     if !resolvable(size, reach) {
         return Err(SolveError::Unresolved { size, reach });
