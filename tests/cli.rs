@@ -104,6 +104,8 @@ fn bad_options_are_refused_with_a_reason() {
     assert!(err.contains("\"5\" is not an order") && err.contains("4 (eq. 1 as printed) or 6"), "{err}");
     let err = stderr(&pdeface(&["curves", "--tangents", "linear"]));
     assert!(err.contains("\"linear\" is not a tangent scheme"), "{err}");
+    let err = stderr(&pdeface(&["import", "--brow-layout", "middle"]));
+    assert!(err.contains("'middle'") && err.contains("eyes") && err.contains("ends"), "{err}");
 }
 
 #[test]

@@ -3,7 +3,7 @@
 
 use glam::{DMat3, DVec3};
 use pde_face::face::{self, FaceMesher};
-use pde_face::import::{layout_check, unsteady_patches, Frame, LandmarkSet};
+use pde_face::import::{layout_check, unsteady_patches, BrowLayout, Frame, LandmarkSet};
 use pde_face::pde::{MeshOptions, SolverOptions};
 
 const LANDMARKS: &str = include_str!("../src/face/models/james/james.landmarks.json");
@@ -17,7 +17,7 @@ fn james_is_the_default_and_follows_the_layout() {
     let set = LandmarkSet::from_json(LANDMARKS, "james.landmarks.json").unwrap();
     let identity = Frame { rotation: DMat3::IDENTITY, origin: DVec3::ZERO, scale: 1.0 };
     let landmarks = set.face_landmarks(&identity).unwrap();
-    assert_eq!(layout_check(&james, &landmarks), Vec::<String>::new());
+    assert_eq!(layout_check(&james, &landmarks, BrowLayout::default()), Vec::<String>::new());
     let heights: [f64; 28] = std::array::from_fn(|k| james.point(k + 1, 12).y);
     assert_eq!(unsteady_patches(&heights), Vec::<usize>::new(), "no patch folds along the midline");
 }
@@ -44,7 +44,10 @@ fn the_mediapipe_face_is_built_in_and_follows_the_layout() {
     assert_eq!(face.meta().license, "Apache-2.0");
     let set = LandmarkSet::from_json(MEDIAPIPE_LANDMARKS, "mediapipe-canonical.landmarks.json").unwrap();
     let identity = Frame { rotation: DMat3::IDENTITY, origin: DVec3::ZERO, scale: 1.0 };
-    assert_eq!(layout_check(&face, &set.face_landmarks(&identity).unwrap()), Vec::<String>::new());
+    assert_eq!(
+        layout_check(&face, &set.face_landmarks(&identity).unwrap(), BrowLayout::default()),
+        Vec::<String>::new()
+    );
     let bytes = face::builtin_texture("mediapipe-canonical").unwrap();
     let image = image::load_from_memory_with_format(bytes, image::ImageFormat::Jpeg).unwrap();
     assert_eq!((image.width(), image.height()), (1024, 1024));

@@ -205,7 +205,9 @@ fn the_mesh_is_the_same_on_every_target() {
 /// the same mixed state, written before the option was added, of james as
 /// the model was then (`james-planar-layout.json`: its curves were cut
 /// level all the way round; since, curves 5 to 10 part beyond the mouth's
-/// corners).
+/// corners). Re-blessed once since, when AU2 of the state was redesigned
+/// for the brow band's new layout (issue 16): the old AU2 still gave the old
+/// copy exactly, so the solver's part of it had not changed.
 #[test]
 fn the_papers_configuration_gives_the_mesh_it_always_gave() {
     let james = face::FaceModel::from_json(include_str!("fixtures/james-planar-layout.json")).unwrap();

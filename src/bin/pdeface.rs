@@ -125,6 +125,11 @@ struct ImportArgs {
     /// smoothed along each curve (cm; 0: as cut).
     #[arg(long, default_value_t = import::DEFAULT_SIDE_SMOOTHING)]
     side_smoothing: f64,
+    /// Where the brow curves (23–26) put their points 5 and 10 (14 and 19):
+    /// "eyes", at the eyes' corners, so every point climbs straight from the
+    /// eyes to the forehead, or "ends", at the brows' ends.
+    #[arg(long, value_enum, default_value_t = BrowLayoutArg::Eyes)]
+    brow_layout: BrowLayoutArg,
     /// Paint the texture from the landmark layout (skin, lips, brows, eyes)
     /// instead of baking the scan's: for scans that come with no photograph.
     #[arg(long, conflicts_with = "texture")]
@@ -158,6 +163,12 @@ enum UnitsArg {
     Mm,
     Cm,
     M,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum BrowLayoutArg {
+    Eyes,
+    Ends,
 }
 
 /// The order of the PDE and its tangents, shared by `curves`, `mesh` and `render`.
@@ -364,6 +375,10 @@ fn import_scan(args: &ImportArgs) -> Result<()> {
         follow_mesh_edge: args.follow_mesh_edge,
         scan_smoothing: args.scan_smoothing,
         side_smoothing: args.side_smoothing,
+        brow_layout: match args.brow_layout {
+            BrowLayoutArg::Eyes => import::BrowLayout::Eyes,
+            BrowLayoutArg::Ends => import::BrowLayout::Ends,
+        },
         meta,
     };
     let face = import::import_face(&scan, &landmarks, &options)?;

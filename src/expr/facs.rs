@@ -88,17 +88,24 @@ const fn lips(curves: &'static [(usize, f64)], reach: f64, motion: [f64; 3]) -> 
     Bump { curves, centre: 12.0, inward: reach, outward: reach, motion, unit: MOUTH }
 }
 
-/// AU1, inner brow raiser: the brow's inner end (point 10) up by 0.45 of
-/// the lid-to-brow height, reaching over the midline (to point 14), where
-/// both sides' bumps meet smoothly.
+/// AU1, inner brow raiser: the brow's inner end (point 10.5: the brow
+/// band keeps the eyes' corners on points 5 and 10, and the brow reaches
+/// past them, to about 10.7 inside and 3 to 3.8 outside on the built-in
+/// faces) up by 0.45 of the lid-to-brow height, reaching over the midline
+/// (to point 14), where both sides' bumps meet smoothly, and out to 6.5.
 const AU1: &[Bump] =
-    &[Bump { curves: BROW_CURVES, centre: 10.0, inward: 4.0, outward: 4.0, motion: [-0.05, 0.45, 0.02], unit: BROW }];
+    &[Bump { curves: BROW_CURVES, centre: 10.5, inward: 3.5, outward: 4.0, motion: [-0.05, 0.45, 0.02], unit: BROW }];
 
-/// AU2, outer brow raiser: the brow's outer end (point 6) up as much. With
-/// AU1 the bumps sum to the whole brow raised evenly (eq. 8 raises the middle
-/// of the brow; its profile is zero at both ends).
-const AU2: &[Bump] =
-    &[Bump { curves: BROW_CURVES, centre: 6.0, inward: 4.0, outward: 4.0, motion: [0.0, 0.45, 0.0], unit: BROW }];
+/// AU2, outer brow raiser: the brow's outer part, points 2.5 to 6.5, up as
+/// much, falling to nothing at point 10.5 and at the edge (point 1). Bumps
+/// whose reach is their centres' distance sum to one between the centres
+/// (cos² + sin² = 1), so AU2's two make it flat across the brow's outer
+/// part, and with AU1 they raise the whole brow evenly from 2.5 to 10.5
+/// (eq. 8 raises the middle of the brow; its profile is zero at both ends).
+const AU2: &[Bump] = &[
+    Bump { curves: BROW_CURVES, centre: 6.5, inward: 4.0, outward: 4.0, motion: [0.0, 0.45, 0.0], unit: BROW },
+    Bump { curves: BROW_CURVES, centre: 2.5, inward: 4.0, outward: 1.5, motion: [0.0, 0.45, 0.0], unit: BROW },
+];
 
 /// AU4, brow lowerer: the brow down and towards the midline, most at point
 /// 9; the skin between the upper lid (20, still) and the brow (23) follows

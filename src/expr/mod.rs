@@ -501,7 +501,14 @@ pub(crate) mod tests {
         assert!(d("au12-right", 7, 6).y > 0.4 && d("au12-right", 7, 6).x < 0.0, "the right corner goes up and out");
         assert!(d("au12-left", 7, 18).x > 0.0);
         assert!(d("au15", 7, 6).y < -0.3, "the corner goes down");
-        assert!(d("au1", 24, 10).y > 0.3 && d("au2", 24, 6).y > 0.3 && d("au4", 24, 9).y < -0.2);
+        assert!(d("au1", 24, 10).y > 0.3 && d("au2", 24, 4).y > 0.3 && d("au4", 24, 9).y < -0.2);
+        // AU1 and AU2 together raise the brow evenly from its outer part to
+        // its inner end (points 2.5 to 10.5), and keep off the edge.
+        let both = |i: usize| d("au1, au2", 24, i).y;
+        for i in 3..=10 {
+            assert!((both(i) - both(7)).abs() < 1e-12, "point {i}: {} against {}", both(i), both(7));
+        }
+        assert_eq!(d("au2", 24, 1), DVec3::ZERO, "the edge stays");
         assert!(d("au25", 7, 12).y < 0.0 && d("au25", 8, 12).y > 0.0, "the lips part");
         assert_eq!(d("au25", 7, 6), DVec3::ZERO, "not at the corners");
         assert!(d("au30-left", 1, 12).x > 0.5, "the jaw to the face's left");

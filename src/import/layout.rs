@@ -423,15 +423,43 @@ fn arc_lengths(points: &[DVec3]) -> Vec<f64> {
 /// curve, anchors `(point i, |x|)` of the face's right half, of its left half)`.
 pub type Band = (usize, usize, [Vec<(usize, f64)>; 2]);
 
+/// Where the brow band (curves 23–26) puts its points 5 and 10 (14 and 19
+/// on the left): the conventions (§2) put the brows on points 5..10 and say
+/// no more, so this is ours, and an option of the import.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum BrowLayout {
+    /// At the eyes' corners, as on the eye band (18–20): every point climbs
+    /// from the eyes to the forehead straight, and points 5..10 lie on the
+    /// brow, which reaches beyond them (on james the brow runs from point
+    /// 3.4 to 10.8). The default, by measurement: with the brows' ends on 5
+    /// and 10 instead, the brow reaches 1.7 cm further out than the eye on
+    /// james, so within the 1.2 cm between the upper lid (20) and the brow
+    /// (23) every point of the temple slid sideways up to 3.3 times as far
+    /// as it climbed (at most 1.5 anywhere else), and the surface wrinkled
+    /// across the temples and above the brows. Here the largest slide there
+    /// is 1.5, the wrinkles are gone from the renders, and the fit to the
+    /// scan is a little closer (normals' 95th percentile 23.0° → 22.3°,
+    /// largest distance 3.5 → 2.9 mm).
+    #[default]
+    Eyes,
+    /// At the brows' ends, the reading of the layout before this option.
+    Ends,
+}
+
 /// The bands of the layout: the mouth (curves 3–11, its corners on points
 /// 6 and 18), the eyes (18–20, corners on 5, 10, 14, 19) and the brows
-/// (23–26, ends on 5, 10, 14, 19).
-pub fn bands(lm: &FaceLandmarks) -> Vec<Band> {
+/// (23–26, on 5, 10, 14, 19 the eyes' corners or the brows' ends, as
+/// `brows` says).
+pub fn bands(lm: &FaceLandmarks, brows: BrowLayout) -> Vec<Band> {
     let pair = |f: &dyn Fn(usize) -> Vec<(usize, f64)>| [f(0), f(1)];
+    let (outer, inner) = match brows {
+        BrowLayout::Eyes => (lm.eye_outer, lm.eye_inner),
+        BrowLayout::Ends => (lm.brow_outer, lm.brow_inner),
+    };
     vec![
         (3, 11, pair(&|s| vec![(6, lm.mouth_corners[s].x.abs())])),
         (18, 20, pair(&|s| vec![(5, lm.eye_outer[s].x.abs()), (10, lm.eye_inner[s].x.abs())])),
-        (23, 26, pair(&|s| vec![(5, lm.brow_outer[s].x.abs()), (10, lm.brow_inner[s].x.abs())])),
+        (23, 26, pair(&|s| vec![(5, outer[s].x.abs()), (10, inner[s].x.abs())])),
     ]
 }
 
@@ -440,9 +468,9 @@ pub fn bands(lm: &FaceLandmarks) -> Vec<Band> {
 /// smoothstep in the curve number (ours; beyond the outer bands, the
 /// nearest band curve's). One weight for every point, so the points stay
 /// in order.
-pub fn layouts(fronts: &[Front], lm: &FaceLandmarks) -> Result<Vec<[HalfLayout; 2]>, ImportError> {
+pub fn layouts(fronts: &[Front], lm: &FaceLandmarks, brows: BrowLayout) -> Result<Vec<[HalfLayout; 2]>, ImportError> {
     let mut own: Vec<Option<[HalfLayout; 2]>> = vec![None; CURVES];
-    for (first, last, anchors) in bands(lm) {
+    for (first, last, anchors) in bands(lm, brows) {
         for j in first..=last {
             let [right, left] = &fronts[j - 1].halves;
             own[j - 1] = Some([half_layout(right, &anchors[0], j)?, half_layout(left, &anchors[1], j)?]);

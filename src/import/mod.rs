@@ -31,8 +31,8 @@ pub use landmarks::{
     FaceLandmarks, Frame, IbugGroups, LandmarkSet, Units, MAX_LANDMARK_BYTES, OPTIONAL_NAMES, REQUIRED_NAMES,
 };
 pub use layout::{
-    climbs_steadily, curve_heights, monotone_cubic, side_sigma, unsteady_patches, CurveHeights, CHEEK_BLEND_DEGREES,
-    CHEEK_CURVES, DEFAULT_SIDE_SMOOTHING, HALF_LIP_GAP, SIDE_BLEND_DEGREES,
+    climbs_steadily, curve_heights, monotone_cubic, side_sigma, unsteady_patches, BrowLayout, CurveHeights,
+    CHEEK_BLEND_DEGREES, CHEEK_CURVES, DEFAULT_SIDE_SMOOTHING, HALF_LIP_GAP, SIDE_BLEND_DEGREES,
 };
 pub use paint::{paint, Palette, DEFAULT_PALETTE, SOFT};
 pub use scan::{Scan, TAUBIN_LAMBDA, TAUBIN_MU};
@@ -102,6 +102,9 @@ pub struct ImportOptions {
     /// [`side_sigma`]). Default [`DEFAULT_SIDE_SMOOTHING`]; 0 keeps
     /// them as cut.
     pub side_smoothing: f64,
+    /// Where the brow curves (23–26) put their points 5 and 10: at the
+    /// eyes' corners or the brows' ends. Default [`BrowLayout::Eyes`].
+    pub brow_layout: BrowLayout,
     /// The model's metadata.
     pub meta: ModelMeta,
 }
@@ -114,6 +117,7 @@ impl Default for ImportOptions {
             follow_mesh_edge: false,
             scan_smoothing: DEFAULT_SCAN_SMOOTHING,
             side_smoothing: DEFAULT_SIDE_SMOOTHING,
+            brow_layout: BrowLayout::default(),
             meta: ModelMeta::default(),
         }
     }
@@ -197,7 +201,7 @@ pub fn import_face(scan: &Scan, landmarks: &LandmarkSet, options: &ImportOptions
         let corners = lm.eye_outer.map(layout::angle_of);
         let fronts: Vec<_> =
             fronts.iter().map(|f| f.smoothed(|a| layout::side_sigma(a, corners, options.side_smoothing))).collect();
-        let layouts = layout::layouts(&fronts, &lm)?;
+        let layouts = layout::layouts(&fronts, &lm, options.brow_layout)?;
         let curves: Vec<_> = fronts.iter().zip(layouts).map(|(front, l)| layout::place_points(front, l)).collect();
         let rearmost = curves.iter().flatten().map(|p| p.z).fold(f64::INFINITY, f64::min);
         let model = FaceModel::new(options.meta.clone(), rearmost - MIRROR_GAP, curves)
@@ -212,8 +216,11 @@ pub fn import_face(scan: &Scan, landmarks: &LandmarkSet, options: &ImportOptions
 /// (both in the model's frame): one message per feature that is not on its
 /// curve (heights to 1e-6 cm; the lip line strictly between curves 7 and 8)
 /// or not on its point (within half the spacing of the points beside it,
-/// the ±½ index of the conventions). Empty when the model follows it.
-pub fn layout_check(model: &FaceModel, lm: &FaceLandmarks) -> Vec<String> {
+/// the ±½ index of the conventions), the brows' points as `brows` lays them
+/// out (with [`BrowLayout::Eyes`], points 5 and 10 of curve 23 at the eyes'
+/// corners and on the brow, between its ends). Empty when the model follows
+/// it.
+pub fn layout_check(model: &FaceModel, lm: &FaceLandmarks, brows: BrowLayout) -> Vec<String> {
     let mut found = Vec::new();
     let y = |j: usize| model.point(j, face::MIDLINE_POINT).y;
     let mean_y = |p: [DVec3; 2]| (p[0].y + p[1].y) / 2.0;
@@ -246,12 +253,37 @@ pub fn layout_check(model: &FaceModel, lm: &FaceLandmarks) -> Vec<String> {
         (19, 10, lm.eye_inner[0].x, "the right eye's inner corner"),
         (19, 14, lm.eye_inner[1].x, "the left eye's inner corner"),
         (19, 19, lm.eye_outer[1].x, "the left eye's outer corner"),
-        (23, 5, lm.brow_outer[0].x, "the right brow's outer end"),
-        (23, 10, lm.brow_inner[0].x, "the right brow's inner end"),
-        (23, 14, lm.brow_inner[1].x, "the left brow's inner end"),
-        (23, 19, lm.brow_outer[1].x, "the left brow's outer end"),
     ] {
         on_point(j, i, x, what);
+    }
+    let brow_points = match brows {
+        BrowLayout::Eyes => [
+            (5, lm.eye_outer[0].x, "the right eye's outer corner"),
+            (10, lm.eye_inner[0].x, "the right eye's inner corner"),
+            (14, lm.eye_inner[1].x, "the left eye's inner corner"),
+            (19, lm.eye_outer[1].x, "the left eye's outer corner"),
+        ],
+        BrowLayout::Ends => [
+            (5, lm.brow_outer[0].x, "the right brow's outer end"),
+            (10, lm.brow_inner[0].x, "the right brow's inner end"),
+            (14, lm.brow_inner[1].x, "the left brow's inner end"),
+            (19, lm.brow_outer[1].x, "the left brow's outer end"),
+        ],
+    };
+    for (i, x, what) in brow_points {
+        on_point(23, i, x, what);
+    }
+    // Points 5..10 (14..19) on the brow: within its ends, to the half step.
+    for (s, points) in [(0, [5, 10]), (1, [19, 14])] {
+        let (outer, inner) = (lm.brow_outer[s].x.abs(), lm.brow_inner[s].x.abs());
+        for i in points {
+            let x = model.point(23, i).x.abs();
+            if x > outer + half_step(23, i) || x < inner - half_step(23, i) {
+                found.push(format!(
+                    "point {i} of curve 23 (|x| = {x:.3}) is not on the brow, between |x| = {inner:.3} and {outer:.3}"
+                ));
+            }
+        }
     }
     found
 }
@@ -307,8 +339,33 @@ mod tests {
     #[test]
     fn each_landmark_lands_on_its_layout_index() {
         let f = imported();
-        assert_eq!(layout_check(&f.model, &f.landmarks), Vec::<String>::new());
+        assert_eq!(layout_check(&f.model, &f.landmarks, BrowLayout::Eyes), Vec::<String>::new());
         assert!(f.model.point(15, 12).x.abs() < 1e-9, "point 12 on the midline");
+    }
+
+    #[test]
+    fn the_brow_band_lays_out_as_asked() {
+        let landmarks = LandmarkSet::from_json(&ljson(&synthetic_ibug_on_head(), None), "synthetic").unwrap();
+        for (brows, other) in [(BrowLayout::Eyes, BrowLayout::Ends), (BrowLayout::Ends, BrowLayout::Eyes)] {
+            let options = ImportOptions { brow_layout: brows, ..ImportOptions::default() };
+            let f = import_face(&synthetic_scan(), &landmarks, &options).unwrap();
+            assert_eq!(layout_check(&f.model, &f.landmarks, brows), Vec::<String>::new(), "{brows:?}");
+            // The synthetic brows reach 5 mm past the eyes' outer corners
+            // (their inner ends are within half a step of the eyes'), so the
+            // other layout's check finds both outer points off.
+            let found = layout_check(&f.model, &f.landmarks, other);
+            assert_eq!(found.iter().filter(|m| m.contains("outer")).count(), 2, "{brows:?} as {other:?}: {found:?}");
+            if brows == BrowLayout::Eyes {
+                // Points 5 and 10 of every brow curve straight above the
+                // eye's corners, as on the upper lid (curve 20).
+                for j in 23..=26 {
+                    for i in [5, 10, 14, 19] {
+                        let (x, lid) = (f.model.point(j, i).x, f.model.point(20, i).x);
+                        assert!((x - lid).abs() < 0.02, "curve {j} point {i}: x = {x}, on the lid {lid}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]
@@ -317,7 +374,7 @@ mod tests {
         let mut lm = f.landmarks.clone();
         lm.mouth_corners[0].x -= 1.0;
         lm.subnasale.y += 0.5;
-        let found = layout_check(&f.model, &lm);
+        let found = layout_check(&f.model, &lm, BrowLayout::Eyes);
         assert_eq!(found.len(), 3, "{found:?}");
         assert!(found.iter().any(|m| m.contains("base of the nose")), "{found:?}");
     }
