@@ -450,8 +450,8 @@ pub enum BrowLayout {
     /// (23) every point of the temple slid sideways up to 3.3 times as far
     /// as it climbed (at most 1.5 anywhere else), and the surface wrinkled
     /// across the temples and above the brows. Here the largest slide there
-    /// is 1.5, the wrinkles are gone from the renders, and the fit to the
-    /// scan is a little closer (normals' 95th percentile 23.0° → 22.3°,
+    /// is 1.5, the temples' wrinkles and the double groove above the brows
+    /// are gone from the renders, and the fit to the scan is a little closer (normals' 95th percentile 23.0° → 22.3°,
     /// largest distance 3.5 → 2.9 mm).
     #[default]
     Eyes,
