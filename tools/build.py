@@ -18,6 +18,7 @@ import gzip
 import json
 import os
 import pathlib
+import re
 import shutil
 import subprocess
 import sys
@@ -93,7 +94,45 @@ def assemble(out):
     for f in ["LICENSE"]:
         if (root / f).exists():
             shutil.copy2(root / f, out / f)
+    for model in ["james", "mediapipe-canonical"]:
+        shutil.copy2(root / "src" / "face" / "models" / model / "NOTICE", assets / f"{model}.NOTICE")
+    shutil.copy2(root / "src" / "face" / "FORMAT.md", out / "FORMAT.md")
+    (out / "README.md").write_text(package_readme((js / "README.md").read_text(), (root / "README.md").read_text()))
     return scripts
+
+
+def section(text, heading, end):
+    """The part of a Markdown `text` from the line `heading` to the next line
+    that starts with one of `end` (headings), or to its end."""
+    lines = text.split("\n")
+    start = lines.index(heading)
+    stop = next((k for k in range(start + 1, len(lines)) if lines[k].startswith(end)), len(lines))
+    return "\n".join(lines[start:stop]).strip() + "\n"
+
+
+def package_readme(intro, readme):
+    """The package's README: its own introduction, then from the
+    repository's README the element, its events, the Node API and the CSP
+    (all of "On a web page"), the expression grammar and names, and the
+    sizes' table, so that the two never disagree."""
+    web = section(readme, "## On a web page: `<pde-face>`", ("### ", "## "))
+    # How the repository builds the package is the repository's business.
+    web = "\n\n".join(p for p in web.split("\n\n") if "tools/build.py" not in p)
+    sizes = section(readme, "### The wasm builds and their sizes", ("### ", "## "))
+    table = "\n".join(l for l in sizes.split("\n") if l.startswith("|"))
+    grammar = section(readme, "## Expressions", ("## ",))
+    grammar = grammar.split("\nIn code, a state is")[0].rstrip() + "\n"
+    # The CLI's examples are the repository's; the package has no CLI.
+    grammar = re.sub(r"\n```sh\n.*?\n```\n\n", "\n", grammar, flags=re.S)
+    notices = (
+        "## License\n\nMIT (`LICENSE`). The built-in faces are derived from third-party data, each "
+        "under its own licence: `assets/james.NOTICE` (BSD-3-Clause, menpo3d's james scan) and "
+        "`assets/mediapipe-canonical.NOTICE` (Apache-2.0, MediaPipe's canonical face mesh).\n"
+    )
+    sizes = "## Sizes\n\nBytes, wasm and its JS glue, gzip -9:\n\n" + table + "\n"
+    intro = re.sub(r"<!--.*?-->\n", "", intro, flags=re.S)
+    text = "\n".join([intro.rstrip() + "\n", web, grammar, sizes, notices])
+    return text.replace("`src/face/FORMAT.md`", "`FORMAT.md`")
 
 
 def report(out, built):

@@ -50,7 +50,7 @@ pub fn write_obj(mesh: &Mesh, header: &str, out: &mut impl Write) -> io::Result<
     for line in header.lines() {
         writeln!(out, "# {line}")?;
     }
-    writeln!(out, "mtllib face.mtl\nusemtl face")?;
+    writeln!(out, "mtllib {OBJ_MATERIAL}.mtl\nusemtl {OBJ_MATERIAL}")?;
     for p in mesh.positions() {
         writeln!(out, "v {} {} {}", p[0], p[1], p[2])?;
     }
@@ -65,6 +65,35 @@ pub fn write_obj(mesh: &Mesh, header: &str, out: &mut impl Write) -> io::Result<
         writeln!(out, "f {a}/{a}/{a} {b}/{b}/{b} {c}/{c}/{c}")?;
     }
     Ok(())
+}
+
+/// The name of the material [`write_obj`]'s files use, and of the file
+/// that holds it (`face.mtl`).
+pub const OBJ_MATERIAL: &str = "face";
+
+/// A texture's file name that a material library cannot hold: empty, or
+/// with a line break or another control character (it would write a line
+/// of its own). It holds the name with each control character shown as
+/// U+FFFD, so that the message stays one line.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("the texture's file name \"{0}\" is empty or holds a control character")]
+pub struct BadTextureName(pub String);
+
+/// The material library that [`write_obj`]'s `mtllib face.mtl` names:
+/// material `face`, white and matte, with `texture` (a file name or path
+/// relative to the `.mtl`) as its diffuse map when given.
+pub fn mtl(texture: Option<&str>) -> Result<String, BadTextureName> {
+    let mut out = format!("# pde-face material, for the OBJ's mtllib {OBJ_MATERIAL}.mtl\nnewmtl {OBJ_MATERIAL}\n");
+    out.push_str("Ka 1 1 1\nKd 1 1 1\nKs 0 0 0\nd 1\nillum 1\n");
+    if let Some(name) = texture {
+        if name.trim().is_empty() || name.chars().any(char::is_control) {
+            return Err(BadTextureName(name.chars().map(|c| if c.is_control() { '\u{fffd}' } else { c }).collect()));
+        }
+        out.push_str("map_Kd ");
+        out.push_str(name);
+        out.push('\n');
+    }
+    Ok(out)
 }
 
 #[cfg(test)]
@@ -93,6 +122,24 @@ mod tests {
         assert_eq!((count("# "), count("v "), count("vt "), count("vn ")), (2, vertices, vertices, vertices));
         assert_eq!(count("f "), 6 * 4 * 2);
         assert!(text.contains("\nf 1/1/1 2/2/2 7/7/7\n"), "the first triangle, 1-based");
+    }
+
+    #[test]
+    fn the_material_is_the_one_the_obj_names_with_its_texture() {
+        let mut obj = Vec::new();
+        write_obj(&small_mesh(), "", &mut obj).unwrap();
+        let obj = String::from_utf8(obj).unwrap();
+        assert!(obj.lines().any(|l| l == "mtllib face.mtl") && obj.lines().any(|l| l == "usemtl face"));
+        let with = mtl(Some("james.jpg")).unwrap();
+        assert!(with.lines().any(|l| l == "newmtl face") && with.lines().any(|l| l == "map_Kd james.jpg"), "{with}");
+        let without = mtl(None).unwrap();
+        assert!(without.contains("newmtl face\n") && !without.contains("map_Kd"), "{without}");
+        for bad in ["", "  ", "a.jpg\nmap_Bump evil.png", "tab\there.jpg"] {
+            let err = mtl(Some(bad)).unwrap_err();
+            assert_eq!(err, BadTextureName(bad.replace(['\n', '\t'], "\u{fffd}")));
+            assert!(err.to_string().contains("is empty or holds a control character"), "{err}");
+            assert_eq!(err.to_string().lines().count(), 1, "{err}");
+        }
     }
 
     #[test]

@@ -29,7 +29,7 @@ pub(crate) mod test_curves;
 
 pub use basis::{Cardinal, Group, GroupKind, UBasis, MAX_CONDITIONS, MAX_OVERSHOOT};
 pub use error::SolveError;
-pub use export::{write_obj, MeshDocument};
+pub use export::{mtl, write_obj, BadTextureName, MeshDocument, OBJ_MATERIAL};
 pub use fourier::{
     resolvable, sample_parameter, BoundaryCurve, Combination, CurveFit, CurveSeries, SeriesPlan, SparseFit, MAX_SAMPLE,
     MIN_EXTENT, MIN_EXTENT_TO_REACH,

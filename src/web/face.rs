@@ -365,6 +365,24 @@ impl Face {
         String::from_utf8(out).expect("OBJ text is UTF-8")
     }
 
+    /// The material library `face.mtl` that [`to_obj`](Self::to_obj)'s
+    /// file names (`pde::mtl`): white and matte, with `texture` (a
+    /// file name, relative to the `.mtl`) as its diffuse map. Undefined
+    /// names the model's own texture (`james.jpg` for the default face: the
+    /// package's `assets/james.jpg`), the empty string none.
+    /// Only in the solver build, with glTF export: the widget has no use
+    /// for it, and it would cost each widget build about 0.8 KB gzipped.
+    #[cfg(feature = "gltf-export")]
+    #[wasm_bindgen(js_name = toMtl)]
+    pub fn to_mtl(&self, texture: Option<String>) -> Result<String, JsError> {
+        let texture = match texture {
+            None => self.texture(),
+            Some(name) if name.is_empty() => None,
+            Some(name) => Some(name),
+        };
+        crate::pde::mtl(texture.as_deref()).map_err(|e| JsError::new(&e.to_string()))
+    }
+
     /// The mesh as binary glTF 2.0 (`.glb`, in metres; see
     /// `pde::write_glb`), with `texture`'s file bytes (`mimeType`
     /// "image/jpeg" or "image/png") as its base colour when given.

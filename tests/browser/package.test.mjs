@@ -49,9 +49,34 @@ test('the tarball holds the element, the three wasm variants, the textures and t
   }
 });
 
+test('the tarball carries what package.json lists: its README, LICENSE, FORMAT.md and the faces\' NOTICE files', () => {
+  // The tarball itself, unpacked as npm would, not `npm pack --dry-run`'s plan.
+  const entries = sh('tar', ['-tzf', tarball], work).split('\n').filter(Boolean).map((e) => e.replace(/^package\//, ''));
+  const meta = JSON.parse(readFileSync(join(ROOT, 'pkg', 'package.json'), 'utf8'));
+  for (const listed of meta.files) {
+    const found = listed.endsWith('/') ? entries.some((e) => e.startsWith(listed)) : entries.includes(listed);
+    assert.ok(found, `${listed}, listed in package.json's files, is in the tarball (it has ${entries.join(', ')})`);
+  }
+  for (const f of ['README.md', 'LICENSE', 'FORMAT.md', 'assets/james.NOTICE', 'assets/mediapipe-canonical.NOTICE']) {
+    assert.ok(entries.includes(f), `${f} is in the tarball`);
+  }
+  const readme = readFileSync(join(ROOT, 'pkg', 'README.md'), 'utf8');
+  for (const heading of ['# pde-face', '## On a web page: `<pde-face>`', '## Expressions', '## Sizes', '## License']) {
+    assert.ok(readme.split('\n').includes(heading), `the package's README has "${heading}"`);
+  }
+  for (const text of ['npm install pde-face', 'Events: `load`', "import { Face } from 'pde-face'", 'Content-Security-Policy',
+    'assets/james.NOTICE', '`FORMAT.md`']) {
+    assert.ok(readme.includes(text), `the package's README says ${text}`);
+  }
+  assert.ok(!readme.includes('tools/build.py') && !readme.includes('pdeface mesh'), 'and nothing of how the repository builds it');
+  assert.match(readFileSync(join(ROOT, 'pkg', 'assets', 'james.NOTICE'), 'utf8'), /Imperial College London/);
+  assert.match(readFileSync(join(ROOT, 'pkg', 'assets', 'mediapipe-canonical.NOTICE'), 'utf8'), /Apache License/);
+});
+
 test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glTF, clear errors', (t) => {
   const dir = install('node-app');
   writeFileSync(join(dir, 'main.js'), `
+    import { copyFileSync, writeFileSync } from 'node:fs';
     import { Face, buildInfo, meshToGlb } from 'pde-face';
     const face = new Face();
     face.setExpression('smile:0.8, blink');
@@ -63,6 +88,15 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glT
       lengths: [positions.length, normals.length, uvs.length, indices.length],
       kinds: [positions.constructor.name, indices.constructor.name],
       obj: face.toObj().split('\\n').filter((l) => l.startsWith('v ')).length, error,
+      // OBJ with its material and texture, written as the README says.
+      mtl: (() => {
+        writeFileSync('face.obj', face.toObj());
+        writeFileSync('face.mtl', face.toMtl());
+        copyFileSync('node_modules/pde-face/assets/james.jpg', 'james.jpg');
+        return face.toMtl();
+      })(),
+      mtlNone: face.toMtl(''), mtlOwn: face.toMtl('skin.png'),
+      mtlError: (() => { try { face.toMtl('a.jpg\\nmap_Bump x.png'); } catch (e) { return e.message; } })(),
       au12: Face.actionUnits().find((u) => u.number === 12),
       au30: Face.actionUnits().find((u) => u.number === 30),
       happiness: Face.expressionNames().find((n) => n.name === 'happiness'),
@@ -102,6 +136,16 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glT
   assert.deepEqual(r.kinds, ['Float32Array', 'Uint32Array']);
   assert.equal(r.obj, r.vertices);
   assert.match(r.error, /smiel/);
+  // The OBJ's mtllib and the material's map_Kd name files that are there.
+  const line = (file, key) => readFileSync(join(dir, file), 'utf8').split('\n').find((l) => l.startsWith(`${key} `))?.slice(key.length + 1);
+  assert.equal(line('face.obj', 'mtllib'), 'face.mtl');
+  assert.equal(line('face.obj', 'usemtl'), 'face');
+  assert.equal(line('face.mtl', 'newmtl'), 'face');
+  assert.equal(line('face.mtl', 'map_Kd'), 'james.jpg');
+  assert.ok(readdirSync(dir).includes('james.jpg'), 'the texture the material names is beside it');
+  assert.ok(!r.mtlNone.includes('map_Kd') && r.mtlNone.includes('newmtl face'), r.mtlNone);
+  assert.match(r.mtlOwn, /^map_Kd skin\.png$/m);
+  assert.match(r.mtlError ?? 'accepted', /control character/);
   // The catalogue, for user interfaces.
   assert.deepEqual(r.au12, { number: 12, name: 'lip corner puller', sides: 'each', both: 'au12', left: 'au12-left', right: 'au12-right' });
   assert.equal(r.au30.sides, 'towards');
@@ -126,6 +170,34 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glT
   // printed for the record.
   t.diagnostic(`refused calls took ${JSON.stringify(r.refused.map((o) => +o.ms.toFixed(1)))} ms`);
   assert.ok(r.refused.every((o) => o.ms < 5000), JSON.stringify(r.refused.map((o) => o.ms)));
+});
+
+test('the browser entry imports where there is no DOM (Node, a worker, an edge runtime) and defines nothing', () => {
+  const dir = install('no-dom-app');
+  // What an importer sees: the module's exports, and whether it touched customElements.
+  const probe = `
+    const m = await import(${JSON.stringify('./node_modules/pde-face/pde-face.js')});
+    return { exports: Object.keys(m).sort(), element: typeof m.PdeFaceElement,
+      customElements: typeof globalThis.customElements, htmlElement: typeof globalThis.HTMLElement };`;
+  writeFileSync(join(dir, 'node.mjs'), `console.log(JSON.stringify(await (async () => { ${probe} })()));`);
+  // A worker-like global: self and a WorkerGlobalScope, fetch and navigator, no DOM.
+  writeFileSync(join(dir, 'worker-body.mjs'), `
+    import { parentPort } from 'node:worker_threads';
+    globalThis.self = globalThis;
+    globalThis.WorkerGlobalScope = class WorkerGlobalScope {};
+    (async () => { ${probe} })().then((r) => parentPort.postMessage({ ok: true, r, self: typeof self, fetch: typeof fetch }),
+      (e) => parentPort.postMessage({ ok: false, error: String(e) }));`);
+  writeFileSync(join(dir, 'worker.mjs'), `
+    import { Worker } from 'node:worker_threads';
+    const worker = new Worker(new URL('./worker-body.mjs', import.meta.url));
+    worker.once('message', (m) => { console.log(JSON.stringify(m)); worker.terminate(); });
+    worker.once('error', (e) => console.log(JSON.stringify({ ok: false, error: String(e) })));`);
+  const node = JSON.parse(sh('node', ['node.mjs'], dir));
+  assert.deepEqual(node, { exports: ['PdeFaceElement', 'loadBackend'], element: 'function', customElements: 'undefined', htmlElement: 'undefined' });
+  const worker = JSON.parse(sh('node', ['worker.mjs'], dir));
+  assert.ok(worker.ok, `the import in a worker-like global threw: ${worker.error}`);
+  assert.deepEqual(worker.r, node, 'the same in a worker-like global');
+  assert.deepEqual([worker.self, worker.fetch], ['object', 'function'], 'that global had self and fetch');
 });
 
 test('the hand-written declarations name every method of every wasm build, and none they lack', () => {

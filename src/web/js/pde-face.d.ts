@@ -60,8 +60,15 @@ export declare class Face {
   uvs(): Float32Array;
   indices(): Uint32Array;
   mesh(): { positions: Float32Array; normals: Float32Array; uvs: Float32Array; indices: Uint32Array };
-  /** The mesh as Wavefront OBJ text. */
+  /** The mesh as Wavefront OBJ text; it names material `face` of `face.mtl` (see `toMtl`). */
   toObj(): string;
+  /**
+   * The material library `face.mtl` that `toObj()` names: white and matte, with `texture` (a file name relative
+   * to the `.mtl`) as its diffuse map. Omitted: the model's own texture (`james.jpg` for the default face, the
+   * package's `assets/james.jpg`); `''`: none. Throws on a name with a line break or another control character.
+   * Solver build only (Node, `pde-face/solver`).
+   */
+  toMtl?(texture?: string): string;
   /** The mesh as binary glTF 2.0 (in metres), with a texture file (PNG or JPEG) as its base colour when given. Solver build only (Node, `pde-face/solver`). */
   toGlb?(texture?: Uint8Array, mimeType?: 'image/png' | 'image/jpeg'): Uint8Array;
   /** Names in the expression that move nothing on this face (tracker names with no counterpart). */

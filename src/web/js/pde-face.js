@@ -116,7 +116,12 @@ const BOOLEAN = new Set(['camera-controls', 'auto-rotate', 'animate']);
 const PROPERTY = { animate: 'animated' };
 const camel = (a) => PROPERTY[a] ?? a.replace(/-([a-z])/g, (_, c) => c.toUpperCase());
 
-export class PdeFaceElement extends HTMLElement {
+// Where there is no DOM (Node, a worker, an edge runtime, a server-side
+// render that picked this entry), importing defines nothing and throws
+// nothing: the class extends an empty one there, and nothing registers it.
+const ElementBase = globalThis.HTMLElement ?? class {};
+
+export class PdeFaceElement extends ElementBase {
   static get observedAttributes() {
     return ATTRIBUTES;
   }
