@@ -8,6 +8,7 @@ import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSync, mkdirSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
+import ts from 'typescript';
 import { ARTIFACTS, ROOT, browser, declared, serve } from './harness.mjs';
 
 const work = mkdtempSync(join(tmpdir(), 'pde-face-package-'));
@@ -201,7 +202,7 @@ test('the browser entry imports where there is no DOM (Node, a worker, an edge r
 });
 
 test('the hand-written declarations name every method of every wasm build, and none they lack', () => {
-  const ours = declared(join(ROOT, 'pkg', 'pde-face.d.ts'));
+  const ours = { ...declared(join(ROOT, 'pkg', 'types.d.ts')), ...declared(join(ROOT, 'pkg', 'pde-face.d.ts')) };
   const builds = ['solver', 'webgpu', 'webgl2'].map((v) => [v, declared(join(ROOT, 'pkg', 'wasm', v, 'pde_face.d.ts'))]);
   const machinery = new Set(['free', '[Symbol.dispose]']);
   for (const [build, classes] of builds) {
@@ -219,6 +220,36 @@ test('the hand-written declarations name every method of every wasm build, and n
       assert.ok(having.length > 0, `${cls}.${m} is in some build`);
       if (!optional) assert.deepEqual(having, offering, `${cls}.${m}, not optional, is in every build with ${cls}`);
     }
+  }
+});
+
+/** The names a .d.ts exports as values (not `export type`), through TypeScript's checker. */
+function valueExports(file) {
+  const program = ts.createProgram([file], { noEmit: true, target: ts.ScriptTarget.ES2022, module: ts.ModuleKind.ESNext,
+    moduleResolution: ts.ModuleResolutionKind.Bundler, lib: ['lib.es2022.d.ts', 'lib.dom.d.ts'], strict: true });
+  const checker = program.getTypeChecker();
+  const module = checker.getSymbolAtLocation(program.getSourceFile(file));
+  const typeOnly = (s) => s.declarations?.some((d) => d.isTypeOnly || d.parent?.parent?.isTypeOnly);
+  const resolved = (s) => (s.flags & ts.SymbolFlags.Alias ? checker.getAliasedSymbol(s) : s);
+  return checker.getExportsOfModule(module).filter((s) => !typeOnly(s) && resolved(s).flags & ts.SymbolFlags.Value)
+    .map((s) => s.name).sort();
+}
+
+test('each entry point\'s declarations export as values exactly what its module exports', async () => {
+  const meta = JSON.parse(readFileSync(join(ROOT, 'pkg', 'package.json'), 'utf8'));
+  // Every condition's types beside the module it describes.
+  const pairs = [];
+  const walk = (entry, where) => {
+    if (typeof entry === 'string') return;
+    if (entry.types && entry.default) pairs.push([where, entry.types, entry.default]);
+    for (const [k, v] of Object.entries(entry)) if (k !== 'types' && k !== 'default') walk(v, `${where} ${k}`);
+  };
+  for (const [path, entry] of Object.entries(meta.exports)) walk(entry, path);
+  assert.deepEqual(pairs.map(([w]) => w).sort(), ['.', '. node', './node', './solver', './solver node'], JSON.stringify(pairs));
+  for (const [where, types, module] of pairs) {
+    const declaredValues = valueExports(join(ROOT, 'pkg', types));
+    const actual = Object.keys(await import(join(ROOT, 'pkg', module))).sort();
+    assert.deepEqual(declaredValues, actual, `${where}: ${types} declares as values what ${module} exports`);
   }
 });
 
@@ -252,6 +283,16 @@ test('TypeScript: the declarations type-check, strictly, a page and a Node progr
     el.renderer = 'webgl2';
     // @ts-expect-error: no such error type
     const wrong: PdeFaceErrorDetail = { type: 'gpu-exploded', message: '' };
+    // The browser entry has no Face to construct: it is a type there (reach the class through loadBackend).
+    import { Face as OnlyAType } from 'pde-face';
+    // @ts-expect-error: 'OnlyAType' cannot be used as a value
+    new OnlyAType();
+    import { loadSolver, type Face as SolverFace } from 'pde-face/solver';
+    export async function solve(): Promise<SolverFace> {
+      const { Face: Made, enablePanicMessages } = await loadSolver();
+      enablePanicMessages();
+      return new Made();
+    }
   `);
   writeFileSync(join(dir, 'node.mts'), `
     import { Face, meshToGlb } from 'pde-face';
@@ -263,6 +304,10 @@ test('TypeScript: the declarations type-check, strictly, a page and a Node progr
     console.log(glb.length, letter, Face.actionUnits()[0].sides, face.toObj().length);
     // @ts-expect-error: a mesh's positions are a Float32Array
     const wrong: number[] = face.positions();
+    // @ts-expect-error: Node's entry has no loadSolver (the solver is ready on import)
+    import { loadSolver } from 'pde-face';
+    // @ts-expect-error: nor the element
+    import { PdeFaceElement } from 'pde-face';
   `);
   const strict = ['--noEmit', '--strict', '--skipLibCheck', 'false', '--target', 'es2022'];
   const tsc = (...args) => {
