@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Builds the wasm variants of wasm-pack.toml and assembles the npm package.
 
-    tools/build.py [--variants solver,webgpu,webgl2] [--out DIR]
+    tools/build.py [--variants solver,webgpu,webgl2] [--out DIR] [--site DIR]
 
 For each variant: `cargo rustc --lib --crate-type cdylib` (a cdylib-only
 build, so LTO applies) with the variant's features and opt-level, then
@@ -168,6 +168,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--variants", default=",".join(variants), help="comma-separated (default: all)")
     parser.add_argument("--out", default=build["out"], help="the package folder (default: %(default)s)")
+    parser.add_argument("--site", metavar="DIR", help="then write the demo as a static site there (tools/static_site.py)")
     args = parser.parse_args()
     chosen = [v for v in args.variants.split(",") if v]
     for v in chosen:
@@ -180,6 +181,11 @@ def main():
     written = assemble(out) + [out / "wasm" / v / "pde_face.js" for v in chosen]
     run(["node", root / "tools" / "minify.mjs", *written])
     report(out, chosen)
+    if args.site:
+        sys.path.insert(0, str(root / "tools"))
+        from static_site import write_site  # noqa: E402 (tools/static_site.py, beside this)
+
+        write_site((pathlib.Path.cwd() / args.site).resolve(), out)
 
 
 if __name__ == "__main__":
