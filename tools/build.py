@@ -154,6 +154,14 @@ def report(out, built):
         target = first.get("target-gzip")
         if target and zipped > target:
             notes.append(f"build: note: the WebGPU first load is {zipped:,} bytes gzipped, {zipped - target:,} over the target of {target:,}")
+    single = config["single-file"]
+    if all((out / f).exists() for f in single["files"]):
+        files = [out / f for f in single["files"]]
+        raw, zipped = sum(f.stat().st_size for f in files), sum(gz(f) for f in files)
+        script = gz(out / single["files"][0])
+        rows.append({"variant": "single file (WebGPU)", "raw": raw, "gzip": zipped, "budget_gzip": single["budget-gzip"], "script_gzip": script})
+        if zipped > single["budget-gzip"]:
+            failed.append(f"the single-file first load: {zipped} bytes gzipped, over its budget of {single['budget-gzip']}")
     print(f"\n{'variant':<22}{'raw':>12}{'gzip -9':>12}{'budget':>12}")
     for r in rows:
         print(f"{r['variant']:<22}{r['raw']:>12,}{r['gzip']:>12,}{r['budget_gzip']:>12,}")
@@ -179,6 +187,15 @@ def main():
     for v in chosen:
         build_variant(v, out)
     written = assemble(out) + [out / "wasm" / v / "pde_face.js" for v in chosen]
+    # The single-file build bundles every build's glue: only when all are here.
+    glue = [out / "wasm" / v / "pde_face.js" for v in variants]
+    bundle = out / "pde-face.bundle.js"
+    if all(g.exists() for g in glue):
+        run(["node", root / "tools" / "bundle.mjs", out / "pde-face.js", bundle])
+        written.append(bundle)
+    else:
+        bundle.unlink(missing_ok=True)
+        print("build: note: not every variant is built, so no single-file build", flush=True)
     run(["node", root / "tools" / "minify.mjs", *written])
     report(out, chosen)
     if args.site:

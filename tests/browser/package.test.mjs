@@ -364,6 +364,50 @@ test('a plain static page: <script type="module" src="node_modules/pde-face/pde-
   assert.deepEqual(problems, []);
 });
 
+test('the single-file build loads a face on a page of its own, beside the package or apart from it', async () => {
+  const dir = install('cdn-app');
+  const pkg = join(dir, 'node_modules', 'pde-face');
+  // A CDN that serves modules from one place and the package's other files
+  // from another: the page names the package's folder in PDE_FACE_BASE.
+  mkdirSync(join(dir, 'modules'));
+  writeFileSync(join(dir, 'modules', 'pde-face.bundle.js'), readFileSync(join(pkg, 'pde-face.bundle.js')));
+  const apart = `<script>globalThis.PDE_FACE_BASE = '/node_modules/pde-face/';</script>
+<script type="module" src="/modules/pde-face.bundle.js"></script>`;
+  // And as jsDelivr or unpkg serve a package: the file beside the rest.
+  const beside = '<script type="module" src="node_modules/pde-face/pde-face.bundle.js"></script>';
+  const cases = [['apart', 'webgpu'], ['apart', 'webgl2'], ['beside', 'webgl2']];
+  for (const [page, backend] of cases) {
+    const html = PAGE(page === 'apart' ? apart : beside).replace('<pde-face ', `<pde-face backend="${backend}" `);
+    writeFileSync(join(dir, `${page}-${backend}.html`), html);
+  }
+  const server = await serve(dir);
+  try {
+    for (const [page, backend] of cases) {
+      const p = await chrome.page();
+      const scripts = [];
+      p.on('request', (r) => r.resourceType() === 'script' && scripts.push(new URL(r.url()).pathname));
+      await p.goto(`${server.url}/${page}-${backend}.html`);
+      const result = await p.evaluate(
+        () =>
+          new Promise((resolve) => {
+            const el = document.querySelector('pde-face');
+            if (el.loaded) resolve({ renderer: el.renderer });
+            el.addEventListener('load', (e) => resolve({ renderer: e.detail.renderer }));
+            el.addEventListener('error', (e) => resolve({ error: `${e.detail.type}: ${e.detail.message}` }));
+          }),
+      );
+      assert.equal(result.renderer, backend, `${page} on ${backend}: ${JSON.stringify(result)}`);
+      await p.waitForFunction(() => document.querySelector('pde-face').frames > 0);
+      const bundle = page === 'apart' ? '/modules/pde-face.bundle.js' : '/node_modules/pde-face/pde-face.bundle.js';
+      assert.deepEqual(scripts, [bundle], `${page}: the one script is the single file (it loaded ${scripts.join(', ')})`);
+      assert.deepEqual(p.problems, [], `${page} on ${backend}`);
+      await p.close();
+    }
+  } finally {
+    await server.close();
+  }
+});
+
 test('a Vite app: import "pde-face", vite build, served as built', async () => {
   const dir = install('vite-app');
   writeFileSync(join(dir, 'index.html'), PAGE('<script type="module" src="./main.js"></script>'));

@@ -8,18 +8,20 @@
 // browser has an adapter, else WebGL2 (a larger wasm, fetched only then);
 // `backend="webgl2"` or `"webgpu"` forces one. See pde-face.d.ts.
 
-import { GPU_LOST, decodeImage, loadBackend, stageFor } from './stage.js';
+import { GPU_LOST, decodeImage, loadBackend, packageFile, stageFor } from './stage.js';
 
 export { loadBackend };
 
 const TEXTURES = {
-  james: () => new URL('./assets/james.jpg', import.meta.url),
-  'mediapipe-canonical': () => new URL('./assets/mediapipe-canonical.jpg', import.meta.url),
+  james: () => packageFile(new URL('./assets/james.jpg', import.meta.url), 'assets/james.jpg'),
+  'mediapipe-canonical': () =>
+    packageFile(new URL('./assets/mediapipe-canonical.jpg', import.meta.url), 'assets/mediapipe-canonical.jpg'),
 };
 // Built-in models whose curves the widget's wasm leaves out, to keep the
 // first load small: fetched from the package when asked for.
 const MODEL_FILES = {
-  'mediapipe-canonical': () => new URL('./assets/mediapipe-canonical.json', import.meta.url),
+  'mediapipe-canonical': () =>
+    packageFile(new URL('./assets/mediapipe-canonical.json', import.meta.url), 'assets/mediapipe-canonical.json'),
 };
 
 /** Adds `[now, now − t0]` to `list`, keeping about the last second (and at least one entry). */

@@ -3,13 +3,15 @@
 //
 //   import { loadSolver } from 'pde-face/solver';
 //   const { Face } = await loadSolver();
+import { packageFile } from './stage.js';
 import init, { Face, buildInfo, enablePanicMessages, meshToGlb } from './wasm/solver/pde_face.js';
 
 let ready = null;
 
 /** Loads the solver's wasm once; resolves to the API. */
 export function loadSolver() {
-  ready ??= init({ module_or_path: new URL('./wasm/solver/pde_face_bg.wasm', import.meta.url) }).then(() => ({
+  const wasm = packageFile(new URL('./wasm/solver/pde_face_bg.wasm', import.meta.url), 'wasm/solver/pde_face_bg.wasm');
+  ready ??= init({ module_or_path: wasm }).then(() => ({
     Face,
     buildInfo,
     enablePanicMessages,

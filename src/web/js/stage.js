@@ -4,14 +4,28 @@
 // and texture decoding (a texture many faces show is fetched and decoded
 // once). A lost GPU is reopened for the faces that still need it.
 
+/**
+ * A file of the package: `url` (beside this module, written as a literal
+ * so that bundlers see and copy the file), or `path` under
+ * `globalThis.PDE_FACE_BASE` when the page sets it: the URL of the
+ * package's folder, for the single-file build loaded from somewhere its
+ * files are not (a CDN that serves modules apart from other files).
+ */
+export function packageFile(url, path) {
+  const base = globalThis.PDE_FACE_BASE;
+  if (!base) return url;
+  const folder = String(base).endsWith('/') ? String(base) : `${base}/`;
+  return new URL(path, new URL(folder, globalThis.location?.href));
+}
+
 const BACKENDS = {
   // Literal paths, so that bundlers see and copy them.
   webgpu: () => import('./wasm/webgpu/pde_face.js'),
   webgl2: () => import('./wasm/webgl2/pde_face.js'),
 };
 const WASM_URLS = {
-  webgpu: () => new URL('./wasm/webgpu/pde_face_bg.wasm', import.meta.url),
-  webgl2: () => new URL('./wasm/webgl2/pde_face_bg.wasm', import.meta.url),
+  webgpu: () => packageFile(new URL('./wasm/webgpu/pde_face_bg.wasm', import.meta.url), 'wasm/webgpu/pde_face_bg.wasm'),
+  webgl2: () => packageFile(new URL('./wasm/webgl2/pde_face_bg.wasm', import.meta.url), 'wasm/webgl2/pde_face_bg.wasm'),
 };
 
 const loaded = new Map();
