@@ -5,7 +5,7 @@
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSync, mkdirSync } from 'node:fs';
+import { mkdtempSync, readFileSync, readdirSync, rmSync, symlinkSync, writeFileSync, mkdirSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import ts from 'typescript';
@@ -238,14 +238,21 @@ function valueExports(file) {
 test('each entry point\'s declarations export as values exactly what its module exports', async () => {
   const meta = JSON.parse(readFileSync(join(ROOT, 'pkg', 'package.json'), 'utf8'));
   // Every condition's types beside the module it describes.
+  const typesOnly = [];
   const pairs = [];
   const walk = (entry, where) => {
     if (typeof entry === 'string') return;
     if (entry.types && entry.default) pairs.push([where, entry.types, entry.default]);
+    // Types only (the frameworks' JSX): nothing to import at run time, nor declared as a value.
+    if (entry.types && !entry.default && Object.keys(entry).length === 1) {
+      assert.deepEqual(valueExports(join(ROOT, 'pkg', entry.types)), [], `${where}: ${entry.types} declares no values`);
+      typesOnly.push(where);
+    }
     for (const [k, v] of Object.entries(entry)) if (k !== 'types' && k !== 'default') walk(v, `${where} ${k}`);
   };
   for (const [path, entry] of Object.entries(meta.exports)) walk(entry, path);
   assert.deepEqual(pairs.map(([w]) => w).sort(), ['.', '. node', './node', './solver', './solver node'], JSON.stringify(pairs));
+  assert.deepEqual(typesOnly.sort(), ['./react', './vue']);
   for (const [where, types, module] of pairs) {
     const declaredValues = valueExports(join(ROOT, 'pkg', types));
     const actual = Object.keys(await import(join(ROOT, 'pkg', module))).sort();
@@ -319,6 +326,59 @@ test('TypeScript: the declarations type-check, strictly, a page and a Node progr
   };
   tsc('--module', 'esnext', '--moduleResolution', 'bundler', '--lib', 'es2022,dom,dom.iterable', 'page.ts');
   tsc('--module', 'nodenext', '--moduleResolution', 'nodenext', '--lib', 'es2022,dom', 'node.mts');
+});
+
+test('TypeScript: JSX for <pde-face> in React 19 and in Vue 3, attributes and events typed', () => {
+  const dir = install('jsx-app');
+  // React's and Vue's types from the workspace (npm ci put them there), as an app would have them.
+  for (const name of ['@types', 'csstype', 'vue', '@vue', '@babel', 'entities', 'estree-walker', 'magic-string', 'source-map-js', 'postcss', 'nanoid', 'picocolors']) {
+    symlinkSync(join(ROOT, 'node_modules', name), join(dir, 'node_modules', name));
+  }
+  writeFileSync(join(dir, 'react-app.tsx'), `
+    import type {} from 'pde-face/react';
+    import { useState } from 'react';
+    export function App() {
+      const [expression] = useState('smile:0.6');
+      return (
+        <pde-face expression={expression} camera-controls loading="lazy" order="4" alt="A face"
+          onload={(e) => console.log(e.detail.renderer, e.detail.adapter)}
+          onerror={(e) => console.log(e.detail.type, e.detail.message)}
+          onexpression-change={(e) => console.log(e.detail.expression)}
+          style={{ width: 320, height: 320 }} />
+      );
+    }
+    // @ts-expect-error: camera-controls is there or not, not a string
+    export const A = () => <pde-face camera-controls="yes" />;
+    // @ts-expect-error: no such backend
+    export const B = () => <pde-face backend="opengl" />;
+    // @ts-expect-error: an error's detail has no renderer
+    export const C = () => <pde-face onerror={(e) => e.detail.renderer} />;
+  `);
+  writeFileSync(join(dir, 'vue-app.tsx'), `
+    import type {} from 'pde-face/vue';
+    import { defineComponent, ref } from 'vue';
+    export const App = defineComponent(() => {
+      const expression = ref('smile:0.6');
+      return () => (
+        <pde-face expression={expression.value} camera-controls animate overlay="curves"
+          onLoad={(e) => console.log(e.detail.renderer)}
+          onExpressionChange={(e) => console.log(e.detail.expression)} />
+      );
+    });
+    // @ts-expect-error: camera-controls is there or not, not a string
+    export const A = () => <pde-face camera-controls="yes" />;
+    // @ts-expect-error: no such loading
+    export const B = () => <pde-face loading="later" />;
+  `);
+  const strict = ['--noEmit', '--strict', '--skipLibCheck', 'false', '--target', 'es2022', '--module', 'esnext',
+    '--moduleResolution', 'bundler', '--lib', 'es2022,dom,dom.iterable', '--jsx', 'react-jsx'];
+  for (const [file, extra] of [['react-app.tsx', []], ['vue-app.tsx', ['--jsxImportSource', 'vue']]]) {
+    try {
+      sh(join(ROOT, 'node_modules', '.bin', 'tsc'), [...strict, ...extra, file], dir);
+    } catch (e) {
+      assert.fail(`tsc ${file}:\n${e.stdout}${e.stderr}`);
+    }
+  }
 });
 
 /** Serves `dir`, opens its index.html and waits for the page's <pde-face>; returns the event and console problems. */

@@ -6,6 +6,35 @@ import type { AnimateOptions, Face, PdeFaceErrorDetail, View } from './types.js'
 export { loadBackend } from './types.js';
 export type { ActionUnit, AnimateOptions, ExpressionName, Face, Gpu, PdeFaceErrorDetail, PdeFaceErrorType, View } from './types.js';
 
+/**
+ * The element's attributes as markup gives them (for the JSX declarations
+ * of `pde-face/react` and `pde-face/vue`): strings, and booleans for the
+ * attributes that are there or not.
+ */
+export interface PdeFaceAttributes {
+  src?: string;
+  model?: string;
+  expression?: string;
+  alt?: string;
+  'camera-controls'?: boolean;
+  'auto-rotate'?: boolean;
+  animate?: boolean;
+  loading?: 'lazy' | 'eager';
+  poster?: string;
+  backend?: 'auto' | 'webgpu' | 'webgl2';
+  background?: string;
+  overlay?: string;
+  order?: '4' | '6' | 4 | 6;
+}
+
+/** The details of the element's events. */
+export interface PdeFaceEvents {
+  load: CustomEvent<{ renderer: 'webgpu' | 'webgl2'; adapter: string }>;
+  error: CustomEvent<PdeFaceErrorDetail>;
+  'expression-change': CustomEvent<{ expression: string }>;
+  'context-restored': CustomEvent<{ renderer: 'webgpu' | 'webgl2'; ms: number }>;
+}
+
 /** `<pde-face>`. */
 export declare class PdeFaceElement extends HTMLElement {
   /** A model file's URL; the built-in `model` when absent. */
