@@ -118,8 +118,8 @@ def package_readme(intro, readme):
     web = section(readme, "## On a web page: `<pde-face>`", ("### ", "## "))
     # How the repository builds the package is the repository's business.
     web = "\n\n".join(p for p in web.split("\n\n") if "tools/build.py" not in p)
-    sizes = section(readme, "### The wasm builds and their sizes", ("### ", "## "))
-    table = "\n".join(l for l in sizes.split("\n") if l.startswith("|"))
+    builds = section(readme, "### The wasm builds and their sizes", ("### ", "## "))
+    table = "\n".join(l for l in builds.split("\n") if l.startswith("|"))
     grammar = section(readme, "## Expressions", ("## ",))
     grammar = grammar.split("\nIn code, a state is")[0].rstrip() + "\n"
     # The CLI's examples are the repository's; the package has no CLI.
@@ -135,19 +135,22 @@ def package_readme(intro, readme):
     return text.replace("`src/face/FORMAT.md`", "`FORMAT.md`")
 
 
+def measure(files):
+    """The files' total size, raw and gzip -9."""
+    return sum(f.stat().st_size for f in files), sum(gz(f) for f in files)
+
+
 def report(out, built):
     rows, failed, notes = [], [], []
     for name in built:
-        files = [out / "wasm" / name / "pde_face_bg.wasm", out / "wasm" / name / "pde_face.js"]
-        raw, zipped = sum(f.stat().st_size for f in files), sum(gz(f) for f in files)
+        raw, zipped = measure([out / "wasm" / name / "pde_face_bg.wasm", out / "wasm" / name / "pde_face.js"])
         budget = variants[name]["budget-gzip"]
         rows.append({"variant": name, "raw": raw, "gzip": zipped, "budget_gzip": budget})
         if zipped > budget:
             failed.append(f"variant {name}: {zipped} bytes gzipped, over its budget of {budget}")
     first = config["first-load"]
     if "webgpu" in built:
-        files = [out / f for f in first["files"]]
-        raw, zipped = sum(f.stat().st_size for f in files), sum(gz(f) for f in files)
+        raw, zipped = measure([out / f for f in first["files"]])
         rows.append({"variant": "first load (WebGPU)", "raw": raw, "gzip": zipped, "budget_gzip": first["budget-gzip"]})
         if zipped > first["budget-gzip"]:
             failed.append(f"the WebGPU first load: {zipped} bytes gzipped, over its budget of {first['budget-gzip']}")
@@ -156,8 +159,7 @@ def report(out, built):
             notes.append(f"build: note: the WebGPU first load is {zipped:,} bytes gzipped, {zipped - target:,} over the target of {target:,}")
     single = config["single-file"]
     if all((out / f).exists() for f in single["files"]):
-        files = [out / f for f in single["files"]]
-        raw, zipped = sum(f.stat().st_size for f in files), sum(gz(f) for f in files)
+        raw, zipped = measure([out / f for f in single["files"]])
         script = gz(out / single["files"][0])
         rows.append({"variant": "single file (WebGPU)", "raw": raw, "gzip": zipped, "budget_gzip": single["budget-gzip"], "script_gzip": script})
         if zipped > single["budget-gzip"]:

@@ -459,16 +459,25 @@ pub enum BrowLayout {
     Ends,
 }
 
+impl BrowLayout {
+    /// The landmarks the brow band's points 5 and 10 (19 and 14 on the
+    /// left) are laid at, outer and inner, each `[right, left]`, and what
+    /// they are.
+    pub fn anchors(self, lm: &FaceLandmarks) -> ([DVec3; 2], [DVec3; 2], [&'static str; 2]) {
+        match self {
+            BrowLayout::Eyes => (lm.eye_outer, lm.eye_inner, ["eye's outer corner", "eye's inner corner"]),
+            BrowLayout::Ends => (lm.brow_outer, lm.brow_inner, ["brow's outer end", "brow's inner end"]),
+        }
+    }
+}
+
 /// The bands of the layout: the mouth (curves 3–11, its corners on points
 /// 6 and 18), the eyes (18–20, corners on 5, 10, 14, 19) and the brows
 /// (23–26, on 5, 10, 14, 19 the eyes' corners or the brows' ends, as
 /// `brows` says).
 pub fn bands(lm: &FaceLandmarks, brows: BrowLayout) -> Vec<Band> {
     let pair = |f: &dyn Fn(usize) -> Vec<(usize, f64)>| [f(0), f(1)];
-    let (outer, inner) = match brows {
-        BrowLayout::Eyes => (lm.eye_outer, lm.eye_inner),
-        BrowLayout::Ends => (lm.brow_outer, lm.brow_inner),
-    };
+    let (outer, inner, _) = brows.anchors(lm);
     vec![
         (3, 11, pair(&|s| vec![(6, lm.mouth_corners[s].x.abs())])),
         (18, 20, pair(&|s| vec![(5, lm.eye_outer[s].x.abs()), (10, lm.eye_inner[s].x.abs())])),

@@ -256,22 +256,15 @@ pub fn layout_check(model: &FaceModel, lm: &FaceLandmarks, brows: BrowLayout) ->
     ] {
         on_point(j, i, x, what);
     }
-    let brow_points = match brows {
-        BrowLayout::Eyes => [
-            (5, lm.eye_outer[0].x, "the right eye's outer corner"),
-            (10, lm.eye_inner[0].x, "the right eye's inner corner"),
-            (14, lm.eye_inner[1].x, "the left eye's inner corner"),
-            (19, lm.eye_outer[1].x, "the left eye's outer corner"),
-        ],
-        BrowLayout::Ends => [
-            (5, lm.brow_outer[0].x, "the right brow's outer end"),
-            (10, lm.brow_inner[0].x, "the right brow's inner end"),
-            (14, lm.brow_inner[1].x, "the left brow's inner end"),
-            (19, lm.brow_outer[1].x, "the left brow's outer end"),
-        ],
-    };
-    for (i, x, what) in brow_points {
-        on_point(23, i, x, what);
+    // The brow band's points where its layout puts them (layout::bands).
+    let (outer, inner, [outer_is, inner_is]) = brows.anchors(lm);
+    for (i, x, side, what) in [
+        (5, outer[0].x, "right", outer_is),
+        (10, inner[0].x, "right", inner_is),
+        (14, inner[1].x, "left", inner_is),
+        (19, outer[1].x, "left", outer_is),
+    ] {
+        on_point(23, i, x, &format!("the {side} {what}"));
     }
     // Points 5..10 (14..19) on the brow: within its ends, to the half step.
     for (s, points) in [(0, [5, 10]), (1, [19, 14])] {

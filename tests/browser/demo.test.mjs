@@ -9,7 +9,7 @@ import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
-import { ARTIFACTS, DEMO_MOUNTS, animationFrames, browser, serve } from './harness.mjs';
+import { ARTIFACTS, DEMO_MOUNTS, animationFrames, browser, faceLoaded, serve } from './harness.mjs';
 
 let server, chrome;
 before(async () => {
@@ -64,15 +64,7 @@ for (const backend of ['webgpu', 'webgl2']) {
   test(`the demo page on ${backend}`, async (t) => {
     const page = await chrome.page();
     await page.goto(`${server.url}/?backend=${backend}`);
-    const loaded = await page.evaluate(
-      () =>
-        new Promise((resolve) => {
-          const el = document.getElementById('face');
-          if (el.loaded) resolve({ renderer: el.renderer });
-          el.addEventListener('load', (e) => resolve({ renderer: e.detail.renderer }));
-          el.addEventListener('error', (e) => resolve({ error: `${e.detail.type}: ${e.detail.message}` }));
-        }),
-    );
+    const loaded = await faceLoaded(page, '#face');
     if (backend === 'webgpu' && loaded.error?.startsWith('webgl-unsupported')) {
       t.skip(`WebGPU is not available in this Chromium (${loaded.error})`);
       return;

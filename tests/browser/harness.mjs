@@ -71,6 +71,23 @@ export function session(flags = []) {
 }
 
 /**
+ * Waits for the page's `<pde-face>` (the first that `selector` finds) to
+ * load or fail: `{ renderer }`, or `{ error: "type: message" }`.
+ */
+export function faceLoaded(page, selector = 'pde-face') {
+  return page.evaluate(
+    (sel) =>
+      new Promise((resolve) => {
+        const el = document.querySelector(sel);
+        if (el.loaded) resolve({ renderer: el.renderer });
+        el.addEventListener('load', (e) => resolve({ renderer: e.detail.renderer }));
+        el.addEventListener('error', (e) => resolve({ error: `${e.detail.type}: ${e.detail.message}` }));
+      }),
+    selector,
+  );
+}
+
+/**
  * Resolves after `n` animation frames of the page. An element's tick is
  * itself an animation frame, asked for when something changes: two frames
  * after a change, its draw has run, however slow the machine (a wait on

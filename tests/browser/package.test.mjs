@@ -9,7 +9,7 @@ import { mkdtempSync, readFileSync, readdirSync, rmSync, symlinkSync, writeFileS
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import ts from 'typescript';
-import { ARTIFACTS, ROOT, browser, declared, serve } from './harness.mjs';
+import { ARTIFACTS, ROOT, browser, declared, faceLoaded, serve } from './harness.mjs';
 
 const work = mkdtempSync(join(tmpdir(), 'pde-face-package-'));
 let tarball, chrome;
@@ -447,15 +447,7 @@ test('the single-file build loads a face on a page of its own, beside the packag
       const scripts = [];
       p.on('request', (r) => r.resourceType() === 'script' && scripts.push(new URL(r.url()).pathname));
       await p.goto(`${server.url}/${page}-${backend}.html`);
-      const result = await p.evaluate(
-        () =>
-          new Promise((resolve) => {
-            const el = document.querySelector('pde-face');
-            if (el.loaded) resolve({ renderer: el.renderer });
-            el.addEventListener('load', (e) => resolve({ renderer: e.detail.renderer }));
-            el.addEventListener('error', (e) => resolve({ error: `${e.detail.type}: ${e.detail.message}` }));
-          }),
-      );
+      const result = await faceLoaded(p);
       assert.equal(result.renderer, backend, `${page} on ${backend}: ${JSON.stringify(result)}`);
       await p.waitForFunction(() => document.querySelector('pde-face').frames > 0);
       const bundle = page === 'apart' ? '/modules/pde-face.bundle.js' : '/node_modules/pde-face/pde-face.bundle.js';

@@ -9,7 +9,7 @@ import { execFileSync, spawn } from 'node:child_process';
 import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { ROOT, browser } from './harness.mjs';
+import { ROOT, browser, faceLoaded } from './harness.mjs';
 
 const SUB = '/some/project/';
 const work = mkdtempSync(join(tmpdir(), 'pde-face-site-'));
@@ -53,15 +53,7 @@ for (const backend of ['webgpu', 'webgl2']) {
   test(`the static site's demo loads a face from a sub-path on ${backend}`, async () => {
     const p = await page();
     await p.goto(`${url}${SUB}?backend=${backend}`);
-    const loaded = await p.evaluate(
-      () =>
-        new Promise((resolve) => {
-          const el = document.getElementById('face');
-          if (el.loaded) resolve({ renderer: el.renderer, frames: el.frames });
-          el.addEventListener('load', (e) => resolve({ renderer: e.detail.renderer }));
-          el.addEventListener('error', (e) => resolve({ error: `${e.detail.type}: ${e.detail.message}` }));
-        }),
-    );
+    const loaded = await faceLoaded(p, '#face');
     assert.equal(loaded.renderer, backend, JSON.stringify(loaded));
     // A frame drawn, counted by the element itself.
     await p.waitForFunction(() => document.getElementById('face').frames > 0);

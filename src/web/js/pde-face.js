@@ -13,15 +13,13 @@ import { GPU_LOST, decodeImage, loadBackend, packageFile, stageFor } from './sta
 export { loadBackend };
 
 const TEXTURES = {
-  james: () => packageFile(new URL('./assets/james.jpg', import.meta.url), 'assets/james.jpg'),
-  'mediapipe-canonical': () =>
-    packageFile(new URL('./assets/mediapipe-canonical.jpg', import.meta.url), 'assets/mediapipe-canonical.jpg'),
+  james: () => packageFile(new URL('./assets/james.jpg', import.meta.url)),
+  'mediapipe-canonical': () => packageFile(new URL('./assets/mediapipe-canonical.jpg', import.meta.url)),
 };
 // Built-in models whose curves the widget's wasm leaves out, to keep the
 // first load small: fetched from the package when asked for.
 const MODEL_FILES = {
-  'mediapipe-canonical': () =>
-    packageFile(new URL('./assets/mediapipe-canonical.json', import.meta.url), 'assets/mediapipe-canonical.json'),
+  'mediapipe-canonical': () => packageFile(new URL('./assets/mediapipe-canonical.json', import.meta.url)),
 };
 
 /** Adds `[now, now − t0]` to `list`, keeping about the last second (and at least one entry). */

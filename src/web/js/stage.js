@@ -4,18 +4,22 @@
 // and texture decoding (a texture many faces show is fetched and decoded
 // once). A lost GPU is reopened for the faces that still need it.
 
+/** The package's folder, where every module of it lies (the single-file build too). */
+const PACKAGE = new URL('./', import.meta.url).href;
+
 /**
- * A file of the package: `url` (beside this module, written as a literal
- * so that bundlers see and copy the file), or `path` under
- * `globalThis.PDE_FACE_BASE` when the page sets it: the URL of the
- * package's folder, for the single-file build loaded from somewhere its
- * files are not (a CDN that serves modules apart from other files).
+ * A file of the package, given as a literal `new URL('./…',
+ * import.meta.url)` (so that bundlers see and copy the file): that URL, or
+ * the same path under `globalThis.PDE_FACE_BASE` when the page sets it: the
+ * URL of the package's folder, for the single-file build loaded from
+ * somewhere its files are not (a CDN that serves modules apart from other
+ * files).
  */
-export function packageFile(url, path) {
+export function packageFile(url) {
   const base = globalThis.PDE_FACE_BASE;
-  if (!base) return url;
+  if (!base || !url.href.startsWith(PACKAGE)) return url;
   const folder = String(base).endsWith('/') ? String(base) : `${base}/`;
-  return new URL(path, new URL(folder, globalThis.location?.href));
+  return new URL(url.href.slice(PACKAGE.length), new URL(folder, globalThis.location?.href));
 }
 
 const BACKENDS = {
@@ -24,8 +28,8 @@ const BACKENDS = {
   webgl2: () => import('./wasm/webgl2/pde_face.js'),
 };
 const WASM_URLS = {
-  webgpu: () => packageFile(new URL('./wasm/webgpu/pde_face_bg.wasm', import.meta.url), 'wasm/webgpu/pde_face_bg.wasm'),
-  webgl2: () => packageFile(new URL('./wasm/webgl2/pde_face_bg.wasm', import.meta.url), 'wasm/webgl2/pde_face_bg.wasm'),
+  webgpu: () => packageFile(new URL('./wasm/webgpu/pde_face_bg.wasm', import.meta.url)),
+  webgl2: () => packageFile(new URL('./wasm/webgl2/pde_face_bg.wasm', import.meta.url)),
 };
 
 const loaded = new Map();
