@@ -1,11 +1,12 @@
 // The npm package as a user gets it: `npm pack` of pkg/, installed from the
 // tarball into fresh folders with no network and no postinstall, then used
-// from Node (the solver-only API), from a plain static page, and from a Vite
-// app (`vite build`, served as built).
+// from Node (the solver-only API), from a plain static page, from a Vite
+// app (`vite build`, served as built), and from the React and Vue example
+// apps of tests/browser/apps/.
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { mkdtempSync, readFileSync, readdirSync, rmSync, symlinkSync, writeFileSync, mkdirSync } from 'node:fs';
+import { cpSync, mkdtempSync, readFileSync, readdirSync, rmSync, symlinkSync, writeFileSync, mkdirSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import ts from 'typescript';
@@ -470,4 +471,90 @@ test('a Vite app: import "pde-face", vite build, served as built', async () => {
   const { result, problems } = await seeFace(join(dir, 'dist'), 'vite');
   assert.equal(result.event, 'load', JSON.stringify(result));
   assert.deepEqual(problems, []);
+});
+
+/**
+ * The example app tests/browser/apps/NAME, as its user has it: copied into
+ * a fresh folder with the tarball installed, its framework and Vite plugin
+ * linked from the workspace (npm ci put them there; the test runs offline),
+ * and built with `vite build`. Returns the built folder.
+ */
+function buildApp(name, framework) {
+  const dir = install(`${name}-app`);
+  cpSync(join(ROOT, 'tests', 'browser', 'apps', name), dir, { recursive: true });
+  for (const p of [...framework, '@vitejs']) symlinkSync(join(ROOT, 'node_modules', p), join(dir, 'node_modules', p));
+  sh(join(ROOT, 'node_modules', '.bin', 'vite'), ['build', '--logLevel', 'warn'], dir);
+  return join(dir, 'dist');
+}
+
+/**
+ * The checks of a framework's example app on each backend: the face
+ * loads, and the element's load event reaches the framework's handler (the
+ * app shows the renderer it was given); a click on the app's "smile"
+ * button, through the framework's state, sets the element's `expression`,
+ * its expression-change event reaches the framework's handler, and the
+ * face drawn after it differs from the one before it.
+ */
+async function frameworkApp(t, name, dist) {
+  const server = await serve(dist);
+  try {
+    for (const backend of ['webgpu', 'webgl2']) {
+      await t.test(backend, async (t) => {
+        const page = await chrome.page();
+        await page.goto(`${server.url}/index.html?backend=${backend}`);
+        await page.waitForFunction(() => document.querySelector('#status').textContent !== 'loading', null, { timeout: 120_000 });
+        const status = await page.textContent('#status');
+        if (backend === 'webgpu' && status.startsWith('error: webgl-unsupported')) {
+          t.skip(`WebGPU is not available in this Chromium (${status}); the WebGL2 run covers the app`);
+          return void (await page.close());
+        }
+        assert.equal(status, backend, `${name}'s load handler got the renderer`);
+        const pixels = () =>
+          page.evaluate(async () => {
+            const bitmap = await createImageBitmap(await document.querySelector('pde-face').toBlob());
+            const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+            const g = canvas.getContext('2d');
+            g.drawImage(bitmap, 0, 0);
+            return Array.from(g.getImageData(0, 0, bitmap.width, bitmap.height).data);
+          });
+        const before = await pixels();
+        const frames = await page.evaluate(() => document.querySelector('pde-face').frames);
+        await page.click('button:text-is("smile")');
+        // Waits on the framework's state and on a frame drawn after the change.
+        await page.waitForFunction(
+          (f) => document.querySelector('#shown').textContent === 'smile' && document.querySelector('pde-face').frames > f,
+          frames,
+          { timeout: 60_000 },
+        );
+        const after = await pixels();
+        let changed = 0;
+        for (let i = 0; i < before.length; i += 4) {
+          const d = Math.abs(before[i] - after[i]) + Math.abs(before[i + 1] - after[i + 1]) + Math.abs(before[i + 2] - after[i + 2]);
+          if (d > 24) changed++;
+        }
+        const share = changed / (before.length / 4);
+        const state = await page.evaluate(() => {
+          const el = document.querySelector('pde-face');
+          return { attribute: el.getAttribute('expression'), face: el.face.expression };
+        });
+        mkdirSync(ARTIFACTS, { recursive: true });
+        await page.locator('pde-face').screenshot({ path: join(ARTIFACTS, `package-${name}-${backend}-smile.png`) });
+        t.diagnostic(`${name} on ${backend}: the smile changed ${(100 * share).toFixed(1)}% of the pixels`);
+        assert.deepEqual(state, { attribute: 'smile', face: 'smile' }, `${name}'s state reached the element`);
+        assert.ok(share > 0.005, `the smile changed only ${(100 * share).toFixed(2)}% of the pixels`);
+        assert.deepEqual(page.problems, []);
+        await page.close();
+      });
+    }
+  } finally {
+    await server.close();
+  }
+}
+
+test('a Vite + React 19 app (tests/browser/apps/react): onload and onexpression-change reach React, and its state drives the face', async (t) => {
+  await frameworkApp(t, 'react', buildApp('react', ['react', 'react-dom']));
+});
+
+test('a Vite + Vue 3 app (tests/browser/apps/vue): @load and @expression-change reach Vue, and its state drives the face', async (t) => {
+  await frameworkApp(t, 'vue', buildApp('vue', ['vue']));
 });
