@@ -4,12 +4,15 @@
 //! on one core).
 //!
 //! And one expression change on james, both ways (issue 4): moving the curves
-//! and re-solving, against blending the rig's precomputed fits.
+//! and re-solving, against blending the rig's precomputed fits; and the
+//! change as a GPU reader of the surface would take it (issue 19): the
+//! blend of fits and its fit table, no mesh.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use pde_face::expr::{Expression, Rig};
 use pde_face::face::{self, analytic_test_face, FaceMesher};
-use pde_face::pde::{MeshOptions, Order, SolverOptions};
+use pde_face::face::{CURVES, SAMPLES};
+use pde_face::pde::{GridPlan, MeshOptions, Order, SolverOptions};
 
 /// The defaults at each order.
 fn orders() -> [(u32, SolverOptions); 2] {
@@ -42,6 +45,10 @@ fn expression(c: &mut Criterion) {
         let mut rig = Rig::new(&james, &options, &mesh_options).unwrap();
         c.bench_function(&format!("expression blend order {order} 31x41"), |b| {
             b.iter(|| rig.update(&state, &mut mesh).unwrap())
+        });
+        let (mut grid, mut table) = (GridPlan::new(CURVES, SAMPLES, &options, &mesh_options).unwrap(), Vec::new());
+        c.bench_function(&format!("expression fit table order {order} 31x41"), |b| {
+            b.iter(|| grid.write_fit(rig.fit(&state).unwrap(), &mut table))
         });
         c.bench_function(&format!("rig new order {order}"), |b| {
             b.iter(|| Rig::new(&james, &options, &mesh_options).unwrap())

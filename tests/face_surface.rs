@@ -4,8 +4,9 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
+use glam::DVec3;
 use pde_face::face::{self, analytic_test_face, FaceMesher, CURVES, SAMPLES};
-use pde_face::pde::{sample_parameter, Mesh, MeshOptions, SolverOptions, Tangents};
+use pde_face::pde::{sample_parameter, GridPlan, GridTables, Mesh, MeshOptions, SolverOptions, Tangents};
 
 /// Where curve j (from 0) is met: its patch and u-knot.
 fn patch_and_u(j: usize) -> (usize, f64) {
@@ -185,6 +186,82 @@ fn the_mesh_grid_is_the_surface_on_its_grid() {
             let got = mesh.positions()[mesh.vertex(p, i, j)];
             let err = (0..3).map(|a| (got[a] as f64 - want[a]).abs()).fold(0.0, f64::max);
             assert!(err < 1e-6 * face.size(), "patch {} ({i}, {j}): {got:?} vs {want}", p + 1);
+        }
+    }
+}
+
+/// `X`, `X_u` and `X_v` at grid point (p, i, j) from a grid's tables and a
+/// fit table, by the sum of `pde::grid`'s docs and nothing else, as a
+/// shader would read them; `drop` leaves one group out (a broken reader).
+fn from_tables(t: &GridTables, fit: &[f32], (p, i, j): (usize, usize, usize), drop: Option<usize>) -> [DVec3; 3] {
+    let (modes, stride) = (t.modes, t.fit_stride());
+    let mut out = [DVec3::ZERO; 3];
+    for l in 0..t.conditions {
+        let source = &fit[t.source(p, l) * stride..][..stride];
+        let row = |r: usize| DVec3::from_array(std::array::from_fn(|a| source[3 * r + a] as f64));
+        for g in (0..modes + 2).filter(|&g| Some(g) != drop) {
+            let at = ((g * t.conditions + l) * t.nu + i) * 2;
+            let (b, db) = (t.u[at] as f64, t.u[at + 1] as f64);
+            let (h, hv) = if g == 0 {
+                (row(0), DVec3::ZERO)
+            } else if g <= modes {
+                let v = &t.v[(j * modes + g - 1) * 4..][..4];
+                let (a, bn) = (row(g), row(modes + g));
+                (a * v[0] as f64 + bn * v[1] as f64, a * v[2] as f64 + bn * v[3] as f64)
+            } else {
+                (0..4).fold((DVec3::ZERO, DVec3::ZERO), |(d, dv), k| {
+                    let r = row(2 * modes + 1 + t.stencil_samples[4 * j + k] as usize);
+                    (d + r * t.stencil_weights[8 * j + k] as f64, dv + r * t.stencil_weights[8 * j + 4 + k] as f64)
+                })
+            };
+            out[0] += h * b;
+            out[1] += h * db;
+            out[2] += hv * b;
+        }
+    }
+    out
+}
+
+/// The grid's tables and a state's fit table hold the whole surface: read
+/// by the documented sum, they give the mesher's mesh of james, at both
+/// orders and two densities, to 1e-5 of the face's size for positions and
+/// 0.1° for normals (off the joins' rows, where the mesh has its own
+/// rules); with one group left out, they do not.
+#[test]
+fn the_grid_tables_and_a_fit_table_give_the_mesh() {
+    let james = face::builtin("james").unwrap();
+    let curves = james.boundary_curves();
+    let tolerance = 1e-5 * james.size();
+    for options in [SolverOptions::default(), SolverOptions::paper()] {
+        for grid in [MeshOptions::default(), MeshOptions::default().with_grid(12, 17)] {
+            let mut mesher = FaceMesher::new(&options, &grid).unwrap();
+            let mesh = mesher.mesh(&james).unwrap();
+            let fit = mesher.mesher().fit(&curves).unwrap();
+            let mut plan = GridPlan::new(CURVES, SAMPLES, &options, &grid).unwrap();
+            let mut table = Vec::new();
+            plan.write_fit(&fit, &mut table);
+            let t = plan.tables();
+            assert_eq!(table.len(), t.sources() * t.fit_stride());
+            let (mut far, mut turn, mut broken) = (0.0f64, 0.0f64, 0.0f64);
+            for p in 0..t.patches {
+                for i in 0..t.nu {
+                    for j in 0..t.nv {
+                        let k = mesh.vertex(p, i, j);
+                        let want = DVec3::from_array(mesh.positions()[k].map(f64::from));
+                        let [x, xu, xv] = from_tables(t, &table, (p, i, j), None);
+                        far = far.max((x - want).length());
+                        broken = broken.max((from_tables(t, &table, (p, i, j), Some(1))[0] - want).length());
+                        if i > 0 && i + 1 < t.nu {
+                            let normal = DVec3::from_array(mesh.normals()[k].map(f64::from));
+                            turn = turn.max(xv.cross(xu).normalize().angle_between(normal).to_degrees());
+                        }
+                    }
+                }
+            }
+            let case = format!("order {}, {} × {}", options.order.number(), grid.nu, grid.nv);
+            assert!(far <= tolerance, "{case}: positions {far:e} apart (tolerance {tolerance:e})");
+            assert!(turn <= 0.1, "{case}: normals {turn}° apart");
+            assert!(broken > 100.0 * tolerance, "{case}: without mode 1 still within {broken:e}");
         }
     }
 }

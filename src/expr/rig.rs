@@ -90,13 +90,21 @@ impl Rig {
     /// Rewrites `mesh` (made by [`Rig::mesher`]) with the face in `state`,
     /// by blending fits. On error, `mesh` is left as it was.
     pub fn update(&mut self, state: &Expression, mesh: &mut Mesh) -> Result<(), ExprError> {
+        self.fit(state)?;
+        self.mesher.update_fitted(&self.blend, mesh).expect("the rig's fits match its mesher");
+        Ok(())
+    }
+
+    /// The fit of the face in `state`: the neutral fit plus each active
+    /// control's fit delta times its weight, which is all of an expression
+    /// change that a [`GridPlan`](crate::pde::GridPlan)'s reader needs.
+    pub fn fit(&mut self, state: &Expression) -> Result<&CurveFit, ExprError> {
         let weights = state.weights();
         self.face_of(&weights)?;
         self.blend.assign(&self.neutral_fit);
         for &(control, w) in &weights {
             self.blend.add_sparse(w, &self.deltas[control.index()]);
         }
-        self.mesher.update_fitted(&self.blend, mesh).expect("the rig's fits match its mesher");
-        Ok(())
+        Ok(&self.blend)
     }
 }

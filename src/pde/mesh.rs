@@ -16,9 +16,10 @@ use std::f64::consts::PI;
 
 use glam::{DVec3, Vec3};
 
-use crate::pde::basis::{Cardinal, UBasis};
+use crate::pde::basis::Cardinal;
 use crate::pde::fourier::{validate_curves, CurveFit, SeriesPlan};
 use crate::pde::gemm::Gemm;
+use crate::pde::grid::plan_basis;
 use crate::pde::kernels;
 use crate::pde::spline::Stencil;
 use crate::pde::surface::CURVES_PER_PATCH;
@@ -307,16 +308,7 @@ impl Mesher {
         options: &SolverOptions,
         mesh_options: &MeshOptions,
     ) -> Result<Self, SolveError> {
-        if curves < 4 || !(curves - 1).is_multiple_of(3) {
-            return Err(SolveError::CurveCount { count: curves });
-        }
-        if samples < 4 || !samples.is_multiple_of(2) {
-            return Err(SolveError::TooFewSamples { curve: 1, found: samples });
-        }
-        options.validate(samples)?;
-        mesh_options.validate()?;
-        let ubasis = UBasis::new(options.order, options.modes, options.a, options.u_knots)?;
-        ubasis.bound_overshoot((0..mesh_options.nu).map(|i| mesh_options.u_at(i)))?;
+        let ubasis = plan_basis(curves, samples, options, mesh_options)?;
         let (nu, nv, modes) = (mesh_options.nu, mesh_options.nv, options.modes);
         let conditions = options.order.conditions();
         let patches = (curves - 1) / 3;

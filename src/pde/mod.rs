@@ -18,6 +18,7 @@ mod fourier;
 mod gemm;
 #[cfg(feature = "gltf-export")]
 mod glb;
+mod grid;
 mod kernels;
 mod mesh;
 mod options;
@@ -36,6 +37,7 @@ pub use fourier::{
 };
 #[cfg(feature = "gltf-export")]
 pub use glb::{write_glb, GlbTexture, GltfError, MeshArrays};
+pub use grid::{GridPlan, GridTables};
 pub use mesh::{push_run, Mesh, Mesher, VANISHING_TANGENT};
 pub use options::{
     MeshOptions, Order, SolverOptions, Tangents, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV, DEFAULT_ORDER,

@@ -1,0 +1,238 @@
+//! The surface on a mesh's grid as plain arrays: the tables of the grid,
+//! fixed per options and density, and the fit of a state, which is all that
+//! changes with an expression. Whoever evaluates the product (a shader, a
+//! test) needs nothing else; this module knows nothing of who does.
+//!
+//! At the grid point of patch p, row i (`u_i`) and column j (`v_j`), with
+//! patch p's conditions l (its curves `3p + l` for l = 0..3, then at sixth
+//! order the tangents on its first and last curve, p and p + 1) and the
+//! groups g of u-functions (0: mode 0; n = 1..N: mode n; N + 1: the
+//! remainder), the surface of eqs. 2 and 6 in the cardinal form of
+//! [`Group::coefficients`](crate::pde::Group::coefficients) is
+//!
+//! `X = Σ_l [ U_0l(u_i) a_0l + Σ_n U_nl(u_i) (a_nl cos n v_j + b_nl sin n v_j) + U_{N+1,l}(u_i) d_l(v_j) ]`,
+//!
+//! with `a_0l`, `a_nl`, `b_nl` the Fourier coefficients of condition l and
+//! `d_l(v_j) = Σ_k w_jk r_l[m_jk]` its residual carried between samples by
+//! the periodic Catmull–Rom spline (four samples `m_jk`, four weights). `X_u`
+//! takes the u-functions' derivatives; `X_v` takes `−n sin n v_j`,
+//! `n cos n v_j` and the stencil's slope weights. This is the sum
+//! [`Mesher`](crate::pde::Mesher) computes (there as products, and with its
+//! normal rules at the joins, which a caller keeps: on a shared row the
+//! normalised sum of both patches' normals; at sixth order, where `X_u`
+//! vanishes on a join row, the next row's normal inside the patch).
+
+use glam::DVec3;
+
+use crate::pde::fourier::CurveFit;
+use crate::pde::spline::Stencil;
+use crate::pde::{MeshOptions, Order, SolveError, SolverOptions, TangentPlan, UBasis, CURVES_PER_PATCH};
+
+/// The fixed tables of one grid, f32, each in the layout its field says.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GridTables {
+    pub patches: usize,
+    pub nu: usize,
+    pub nv: usize,
+    /// Fourier modes N.
+    pub modes: usize,
+    /// Conditions per patch, L: 4, or 6 at sixth order.
+    pub conditions: usize,
+    /// Samples per curve, S.
+    pub samples: usize,
+    /// The u-functions at the rows: `u[((g L + l) nu + i) 2 + d]`, d = 0 the
+    /// value, 1 the u-derivative; groups g = 0..N + 1 as in the module docs.
+    pub u: Vec<f32>,
+    /// The v-side of the modes at the columns: `v[((j N) + n − 1) 4 + k]`,
+    /// k = 0..3: `cos n v_j`, `sin n v_j`, `−n sin n v_j`, `n cos n v_j`.
+    pub v: Vec<f32>,
+    /// The Catmull–Rom stencil of each column: the samples it reads,
+    /// `stencil_samples[4 j + k]`, ...
+    pub stencil_samples: Vec<u32>,
+    /// ... their weights, `stencil_weights[8 j + k]`, and their v-slopes,
+    /// `stencil_weights[8 j + 4 + k]`.
+    pub stencil_weights: Vec<f32>,
+}
+
+impl GridTables {
+    /// Fit sources: the chain's curves, then (sixth order) its tangents.
+    pub fn sources(&self) -> usize {
+        let curves = 3 * self.patches + 1;
+        if self.conditions > CURVES_PER_PATCH {
+            curves + self.patches + 1
+        } else {
+            curves
+        }
+    }
+
+    /// The fit source of condition l of patch p: curve `3p + l`, or tangent
+    /// `p + l − 4` after the curves.
+    pub fn source(&self, patch: usize, l: usize) -> usize {
+        if l < CURVES_PER_PATCH {
+            3 * patch + l
+        } else {
+            3 * self.patches + 1 + patch + l - CURVES_PER_PATCH
+        }
+    }
+
+    /// Floats per source in a fit table: `3 (2N + 1)` coefficients, then
+    /// `3 S` residuals (see [`GridPlan::write_fit`]).
+    pub fn fit_stride(&self) -> usize {
+        3 * (2 * self.modes + 1 + self.samples)
+    }
+}
+
+/// The tables of a grid, and the fit of a state laid out for them.
+#[derive(Clone, Debug)]
+pub struct GridPlan {
+    tables: GridTables,
+    tangents: Option<TangentPlan>,
+    tangent_fit: CurveFit,
+}
+
+impl GridPlan {
+    /// Plans the grid of `mesh_options` for a chain of `curves` curves of
+    /// `samples` samples each, solved with `options`; refused where
+    /// [`Mesher::new`](crate::pde::Mesher::new) refuses.
+    pub fn new(
+        curves: usize,
+        samples: usize,
+        options: &SolverOptions,
+        mesh_options: &MeshOptions,
+    ) -> Result<Self, SolveError> {
+        let ubasis = plan_basis(curves, samples, options, mesh_options)?;
+        let (nu, nv, modes) = (mesh_options.nu, mesh_options.nv, options.modes);
+        let conditions = options.order.conditions();
+        let groups = ubasis.groups();
+        let mut u = vec![0.0; groups.len() * conditions * nu * 2];
+        for i in 0..nu {
+            for (g, group) in groups.iter().enumerate() {
+                let (psi, dpsi) = group.eval(mesh_options.u_at(i));
+                for l in 0..conditions {
+                    let at = ((g * conditions + l) * nu + i) * 2;
+                    (u[at], u[at + 1]) = (psi[l] as f32, dpsi[l] as f32);
+                }
+            }
+        }
+        let (mut v, mut stencil_samples, mut stencil_weights) = (vec![], vec![], vec![]);
+        for j in 0..nv {
+            let vj = mesh_options.v_at(j);
+            for n in 1..=modes {
+                let (s, c) = (n as f64 * vj).sin_cos();
+                let n = n as f64;
+                v.extend([c, s, -n * s, n * c].map(|x| x as f32));
+            }
+            let stencil = Stencil::at(vj, samples);
+            stencil_samples.extend(stencil.indices.map(|m| m as u32));
+            stencil_weights.extend(stencil.weights.iter().chain(&stencil.slopes).map(|&w| w as f32));
+        }
+        let patches = (curves - 1) / 3;
+        let tables = GridTables { patches, nu, nv, modes, conditions, samples, u, v, stencil_samples, stencil_weights };
+        let tangents = match options.order {
+            Order::Fourth => None,
+            Order::Sixth => Some(TangentPlan::new(options.tangents, curves, options.u_knots, &ubasis)),
+        };
+        Ok(Self { tables, tangents, tangent_fit: CurveFit::default() })
+    }
+
+    pub fn tables(&self) -> &GridTables {
+        &self.tables
+    }
+
+    /// The fit table of a state from its curves' `fit` (from
+    /// [`Mesher::fit`](crate::pde::Mesher::fit), or a blend of fits), into
+    /// `out`, reusing its storage: source s (see [`GridTables::source`]) at
+    /// `s · stride` ([`GridTables::fit_stride`]), then its mean at `+ axis`,
+    /// `a_n` at `+ 3n + axis`, `b_n` at `+ 3 (N + n) + axis`, and the
+    /// residual of sample m at `+ 3 (2N + 1 + m) + axis`. At sixth order the
+    /// tangents' fit is the [`TangentPlan`]'s combination of the curves'.
+    ///
+    /// # Panics
+    /// If `fit` is not of the planned chain's shape.
+    pub fn write_fit(&mut self, fit: &CurveFit, out: &mut Vec<f32>) {
+        let t = &self.tables;
+        assert!(
+            fit.curves() == 3 * t.patches + 1 && fit.samples() == t.samples && fit.modes() == t.modes,
+            "the fit is not of this grid's chain"
+        );
+        out.clear();
+        write_sources(fit, out);
+        if let Some(plan) = &self.tangents {
+            plan.fit_into(fit, &mut self.tangent_fit);
+            write_sources(&self.tangent_fit, out);
+        }
+    }
+}
+
+/// Appends each curve of `fit` as a source of the fit table (no allocation
+/// once `out` has grown: this runs on every change of a state).
+fn write_sources(fit: &CurveFit, out: &mut Vec<f32>) {
+    let (modes, width, residual) = (fit.modes(), 3 * fit.curves(), fit.residual_rows());
+    for c in 0..fit.curves() {
+        let mut push = |p: DVec3| out.extend(p.to_array().map(|x| x as f32));
+        push(fit.mean(c));
+        (1..=modes).for_each(|n| push(fit.mode(c, n).0));
+        (1..=modes).for_each(|n| push(fit.mode(c, n).1));
+        for m in 0..fit.samples() {
+            out.extend(residual[m * width + 3 * c..][..3].iter().map(|&x| x as f32));
+        }
+    }
+}
+
+/// The checks a mesh plan makes of its chain and options, and the
+/// u-basis it plans with.
+pub(crate) fn plan_basis(
+    curves: usize,
+    samples: usize,
+    options: &SolverOptions,
+    mesh_options: &MeshOptions,
+) -> Result<UBasis, SolveError> {
+    if curves < 4 || !(curves - 1).is_multiple_of(3) {
+        return Err(SolveError::CurveCount { count: curves });
+    }
+    if samples < 4 || !samples.is_multiple_of(2) {
+        return Err(SolveError::TooFewSamples { curve: 1, found: samples });
+    }
+    options.validate(samples)?;
+    mesh_options.validate()?;
+    let ubasis = UBasis::new(options.order, options.modes, options.a, options.u_knots)?;
+    ubasis.bound_overshoot((0..mesh_options.nu).map(|i| mesh_options.u_at(i)))?;
+    Ok(ubasis)
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::*;
+
+    #[test]
+    fn the_tables_have_their_documented_shapes_and_sources() {
+        let grid = MeshOptions::default().with_grid(5, 7);
+        for (options, sources) in [(SolverOptions::paper(), 10), (SolverOptions::default(), 14)] {
+            let plan = GridPlan::new(10, 46, &options, &grid).unwrap();
+            let t = plan.tables();
+            let (groups, l) = (options.modes + 2, options.order.conditions());
+            assert_eq!(t.u.len(), groups * l * 5 * 2);
+            assert_eq!((t.v.len(), t.stencil_samples.len(), t.stencil_weights.len()), (7 * 3 * 4, 7 * 4, 7 * 8));
+            assert_eq!(t.sources(), sources);
+            // Patch 1's conditions: curves 3..6, then (sixth order) tangents 1 and 2.
+            let want: &[usize] = if l == 6 { &[3, 4, 5, 6, 11, 12] } else { &[3, 4, 5, 6] };
+            assert_eq!((0..l).map(|c| t.source(1, c)).collect::<Vec<_>>(), want);
+            // Each u-function is 1 at its own knot: at u = 0 (row 0) only
+            // condition 0's value, in every group.
+            for g in 0..groups {
+                let at_zero: Vec<f32> = (0..l).map(|c| t.u[((g * l + c) * 5) * 2]).collect();
+                assert!(at_zero.iter().enumerate().all(|(c, &b)| (b - f32::from(c == 0)).abs() < 1e-6), "{at_zero:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_grid_plan_refuses_what_a_mesher_refuses() {
+        let (options, grid) = (SolverOptions::default(), MeshOptions::default());
+        assert!(matches!(GridPlan::new(9, 46, &options, &grid), Err(SolveError::CurveCount { count: 9 })));
+        assert!(matches!(GridPlan::new(10, 3, &options, &grid), Err(SolveError::TooFewSamples { .. })));
+    }
+}
