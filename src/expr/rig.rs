@@ -1,8 +1,10 @@
 //! A face rigged for expressions: its neutral fit and every control's fit
 //! delta, solved once, so that an expression costs a blend, not a solve.
 
-use crate::expr::{add_scaled, moved, zero, Control, Displacement, ExprError, Expression};
-use crate::face::{FaceModel, CURVES, SAMPLES};
+use glam::DVec3;
+
+use crate::expr::{moved, zero, Control, ExprError, Expression};
+use crate::face::{FaceCurve, FaceModel, CURVES, SAMPLES};
 use crate::pde::{CurveFit, Mesh, MeshOptions, Mesher, SolveError, SolverOptions, SparseFit};
 
 /// A neutral face with, for each control c, its displacement `D_c` and the
@@ -20,7 +22,10 @@ pub struct Rig {
     neutral: FaceModel,
     mesher: Mesher,
     neutral_fit: CurveFit,
-    displacements: Vec<Displacement>,
+    /// Each control's displacement of the curves it moves (curve index
+    /// from 0, its points' displacements): a control moves a few of the 28,
+    /// and a state sums them on every change.
+    displacements: Vec<Vec<(usize, FaceCurve)>>,
     /// Each control's fit, without the curves it leaves at rest.
     deltas: Vec<SparseFit>,
     blend: CurveFit,
@@ -36,7 +41,8 @@ impl Rig {
             let d = control.displacement(neutral);
             // By linearity, F(neutral + D) − F(neutral) = F(D's own curves).
             deltas.push(mesher.fit(&FaceModel::displacement_curves(&d))?.sparse());
-            displacements.push(d);
+            let moves = d.into_iter().enumerate().filter(|(_, curve)| curve.iter().any(|p| *p != DVec3::ZERO));
+            displacements.push(moves.collect());
         }
         let blend = neutral_fit.clone();
         Ok(Self { neutral: neutral.clone(), mesher, neutral_fit, displacements, deltas, blend })
@@ -59,7 +65,11 @@ impl Rig {
     fn face_of(&self, weights: &[(Control, f64)]) -> Result<FaceModel, ExprError> {
         let mut total = zero();
         for &(control, w) in weights {
-            add_scaled(&mut total, w, &self.displacements[control.index()]);
+            for (j, curve) in &self.displacements[control.index()] {
+                for (p, q) in total[*j].iter_mut().zip(curve) {
+                    *p += *q * w;
+                }
+            }
         }
         moved(&self.neutral, &total)
     }
@@ -70,11 +80,8 @@ impl Rig {
     pub fn moved_curves(&self, state: &Expression) -> [bool; CURVES] {
         let mut moved = [false; CURVES];
         for (control, w) in state.weights() {
-            if w == 0.0 {
-                continue;
-            }
-            for (flag, curve) in moved.iter_mut().zip(&self.displacements[control.index()]) {
-                *flag |= curve.iter().any(|d| *d != glam::DVec3::ZERO);
+            if w != 0.0 {
+                self.displacements[control.index()].iter().for_each(|(j, _)| moved[*j] = true);
             }
         }
         moved
