@@ -95,3 +95,90 @@ fn a_smile_changes_the_mouth_and_not_the_forehead() {
     let forehead = region(&neutral, &smile, 35, 70);
     assert!(mouth > 3.0 && forehead < mouth / 10.0, "mouth {mouth:.2}, forehead {forehead:.2}");
 }
+
+/// A device with the adapter's own limits (compute and storage buffers,
+/// which the renderer's WebGL2-shaped limits leave out).
+fn compute_device() -> (wgpu::Device, wgpu::Queue) {
+    pollster::block_on(async {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+        if wgpu::Backends::from_env().is_none() {
+            desc.backends = wgpu::Backends::VULKAN | wgpu::Backends::GL;
+        }
+        let adapter = wgpu::Instance::new(desc)
+            .request_adapter(&Default::default())
+            .await
+            .expect("an adapter: install mesa-vulkan-drivers (tools/test.sh does)");
+        let descriptor = wgpu::DeviceDescriptor { required_limits: adapter.limits(), ..Default::default() };
+        adapter.request_device(&descriptor).await.unwrap()
+    })
+}
+
+/// The GPU's sum of the surface (`surface.wgsl`, in a compute pass) is the
+/// CPU mesher's: james at both orders, positions to 1e-5 of the face's
+/// size and normals to 0.1° (off the joins' rows, where the mesh has its
+/// own rules). With mode 1's v-table zeroed (a shader that drops a mode),
+/// it is not.
+#[test]
+fn the_gpu_evaluation_of_the_grid_tables_is_the_cpu_mesh() {
+    use pde_face::face::{CURVES, SAMPLES};
+    use pde_face::pde::GridPlan;
+    use pde_face::render::surface::{self, SurfaceGrid, SurfaceTextures};
+
+    let (device, queue) = compute_device();
+    let james = face::builtin("james").unwrap();
+    let tolerance = 1e-5 * james.size() as f32;
+    let grid_options = MeshOptions::default();
+    for options in [SolverOptions::default(), SolverOptions::paper()] {
+        let mut mesher = FaceMesher::new(&options, &grid_options).unwrap();
+        let mesh = mesher.mesh(&james).unwrap();
+        let fit = mesher.mesher().fit(&james.boundary_curves()).unwrap();
+        let mut plan = GridPlan::new(CURVES, SAMPLES, &options, &grid_options).unwrap();
+        let mut table = Vec::new();
+        plan.write_fit(&fit, &mut table);
+        let t = plan.tables();
+        let mut v = t.v.clone();
+        let apart = |v: &[f32]| {
+            let grid = SurfaceGrid {
+                patches: t.patches,
+                nu: t.nu,
+                nv: t.nv,
+                modes: t.modes,
+                conditions: t.conditions,
+                samples: t.samples,
+                u: &t.u,
+                v,
+                stencil_samples: &t.stencil_samples,
+                stencil_weights: &t.stencil_weights,
+            };
+            let stages = wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::COMPUTE;
+            let textures = SurfaceTextures::new(&device, &queue, &grid, stages).unwrap();
+            textures.set_fit(&queue, &table).unwrap();
+            let points = surface::evaluate(&device, &queue, &textures).unwrap();
+            let (mut far, mut turn) = (0.0f32, 0.0f32);
+            for p in 0..t.patches {
+                for i in 0..t.nu {
+                    for j in 0..t.nv {
+                        let [x, xu, xv] = points[(p * t.nu + i) * t.nv + j].map(glam::Vec3::from_array);
+                        let k = mesh.vertex(p, i, j);
+                        far = far.max((x - glam::Vec3::from_array(mesh.positions()[k])).length());
+                        if i > 0 && i + 1 < t.nu {
+                            let normal = glam::Vec3::from_array(mesh.normals()[k]);
+                            turn = turn.max(xv.cross(xu).normalize().angle_between(normal).to_degrees());
+                        }
+                    }
+                }
+            }
+            (far, turn)
+        };
+        let (far, turn) = apart(&v);
+        let order = options.order.number();
+        eprintln!("order {order}: the GPU's positions {far:e} from the mesh's, normals {turn}°");
+        assert!(far <= tolerance, "order {order}: positions {far:e} apart (tolerance {tolerance:e})");
+        assert!(turn <= 0.1, "order {order}: normals {turn}° apart");
+        for j in 0..t.nv {
+            v[j * t.modes * 4..][..4].fill(0.0);
+        }
+        let (broken, _) = apart(&v);
+        assert!(broken > 100.0 * tolerance, "order {order}: without mode 1 still within {broken:e}");
+    }
+}

@@ -22,6 +22,7 @@ mod lines;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod offscreen;
 mod readback;
+pub mod surface;
 
 use std::rc::Rc;
 
@@ -71,6 +72,8 @@ pub enum RenderError {
     Readback(String),
     #[error("the lines: {0}")]
     Lines(String),
+    #[error("the surface's tables: {0}")]
+    Tables(String),
 }
 
 /// A mesh as the renderer takes it: parallel vertex arrays and a triangle list.

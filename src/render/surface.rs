@@ -1,0 +1,343 @@
+//! The surface evaluated on the GPU (issue 19): the solver's grid tables and
+//! a state's fit table as textures, and `surface.wgsl`'s `surface_at`,
+//! which sums them as `pde::grid` documents. The renderer takes the tables
+//! as slices; it never fits or solves.
+//!
+//! Every table is an `Rgba32Float` texture read by `textureLoad`, which
+//! vertex shaders can do on WebGL2 as well as on WebGPU. Once per grid the
+//! tables go up; per state, only the fit.
+
+use std::num::NonZeroU64;
+
+use super::RenderError;
+
+/// The tables of a grid (`pde::GridTables`, in its layout), as slices.
+#[derive(Clone, Copy, Debug)]
+pub struct SurfaceGrid<'a> {
+    pub patches: usize,
+    pub nu: usize,
+    pub nv: usize,
+    pub modes: usize,
+    pub conditions: usize,
+    pub samples: usize,
+    /// `u[((g L + l) nu + i) 2 + d]`.
+    pub u: &'a [f32],
+    /// `v[((j N) + n − 1) 4 + k]`.
+    pub v: &'a [f32],
+    /// `stencil_samples[4 j + k]`.
+    pub stencil_samples: &'a [u32],
+    /// `stencil_weights[8 j + k]`, then the slopes at `8 j + 4 + k`.
+    pub stencil_weights: &'a [f32],
+}
+
+impl SurfaceGrid<'_> {
+    fn curves(&self) -> usize {
+        3 * self.patches + 1
+    }
+
+    /// Fit sources: the curves, then at sixth order the tangents.
+    pub fn sources(&self) -> usize {
+        self.curves() + if self.conditions > 4 { self.patches + 1 } else { 0 }
+    }
+
+    /// Entries per source in the fit table: the mean, `a_n`, `b_n`, the residuals.
+    pub fn fit_entries(&self) -> usize {
+        2 * self.modes + 1 + self.samples
+    }
+
+    /// Whether the slices have the lengths their layout gives.
+    pub fn validate(&self) -> Result<(), RenderError> {
+        let groups = self.modes + 2;
+        let wants = [
+            ("u", self.u.len(), groups * self.conditions * self.nu * 2),
+            ("v", self.v.len(), self.nv * self.modes * 4),
+            ("stencil samples", self.stencil_samples.len(), 4 * self.nv),
+            ("stencil weights", self.stencil_weights.len(), 8 * self.nv),
+        ];
+        for (name, found, expected) in wants {
+            if found != expected || expected == 0 {
+                return Err(RenderError::Tables(format!("the {name} table has {found} numbers, not {expected}")));
+            }
+        }
+        if !matches!(self.conditions, 4 | 6) || self.patches == 0 {
+            return Err(RenderError::Tables(format!(
+                "{} conditions per patch over {} patches",
+                self.conditions, self.patches
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// What `surface.wgsl`'s `Grid` uniform holds.
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct GridUniform {
+    patches: u32,
+    nu: u32,
+    nv: u32,
+    modes: u32,
+    conditions: u32,
+    curves: u32,
+    pad: [u32; 2],
+}
+
+/// A grid's tables on the GPU, and the fit texture a state writes: bind
+/// group 0 of `surface.wgsl`.
+pub struct SurfaceTextures {
+    fit: wgpu::Texture,
+    fit_size: (u32, u32),
+    layout: wgpu::BindGroupLayout,
+    bind_group: wgpu::BindGroup,
+    points: usize,
+}
+
+impl SurfaceTextures {
+    /// Uploads `grid`'s tables, for shaders of the stages `visibility`.
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        grid: &SurfaceGrid<'_>,
+        visibility: wgpu::ShaderStages,
+    ) -> Result<Self, RenderError> {
+        grid.validate()?;
+        let (nu, nv, modes, groups) = (grid.nu, grid.nv, grid.modes, grid.modes + 2);
+        let u: Vec<[f32; 4]> = grid.u.chunks_exact(2).map(|d| [d[0], d[1], 0.0, 0.0]).collect();
+        let v: Vec<[f32; 4]> = (0..modes)
+            .flat_map(|n| (0..nv).map(move |j| (j * modes + n) * 4))
+            .map(|at| std::array::from_fn(|k| grid.v[at + k]))
+            .collect();
+        let stencils: Vec<[f32; 4]> = [0, 1, 2]
+            .into_iter()
+            .flat_map(|row| {
+                (0..nv).map(move |j| match row {
+                    0 => std::array::from_fn(|k| grid.stencil_samples[4 * j + k] as f32),
+                    _ => std::array::from_fn(|k| grid.stencil_weights[8 * j + 4 * (row - 1) + k]),
+                })
+            })
+            .collect();
+        let u = float_texture(device, queue, "pde-face u table", (nu, groups * grid.conditions), &u)?;
+        let v = float_texture(device, queue, "pde-face v table", (nv, modes), &v)?;
+        let stencils = float_texture(device, queue, "pde-face stencils", (nv, 3), &stencils)?;
+        let fit_size = (grid.fit_entries() as u32, grid.sources() as u32);
+        let fit = float_texture(device, queue, "pde-face fit", (fit_size.0 as usize, fit_size.1 as usize), &[])?;
+        let uniform = GridUniform {
+            patches: grid.patches as u32,
+            nu: nu as u32,
+            nv: nv as u32,
+            modes: modes as u32,
+            conditions: grid.conditions as u32,
+            curves: grid.curves() as u32,
+            pad: [0; 2],
+        };
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("pde-face grid"),
+            size: std::mem::size_of::<GridUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        queue.write_buffer(&buffer, 0, bytemuck::bytes_of(&uniform));
+        let texture_entry = |binding| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility,
+            ty: wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
+            count: None,
+        };
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("pde-face surface tables"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: NonZeroU64::new(std::mem::size_of::<GridUniform>() as u64),
+                    },
+                    count: None,
+                },
+                texture_entry(1),
+                texture_entry(2),
+                texture_entry(3),
+                texture_entry(4),
+            ],
+        });
+        let views = [&u, &v, &stencils, &fit].map(|t| t.create_view(&Default::default()));
+        let mut entries = vec![wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }];
+        for (k, view) in views.iter().enumerate() {
+            entries.push(wgpu::BindGroupEntry {
+                binding: k as u32 + 1,
+                resource: wgpu::BindingResource::TextureView(view),
+            });
+        }
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("pde-face surface tables"),
+            layout: &layout,
+            entries: &entries,
+        });
+        Ok(Self { fit, fit_size, layout, bind_group, points: grid.patches * nu * nv })
+    }
+
+    /// Writes a state's fit table (`pde::GridPlan::write_fit`'s layout:
+    /// per source its entries, each x, y, z).
+    pub fn set_fit(&self, queue: &wgpu::Queue, fit: &[f32]) -> Result<(), RenderError> {
+        let (width, height) = self.fit_size;
+        let expected = 3 * width as usize * height as usize;
+        if fit.len() != expected {
+            return Err(RenderError::Tables(format!("the fit table has {} numbers, not {expected}", fit.len())));
+        }
+        if let Some(at) = fit.iter().position(|x| !x.is_finite()) {
+            return Err(RenderError::Tables(format!("the fit table's number {at} is not finite")));
+        }
+        let texels: Vec<[f32; 4]> = fit.chunks_exact(3).map(|p| [p[0], p[1], p[2], 0.0]).collect();
+        write_texels(queue, &self.fit, (width, height), &texels);
+        Ok(())
+    }
+
+    /// Bind group 0's layout, for a pipeline that reads the surface.
+    pub fn layout(&self) -> &wgpu::BindGroupLayout {
+        &self.layout
+    }
+
+    pub fn bind_group(&self) -> &wgpu::BindGroup {
+        &self.bind_group
+    }
+
+    /// Grid points: patches × nu × nv.
+    pub fn points(&self) -> usize {
+        self.points
+    }
+}
+
+/// `surface.wgsl`, for a module that reads the surface (its own entry
+/// points appended).
+pub const SURFACE_WGSL: &str = include_str!("surface.wgsl");
+
+/// An `Rgba32Float` texture of `size` texels (`texels` row by row, or none
+/// to fill later), for `textureLoad`.
+fn float_texture(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    label: &str,
+    (width, height): (usize, usize),
+    texels: &[[f32; 4]],
+) -> Result<wgpu::Texture, RenderError> {
+    let max = device.limits().max_texture_dimension_2d;
+    let (width, height) = (width as u32, height as u32);
+    if width == 0 || height == 0 || width > max || height > max {
+        return Err(RenderError::TextureSize { width, height, max });
+    }
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba32Float,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    if !texels.is_empty() {
+        write_texels(queue, &texture, (width, height), texels);
+    }
+    Ok(texture)
+}
+
+fn write_texels(queue: &wgpu::Queue, texture: &wgpu::Texture, (width, height): (u32, u32), texels: &[[f32; 4]]) {
+    queue.write_texture(
+        wgpu::TexelCopyTextureInfo {
+            texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        bytemuck::cast_slice(texels),
+        wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(16 * width), rows_per_image: Some(height) },
+        wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+    );
+}
+
+/// Natively: `surface_at` at every grid point, in a compute pass, read
+/// back as `[X, X_u, X_v]` per point (patch, then row, then column). The
+/// check that the shader's sum is the mesher's; `device` needs compute and
+/// a storage buffer, and `textures` made with compute in their visibility.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn evaluate(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    textures: &SurfaceTextures,
+) -> Result<Vec<[[f32; 3]; 3]>, RenderError> {
+    let source = format!("{SURFACE_WGSL}\n{}", include_str!("surface_compute.wgsl"));
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("pde-face surface evaluation"),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    });
+    let out_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("pde-face evaluated"),
+        entries: &[wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Storage { read_only: false },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        }],
+    });
+    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("pde-face surface evaluation"),
+        bind_group_layouts: &[Some(textures.layout()), Some(&out_layout)],
+        immediate_size: 0,
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some("pde-face surface evaluation"),
+        layout: Some(&pipeline_layout),
+        module: &module,
+        entry_point: Some("cs_evaluate"),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    let size = (textures.points() * 3 * 16) as u64;
+    let buffer = |usage| {
+        device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("pde-face evaluated"),
+            size,
+            usage,
+            mapped_at_creation: false,
+        })
+    };
+    let storage = buffer(wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC);
+    let staging = buffer(wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST);
+    let out = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("pde-face evaluated"),
+        layout: &out_layout,
+        entries: &[wgpu::BindGroupEntry { binding: 0, resource: storage.as_entire_binding() }],
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    {
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, textures.bind_group(), &[]);
+        pass.set_bind_group(1, &out, &[]);
+        pass.dispatch_workgroups(textures.points().div_ceil(64) as u32, 1, 1);
+    }
+    encoder.copy_buffer_to_buffer(&storage, 0, &staging, 0, size);
+    queue.submit([encoder.finish()]);
+    let (sender, receiver) = std::sync::mpsc::channel();
+    staging.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+        let _ = sender.send(r);
+    });
+    device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Readback(e.to_string()))?;
+    receiver
+        .recv()
+        .map_err(|e| RenderError::Readback(e.to_string()))?
+        .map_err(|e| RenderError::Readback(e.to_string()))?;
+    let mapped = staging.slice(..).get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
+    let floats: &[f32] = bytemuck::cast_slice(&mapped);
+    Ok(floats.chunks_exact(12).map(|p| std::array::from_fn(|k| [p[4 * k], p[4 * k + 1], p[4 * k + 2]])).collect())
+}
