@@ -1,10 +1,8 @@
 //! A face rigged for expressions: its neutral fit and every control's fit
 //! delta, solved once, so that an expression costs a blend, not a solve.
 
-use glam::DVec3;
-
-use crate::expr::{moved, zero, Control, ExprError, Expression};
-use crate::face::{FaceCurve, FaceModel, CURVES, SAMPLES};
+use crate::expr::{add_scaled, moved, zero, Control, Displacement, ExprError, Expression};
+use crate::face::{FaceModel, CURVES, SAMPLES};
 use crate::pde::{CurveFit, Mesh, MeshOptions, Mesher, SolveError, SolverOptions, SparseFit};
 
 /// A neutral face with, for each control c, its displacement `D_c` and the
@@ -22,10 +20,7 @@ pub struct Rig {
     neutral: FaceModel,
     mesher: Mesher,
     neutral_fit: CurveFit,
-    /// Each control's displacement of the curves it moves (curve index
-    /// from 0, its points' displacements): a control moves a few of the 28,
-    /// and a state sums them on every change.
-    displacements: Vec<Vec<(usize, FaceCurve)>>,
+    displacements: Vec<Displacement>,
     /// Each control's fit, without the curves it leaves at rest.
     deltas: Vec<SparseFit>,
     blend: CurveFit,
@@ -41,8 +36,7 @@ impl Rig {
             let d = control.displacement(neutral);
             // By linearity, F(neutral + D) − F(neutral) = F(D's own curves).
             deltas.push(mesher.fit(&FaceModel::displacement_curves(&d))?.sparse());
-            let moves = d.into_iter().enumerate().filter(|(_, curve)| curve.iter().any(|p| *p != DVec3::ZERO));
-            displacements.push(moves.collect());
+            displacements.push(d);
         }
         let blend = neutral_fit.clone();
         Ok(Self { neutral: neutral.clone(), mesher, neutral_fit, displacements, deltas, blend })
@@ -65,11 +59,7 @@ impl Rig {
     fn face_of(&self, weights: &[(Control, f64)]) -> Result<FaceModel, ExprError> {
         let mut total = zero();
         for &(control, w) in weights {
-            for (j, curve) in &self.displacements[control.index()] {
-                for (p, q) in total[*j].iter_mut().zip(curve) {
-                    *p += *q * w;
-                }
-            }
+            add_scaled(&mut total, w, &self.displacements[control.index()]);
         }
         moved(&self.neutral, &total)
     }
@@ -80,8 +70,11 @@ impl Rig {
     pub fn moved_curves(&self, state: &Expression) -> [bool; CURVES] {
         let mut moved = [false; CURVES];
         for (control, w) in state.weights() {
-            if w != 0.0 {
-                self.displacements[control.index()].iter().for_each(|(j, _)| moved[*j] = true);
+            if w == 0.0 {
+                continue;
+            }
+            for (flag, curve) in moved.iter_mut().zip(&self.displacements[control.index()]) {
+                *flag |= curve.iter().any(|d| *d != glam::DVec3::ZERO);
             }
         }
         moved
