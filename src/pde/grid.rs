@@ -26,7 +26,7 @@ use glam::DVec3;
 
 use crate::pde::fourier::CurveFit;
 use crate::pde::spline::Stencil;
-use crate::pde::{MeshOptions, Order, SolveError, SolverOptions, TangentPlan, UBasis, CURVES_PER_PATCH};
+use crate::pde::{MeshOptions, SolveError, SolverOptions, TangentPlan, UBasis, CURVES_PER_PATCH};
 
 /// The fixed tables of one grid, f32, each in the layout its field says.
 #[derive(Clone, Debug, PartialEq)]
@@ -128,11 +128,7 @@ impl GridPlan {
         }
         let patches = (curves - 1) / 3;
         let tables = GridTables { patches, nu, nv, modes, conditions, samples, u, v, stencil_samples, stencil_weights };
-        let tangents = match options.order {
-            Order::Fourth => None,
-            Order::Sixth => Some(TangentPlan::new(options.tangents, curves, options.u_knots, &ubasis)),
-        };
-        Ok(Self { tables, tangents, tangent_fit: CurveFit::default() })
+        Ok(Self { tables, tangents: TangentPlan::of(options, curves, &ubasis), tangent_fit: CurveFit::default() })
     }
 
     pub fn tables(&self) -> &GridTables {

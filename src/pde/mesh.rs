@@ -24,7 +24,7 @@ use crate::pde::kernels;
 use crate::pde::spline::Stencil;
 use crate::pde::surface::CURVES_PER_PATCH;
 use crate::pde::tangent::TangentPlan;
-use crate::pde::{BoundaryCurve, MeshOptions, Order, SolveError, SolverOptions};
+use crate::pde::{BoundaryCurve, MeshOptions, SolveError, SolverOptions};
 
 /// A triangle mesh of a chain of patches, with shared rows welded.
 ///
@@ -314,10 +314,7 @@ impl Mesher {
         let patches = (curves - 1) / 3;
         let (rows, width) = (nu.next_multiple_of(kernels::PRODUCT_ROWS), nv.next_multiple_of(kernels::PRODUCT_COLUMNS));
         let k = 2 * modes + conditions;
-        let tangents = match options.order {
-            Order::Fourth => None,
-            Order::Sixth => Some(TangentPlan::new(options.tangents, curves, options.u_knots, &ubasis)),
-        };
+        let tangents = TangentPlan::of(options, curves, &ubasis);
         let mut lagrange = Vec::with_capacity(nu);
         let (mut modes_basis, mut modes_dbasis) =
             (vec![0.0; conditions * modes * rows], vec![0.0; conditions * modes * rows]);
@@ -730,7 +727,7 @@ mod tests {
 
     use super::*;
     use crate::pde::test_curves::{every_order, smooth_chain, CurveShape};
-    use crate::pde::{Surface, Tangents};
+    use crate::pde::{Order, Surface, Tangents};
 
     fn mesh_of(curves: &[BoundaryCurve], mesh_options: &MeshOptions) -> (Mesh, Surface) {
         mesh_with(curves, &SolverOptions::default(), mesh_options)

@@ -7,7 +7,7 @@ use crate::pde::basis::{GroupKind, UBasis};
 use crate::pde::fourier::{validate_curves, CurveFit, CurveSeries, SeriesPlan};
 use crate::pde::spline::Stencil;
 use crate::pde::tangent::TangentPlan;
-use crate::pde::{sample_parameter, BoundaryCurve, Order, SolveError, SolverOptions};
+use crate::pde::{sample_parameter, BoundaryCurve, SolveError, SolverOptions};
 
 /// Curves per patch: each patch meets four consecutive curves.
 pub const CURVES_PER_PATCH: usize = 4;
@@ -94,10 +94,9 @@ impl Surface {
         basis.bound_overshoot((0..=OVERSHOOT_STEPS).map(|i| i as f64 / OVERSHOOT_STEPS as f64))?;
         let fit = SeriesPlan::new(samples, options.modes).fit(curves);
         let series = (0..curves.len()).map(|c| fit.series(c)).collect();
-        let tangents = match options.order {
-            Order::Fourth => Vec::new(),
-            Order::Sixth => {
-                let plan = TangentPlan::new(options.tangents, curves.len(), options.u_knots, &basis);
+        let tangents = match TangentPlan::of(options, curves.len(), &basis) {
+            None => Vec::new(),
+            Some(plan) => {
                 let mut tangents = CurveFit::default();
                 plan.fit_into(&fit, &mut tangents);
                 (0..plan.count()).map(|q| tangents.series(q)).collect()
@@ -223,7 +222,7 @@ mod tests {
 
     use super::*;
     use crate::pde::test_curves::{every_order, smooth_chain, CurveShape};
-    use crate::pde::Tangents;
+    use crate::pde::{Order, Tangents};
 
     #[test]
     fn with_c2_tangents_the_second_u_derivative_agrees_across_every_join() {

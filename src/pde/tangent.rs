@@ -18,7 +18,7 @@
 //! carries its tangents with it.
 
 use crate::pde::basis::{Group, UBasis};
-use crate::pde::{Combination, CurveFit, Tangents};
+use crate::pde::{Combination, CurveFit, Order, SolverOptions, Tangents};
 
 /// Weights below this fraction of a row's largest are dropped: the
 /// spline's reach decays by a factor of about 3.7 per curve (the C2
@@ -66,6 +66,15 @@ impl TangentPlan {
         };
         let combination = Combination::new(curves, &groups);
         Self { scheme, groups, combination }
+    }
+
+    /// The plan `options` ask for, for a chain of `curves` curves: none at
+    /// fourth order, whose patches take no tangents.
+    pub fn of(options: &SolverOptions, curves: usize, basis: &UBasis) -> Option<Self> {
+        match options.order {
+            Order::Fourth => None,
+            Order::Sixth => Some(Self::new(options.tangents, curves, options.u_knots, basis)),
+        }
     }
 
     pub fn scheme(&self) -> Tangents {

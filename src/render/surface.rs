@@ -85,7 +85,9 @@ struct GridUniform {
 /// A grid's tables on the GPU, and the fit texture a state writes: bind
 /// group 0 of `surface.wgsl`.
 pub struct SurfaceTextures {
-    fit: wgpu::Texture,
+    /// The u table, the v table, the stencils and the fit.
+    textures: [wgpu::Texture; 4],
+    uniform: wgpu::Buffer,
     fit_size: (u32, u32),
     layout: wgpu::BindGroupLayout,
     bind_group: wgpu::BindGroup,
@@ -166,7 +168,8 @@ impl SurfaceTextures {
                 texture_entry(4),
             ],
         });
-        let views = [&u, &v, &stencils, &fit].map(|t| t.create_view(&Default::default()));
+        let textures = [u, v, stencils, fit];
+        let views = textures.each_ref().map(|t| t.create_view(&Default::default()));
         let mut entries = vec![wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }];
         for (k, view) in views.iter().enumerate() {
             entries.push(wgpu::BindGroupEntry {
@@ -179,7 +182,8 @@ impl SurfaceTextures {
             layout: &layout,
             entries: &entries,
         });
-        Ok(Self { fit, fit_size, layout, bind_group, points: grid.patches * nu * nv })
+        let points = grid.patches * nu * nv;
+        Ok(Self { textures, uniform: buffer, fit_size, layout, bind_group, points })
     }
 
     /// Writes a state's fit table (`pde::GridPlan::write_fit`'s layout:
@@ -194,7 +198,7 @@ impl SurfaceTextures {
             return Err(RenderError::Tables(format!("the fit table's number {at} is not finite")));
         }
         let texels: Vec<[f32; 4]> = fit.chunks_exact(3).map(|p| [p[0], p[1], p[2], 0.0]).collect();
-        write_texels(queue, &self.fit, (width, height), &texels);
+        write_texels(queue, &self.textures[3], (width, height), &texels);
         Ok(())
     }
 
@@ -210,6 +214,15 @@ impl SurfaceTextures {
     /// Grid points: patches × nu × nv.
     pub fn points(&self) -> usize {
         self.points
+    }
+}
+
+/// Freed when the Rust owner goes, as every buffer and texture of the
+/// renderer is (WebGPU would keep them until the JS collector found them).
+impl Drop for SurfaceTextures {
+    fn drop(&mut self) {
+        self.textures.iter().for_each(wgpu::Texture::destroy);
+        self.uniform.destroy();
     }
 }
 
