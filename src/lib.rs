@@ -31,3 +31,25 @@ pub mod pde;
 pub mod render;
 #[cfg(all(feature = "web", target_arch = "wasm32"))]
 pub mod web;
+
+/// The solver's grid tables as the renderer takes them: the one place that
+/// knows both (neither module may import the other), for the web layer and
+/// the CLI.
+#[cfg(feature = "render")]
+impl<'a> From<&'a pde::GridTables> for render::surface::SurfaceGrid<'a> {
+    fn from(t: &'a pde::GridTables) -> Self {
+        render::surface::SurfaceGrid {
+            patches: t.patches,
+            nu: t.nu,
+            nv: t.nv,
+            modes: t.modes,
+            conditions: t.conditions,
+            samples: t.samples,
+            u: &t.u,
+            v: &t.v,
+            stencil_samples: &t.stencil_samples,
+            stencil_weights: &t.stencil_weights,
+            vanishing: pde::VANISHING_TANGENT,
+        }
+    }
+}

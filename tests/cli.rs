@@ -291,6 +291,34 @@ fn render_draws_the_overlays_and_names_a_bad_one() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Issue 19: `--path gpu` (the default: the surface evaluated on the GPU
+/// from the fit) and `--path cpu` (the CPU mesh) draw the same picture, at
+/// both orders and with lines over it; another path is refused by name.
+#[test]
+fn render_draws_the_same_face_on_both_paths() {
+    let dir = std::env::temp_dir().join(format!("pdeface-paths-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for order in ["6", "4"] {
+        let shot = |path: &str| {
+            let png = dir.join(format!("{order}-{path}.png"));
+            let args = ["render", "--size", "128", "--expression", "smile:0.7", "--overlay", "patches", "--yaw", "20"];
+            let args = [&args[..], &["--order", order, "--path", path, "-o", png.to_str().unwrap()]].concat();
+            let out = pdeface(&args);
+            assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+            image::open(&png).unwrap().to_rgba8()
+        };
+        let (gpu, cpu) = (shot("gpu"), shot("cpu"));
+        let differences: Vec<u32> = gpu.as_raw().iter().zip(cpu.as_raw()).map(|(a, b)| a.abs_diff(*b) as u32).collect();
+        let mean = differences.iter().sum::<u32>() as f64 / differences.len() as f64;
+        let drawn = cpu.pixels().filter(|p| p[3] > 0).count();
+        assert!(drawn > 3000, "order {order}: only {drawn} pixels of face");
+        assert!(mean < 0.25, "order {order}: the paths differ by {mean} per channel");
+    }
+    let out = pdeface(&["render", "--path", "quantum", "-o", dir.join("x.png").to_str().unwrap()]);
+    assert!(stderr(&out).contains("quantum") && stderr(&out).contains("gpu"), "{}", stderr(&out));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// Issue 17: a frame of no pixels, one past the GPU's buffers or textures,
 /// and a camera that is not finite or out of range are each refused with a
 /// message naming the bound, before any drawing (none of them panics, and

@@ -113,6 +113,21 @@ fn compute_device() -> (wgpu::Device, wgpu::Queue) {
     })
 }
 
+/// The grid tables as the renderer takes them, with `v` in place of the
+/// tables' own v-side (a test's way to break the shader's sum).
+fn surface_grid<'a>(t: &'a pde_face::pde::GridTables, v: &'a [f32]) -> pde_face::render::surface::SurfaceGrid<'a> {
+    pde_face::render::surface::SurfaceGrid { v, ..t.into() }
+}
+
+/// v-side tables with mode 1 dropped: what a shader that skipped a mode would draw.
+fn without_mode_1(t: &pde_face::pde::GridTables) -> Vec<f32> {
+    let mut v = t.v.clone();
+    for j in 0..t.nv {
+        v[j * t.modes * 4..][..4].fill(0.0);
+    }
+    v
+}
+
 /// The GPU's sum of the surface (`surface.wgsl`, in a compute pass) is the
 /// CPU mesher's: james at both orders, positions to 1e-5 of the face's
 /// size and normals to 0.1° (off the joins' rows, where the mesh has its
@@ -122,7 +137,7 @@ fn compute_device() -> (wgpu::Device, wgpu::Queue) {
 fn the_gpu_evaluation_of_the_grid_tables_is_the_cpu_mesh() {
     use pde_face::face::{CURVES, SAMPLES};
     use pde_face::pde::GridPlan;
-    use pde_face::render::surface::{self, SurfaceGrid, SurfaceTextures};
+    use pde_face::render::surface::{self, Evaluated::GridPoints};
 
     let (device, queue) = compute_device();
     let james = face::builtin("james").unwrap();
@@ -136,24 +151,8 @@ fn the_gpu_evaluation_of_the_grid_tables_is_the_cpu_mesh() {
         let mut table = Vec::new();
         plan.write_fit(&fit, &mut table);
         let t = plan.tables();
-        let mut v = t.v.clone();
         let apart = |v: &[f32]| {
-            let grid = SurfaceGrid {
-                patches: t.patches,
-                nu: t.nu,
-                nv: t.nv,
-                modes: t.modes,
-                conditions: t.conditions,
-                samples: t.samples,
-                u: &t.u,
-                v,
-                stencil_samples: &t.stencil_samples,
-                stencil_weights: &t.stencil_weights,
-            };
-            let stages = wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::COMPUTE;
-            let textures = SurfaceTextures::new(&device, &queue, &grid, stages).unwrap();
-            textures.set_fit(&queue, &table).unwrap();
-            let points = surface::evaluate(&device, &queue, &textures).unwrap();
+            let points = surface::evaluate(&device, &queue, &surface_grid(t, v), &table, GridPoints).unwrap();
             let (mut far, mut turn) = (0.0f32, 0.0f32);
             for p in 0..t.patches {
                 for i in 0..t.nu {
@@ -170,15 +169,147 @@ fn the_gpu_evaluation_of_the_grid_tables_is_the_cpu_mesh() {
             }
             (far, turn)
         };
-        let (far, turn) = apart(&v);
+        let (far, turn) = apart(&t.v);
         let order = options.order.number();
         eprintln!("order {order}: the GPU's positions {far:e} from the mesh's, normals {turn}°");
         assert!(far <= tolerance, "order {order}: positions {far:e} apart (tolerance {tolerance:e})");
         assert!(turn <= 0.1, "order {order}: normals {turn}° apart");
-        for j in 0..t.nv {
-            v[j * t.modes * 4..][..4].fill(0.0);
-        }
-        let (broken, _) = apart(&v);
+        let (broken, _) = apart(&without_mode_1(t));
         assert!(broken > 100.0 * tolerance, "order {order}: without mode 1 still within {broken:e}");
+    }
+}
+
+/// The surface's vertices as the GPU evaluates them for drawing
+/// (`welded_vertex`, here read back through a compute pass) are the CPU
+/// mesh's, normals and join rules included: on
+/// every vertex of james (plain, smiling with closed eyes, the paper's
+/// order with the mouth open, and with curves 18 and 20 laid onto 19 over
+/// ten samples, where central tangents vanish), positions within 1e-5 of
+/// the face's size and normals within 0.1°. Without the vanishing rule the
+/// normals where the curves meet are not.
+#[test]
+fn the_evaluated_vertices_are_the_cpu_meshs() {
+    use pde_face::face::{CURVES, SAMPLES};
+    use pde_face::pde::{BoundaryCurve, GridPlan, Mesher, Tangents, VANISHING_TANGENT};
+    use pde_face::render::surface::{self, Evaluated::Vertices, SurfaceGrid};
+
+    let (device, queue) = compute_device();
+    let neutral = face::builtin("james").unwrap();
+    let tolerance = 1e-5 * neutral.size() as f32;
+    let grid_options = MeshOptions::default();
+    let central = SolverOptions::default().with_tangents(Tangents::Central);
+    let cases = [
+        (SolverOptions::default(), "", false),
+        (SolverOptions::default(), "smile:0.8, eyes-closed", false),
+        (SolverOptions::paper(), "mouth-open", false),
+        (central, "", true),
+    ];
+    for (options, expression, laid) in cases {
+        let mut curves = Expression::parse(expression).unwrap().apply(&neutral).unwrap().boundary_curves();
+        if laid {
+            // As lids laid onto each other: curves 18 and 20 onto 19 (from 1).
+            let on = curves[18].samples().to_vec();
+            for c in [17, 19] {
+                let mut samples = curves[c].samples().to_vec();
+                samples[4..14].copy_from_slice(&on[4..14]);
+                curves[c] = BoundaryCurve::new(samples);
+            }
+        }
+        let mut mesher = Mesher::new(CURVES, SAMPLES, &options, &grid_options).unwrap();
+        let mesh = mesher.mesh(&curves).unwrap();
+        let fit = mesher.fit(&curves).unwrap();
+        let mut plan = GridPlan::new(CURVES, SAMPLES, &options, &grid_options).unwrap();
+        let mut table = Vec::new();
+        plan.write_fit(&fit, &mut table);
+        let apart = |vanishing: f32| {
+            let grid = SurfaceGrid { vanishing, ..surface_grid(plan.tables(), &plan.tables().v) };
+            let vertices = surface::evaluate(&device, &queue, &grid, &table, Vertices).unwrap();
+            assert_eq!(vertices.len(), mesh.positions().len());
+            let (mut far, mut turn) = (0.0f32, 0.0f32);
+            for (k, [x, n, _]) in vertices.into_iter().enumerate() {
+                let [x, n] = [x, n].map(glam::Vec3::from_array);
+                far = far.max((x - glam::Vec3::from_array(mesh.positions()[k])).length());
+                let cpu = glam::Vec3::from_array(mesh.normals()[k]);
+                turn = turn.max(if n.is_finite() { n.angle_between(cpu).to_degrees() } else { 180.0 });
+            }
+            (far, turn)
+        };
+        let (far, turn) = apart(VANISHING_TANGENT);
+        let name = format!("order {}, {:?} tangents, {expression:?}", options.order.number(), options.tangents);
+        let name = if laid { format!("{name}, curves laid onto 19") } else { name };
+        eprintln!("{name}: vertices {far:e} from the mesh's, normals {turn}°");
+        assert!(far <= tolerance && turn <= 0.1, "{name}: positions {far:e}, normals {turn}° apart");
+        if laid {
+            let (_, unruled) = apart(0.0);
+            eprintln!("{name}, without the vanishing rule: normals {unruled}° apart");
+            assert!(unruled > 1.0, "{name}: without the vanishing rule the normals are still within {unruled}°");
+        }
+    }
+}
+
+/// The face drawn from its tables and fit (evaluated on the GPU by
+/// `surface_evaluate.wgsl`, drawn by `face_surface.wgsl`) is the face drawn
+/// from the CPU mesh: james with
+/// the patch outlines over it (lines that name the mesh's vertices, so
+/// they too are evaluated on the GPU), at both orders and with an
+/// expression that closes the eyes, within a mean difference of 0.25 per
+/// channel and 0.2 % of pixels off by more than 16 (lavapipe gives 0.0001
+/// and none; the margin is for GPUs that fuse or reorder the sums). A
+/// shader that drops mode 1 is far outside that.
+#[test]
+fn the_surface_drawn_from_its_fit_is_the_cpu_mesh_drawn() {
+    use pde_face::face::{CURVES, SAMPLES};
+    use pde_face::pde::GridPlan;
+    use pde_face::render::{Lines, SurfaceData};
+
+    let neutral = face::builtin("james").unwrap();
+    let texture = image::load_from_memory(face::builtin_texture("james").unwrap()).unwrap().to_rgba8();
+    let mut offscreen = Offscreen::new().expect("an adapter: install mesa-vulkan-drivers (tools/test.sh does)");
+    offscreen.renderer().set_texture(texture.width(), texture.height(), texture.as_raw()).unwrap();
+    let style = Style { background: [1.0, 1.0, 1.0, 1.0], ..Style::default() };
+    let grid_options = MeshOptions::default();
+    let cases = [
+        (SolverOptions::default(), "", 25.0),
+        (SolverOptions::default(), "smile:0.8, eyes-closed", -40.0),
+        (SolverOptions::paper(), "mouth-open", 10.0),
+    ];
+    for (options, expression, yaw) in cases {
+        let model = Expression::parse(expression).unwrap().apply(&neutral).unwrap();
+        let mut mesher = FaceMesher::new(&options, &grid_options).unwrap();
+        let mesh = mesher.mesh(&model).unwrap();
+        let fit = mesher.mesher().fit(&model.boundary_curves()).unwrap();
+        let mut plan = GridPlan::new(CURVES, SAMPLES, &options, &grid_options).unwrap();
+        let mut table = Vec::new();
+        plan.write_fit(&fit, &mut table);
+        let mut camera = Camera::framing(Bounds::of(mesh.positions()).unwrap());
+        camera.set_angles_deg(yaw, 5.0);
+        let outlines = mesh.patch_outlines();
+        let lines = [Lines { points: None, segments: &outlines, colour: [0.1, 0.3, 0.9, 0.8] }];
+        let data =
+            MeshData { positions: mesh.positions(), normals: mesh.normals(), uvs: mesh.uvs(), indices: mesh.indices() };
+        let cpu = offscreen.render(data, &lines, SIZE, SIZE, &camera, &style).unwrap();
+        let cpu = image::RgbaImage::from_raw(SIZE, SIZE, cpu).unwrap();
+        let mut draw = |v: &[f32]| {
+            let grid = surface_grid(plan.tables(), v);
+            let surface = SurfaceData { grid, fit: &table, uvs: mesh.uvs(), indices: mesh.indices() };
+            let gpu = offscreen.render_surface(surface, &lines, SIZE, SIZE, &camera, &style).unwrap();
+            image::RgbaImage::from_raw(SIZE, SIZE, gpu).unwrap()
+        };
+        let gpu = draw(&plan.tables().v);
+        let name = format!(
+            "surface-{}-{}",
+            options.order.number(),
+            if expression.is_empty() { "neutral" } else { expression }
+        )
+        .replace([':', ',', ' ', '.'], "_");
+        let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+        cpu.save(out.join(format!("{name}-cpu.png"))).unwrap();
+        gpu.save(out.join(format!("{name}-gpu.png"))).unwrap();
+        let (mean, off) = compare(&gpu, &cpu);
+        eprintln!("{name}: mean difference {mean:.4}, {:.4} % of pixels off by > 16", off * 100.0);
+        assert!(mean < 0.25 && off < 0.002, "{name}: mean {mean:.3}, {:.3} % off", off * 100.0);
+        let broken = draw(&without_mode_1(plan.tables()));
+        let (mean, off) = compare(&broken, &cpu);
+        assert!(mean > 5.0 && off > 0.1, "{name} without mode 1: mean {mean:.3}, {:.3} % off", off * 100.0);
     }
 }

@@ -91,6 +91,10 @@ struct RenderArgs {
     /// outlines), "wireframe" (every mesh edge), separated by commas.
     #[arg(long, value_name = "LIST", default_value = "")]
     overlay: String,
+    /// Where the surface's points come from: "gpu", evaluated on the GPU from the fit
+    /// (as the widget draws), or "cpu", the CPU mesh. The two draw the same picture.
+    #[arg(long, value_enum, default_value = "gpu")]
+    path: PathArg,
     /// The PNG to write.
     #[arg(short, long, value_name = "FILE")]
     output: PathBuf,
@@ -163,6 +167,12 @@ enum UnitsArg {
     Mm,
     Cm,
     M,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum PathArg {
+    Gpu,
+    Cpu,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -513,8 +523,9 @@ fn load_texture(args: &RenderArgs, face: &FaceModel) -> Result<Option<image::Rgb
 }
 
 fn render_png(args: &RenderArgs) -> Result<()> {
+    use pde_face::pde::{GridPlan, Mesher};
     use pde_face::render::camera::{MAX_PITCH_DEG, ZOOM_RANGE};
-    use pde_face::render::{offscreen::Offscreen, Bounds, Camera, Lines, MeshData, Style};
+    use pde_face::render::{offscreen::Offscreen, Bounds, Camera, Lines, MeshData, Style, SurfaceData};
     // The camera's bounds: any finite yaw (it wraps), the pitch and the zoom
     // within what the camera can do (it would clamp them), checked first.
     anyhow::ensure!(args.yaw.is_finite(), "--yaw {} is not a finite number of degrees", args.yaw);
@@ -560,7 +571,22 @@ fn render_png(args: &RenderArgs) -> Result<()> {
     camera.set_angles_deg(args.yaw, args.pitch);
     camera.zoom(1.0 / args.zoom);
     let style = Style { background, textured: texture.is_some(), ..Style::default() };
-    let pixels = offscreen.render(data, &lines, args.size, args.size, &camera, &style).context("cannot render")?;
+    let pixels = match args.path {
+        PathArg::Cpu => offscreen.render(data, &lines, args.size, args.size, &camera, &style),
+        PathArg::Gpu => {
+            let (solver, grid) = args.grid.options();
+            let fit = Mesher::new(face::CURVES, face::SAMPLES, &solver, &grid)
+                .and_then(|m| m.fit(&face.boundary_curves()))
+                .context("invalid solver or mesh option")?;
+            let mut plan = GridPlan::new(face::CURVES, face::SAMPLES, &solver, &grid)?;
+            let mut table = Vec::new();
+            plan.write_fit(&fit, &mut table);
+            let surface =
+                SurfaceData { grid: plan.tables().into(), fit: &table, uvs: mesh.uvs(), indices: mesh.indices() };
+            offscreen.render_surface(surface, &lines, args.size, args.size, &camera, &style)
+        }
+    }
+    .context("cannot render")?;
     let img = image::RgbaImage::from_raw(args.size, args.size, pixels).expect("the renderer returns size² pixels");
     let format = image::ImageFormat::from_path(&args.output).unwrap_or(image::ImageFormat::Png);
     let mut encoded = io::Cursor::new(Vec::new());

@@ -37,6 +37,10 @@ struct VertexOut {
 
 @vertex
 fn vs_main(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>, @location(2) uv: vec2<f32>) -> VertexOut {
+    return face_vertex(position, normal, uv);
+}
+
+fn face_vertex(position: vec3<f32>, normal: vec3<f32>, uv: vec2<f32>) -> VertexOut {
     var out: VertexOut;
     out.clip = u.view_proj * vec4<f32>(position, 1.0);
     out.world = position;
@@ -95,6 +99,10 @@ struct LineOut {
 
 @vertex
 fn vs_line(@location(0) position: vec3<f32>, @location(1) colour: vec4<f32>) -> LineOut {
+    return line_vertex(position, colour);
+}
+
+fn line_vertex(position: vec3<f32>, colour: vec4<f32>) -> LineOut {
     var out: LineOut;
     let lifted = mix(position, u.eye.xyz, u.eye.w);
     out.clip = u.view_proj * vec4<f32>(lifted, 1.0);

@@ -6,10 +6,11 @@
 //! its own (its mesh, lines, uniforms and targets): the shaders are compiled
 //! once, and a texture that several faces show is uploaded once.
 
+use std::cell::OnceCell;
 use std::num::NonZeroU64;
 use std::rc::Rc;
 
-use super::{mip_levels, RenderError, Uniforms, DEPTH_FORMAT};
+use super::{mip_levels, surface, RenderError, Uniforms, DEPTH_FORMAT};
 
 /// A device and queue with the face's two pipelines (the mesh, the lines
 /// over it), for colour targets of one format and sample count.
@@ -24,6 +25,123 @@ pub struct Gpu {
     sampler: wgpu::Sampler,
     /// One white texel: the texture of a renderer given none.
     pub(super) placeholder: Rc<Texture>,
+    surface: OnceCell<SurfacePipelines>,
+}
+
+/// The face's shader: `face.wgsl`.
+const FACE_WGSL: &str = include_str!("face.wgsl");
+
+/// The pipelines of a surface evaluated on the GPU, and the layouts of its
+/// tables and of the evaluated surface (each bind group 1: group 0 is the
+/// face's).
+pub(super) struct SurfacePipelines {
+    pub(super) evaluate: wgpu::RenderPipeline,
+    pub(super) face: wgpu::RenderPipeline,
+    pub(super) lines: wgpu::RenderPipeline,
+    pub(super) tables: wgpu::BindGroupLayout,
+    pub(super) evaluated: wgpu::BindGroupLayout,
+}
+
+/// One vertex attribute at offset 0.
+fn attribute(location: u32, format: wgpu::VertexFormat) -> [wgpu::VertexAttribute; 1] {
+    [wgpu::VertexAttribute { format, offset: 0, shader_location: location }]
+}
+
+/// A buffer of one attribute per vertex.
+fn vertices(stride: u64, attributes: &[wgpu::VertexAttribute]) -> Option<wgpu::VertexBufferLayout<'_>> {
+    Some(wgpu::VertexBufferLayout { array_stride: stride, step_mode: wgpu::VertexStepMode::Vertex, attributes })
+}
+
+/// A line set's colour: one per draw (an instance attribute of one instance).
+fn per_line(colour: &[wgpu::VertexAttribute]) -> Option<wgpu::VertexBufferLayout<'_>> {
+    Some(wgpu::VertexBufferLayout { array_stride: 16, step_mode: wgpu::VertexStepMode::Instance, attributes: colour })
+}
+
+/// What the face's pipelines share: the device, bind group layouts, target
+/// format and sample count.
+struct Pipelines<'a> {
+    device: &'a wgpu::Device,
+    layouts: &'a [&'a wgpu::BindGroupLayout],
+    format: wgpu::TextureFormat,
+    samples: u32,
+}
+
+impl Pipelines<'_> {
+    fn make(
+        &self,
+        shader: &wgpu::ShaderModule,
+        (vertex, fragment): (&str, &str),
+        buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+        (topology, blend): (wgpu::PrimitiveTopology, Option<wgpu::BlendState>),
+        depth: (bool, wgpu::CompareFunction),
+    ) -> wgpu::RenderPipeline {
+        let layouts: Vec<_> = self.layouts.iter().map(|&l| Some(l)).collect();
+        let layout = self.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("pde-face pipeline layout"),
+            bind_group_layouts: &layouts,
+            immediate_size: 0,
+        });
+        self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(vertex),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: shader,
+                entry_point: Some(vertex),
+                compilation_options: Default::default(),
+                buffers,
+            },
+            primitive: wgpu::PrimitiveState {
+                topology,
+                front_face: wgpu::FrontFace::Ccw,
+                // The face is an open surface: its inside shows at the edges
+                // when it turns, so both sides are drawn.
+                cull_mode: None,
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(depth.0),
+                depth_compare: Some(depth.1),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: wgpu::MultisampleState { count: self.samples, ..Default::default() },
+            fragment: Some(wgpu::FragmentState {
+                module: shader,
+                entry_point: Some(fragment),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: self.format,
+                    blend,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
+    }
+
+    /// The face: opaque triangles that write depth.
+    fn face(
+        &self,
+        shader: &wgpu::ShaderModule,
+        entry: &str,
+        buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+    ) -> wgpu::RenderPipeline {
+        let triangles = (wgpu::PrimitiveTopology::TriangleList, None);
+        self.make(shader, (entry, "fs_main"), buffers, triangles, (true, wgpu::CompareFunction::Less))
+    }
+
+    /// Lines over it, premultiplied, tested against its depth but leaving it as it is.
+    fn lines(
+        &self,
+        shader: &wgpu::ShaderModule,
+        entry: &str,
+        buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+    ) -> wgpu::RenderPipeline {
+        let lines = (wgpu::PrimitiveTopology::LineList, Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING));
+        self.make(shader, (entry, "fs_line"), buffers, lines, (false, wgpu::CompareFunction::LessEqual))
+    }
 }
 
 /// An uploaded face texture (sRGB, with its mip chain). Destroyed on the
@@ -52,7 +170,10 @@ impl Gpu {
     /// the module docs of [`render`](super)) with `samples` samples per
     /// pixel (1 or 4).
     pub fn new(device: wgpu::Device, queue: wgpu::Queue, format: wgpu::TextureFormat, samples: u32) -> Gpu {
-        let shader = device.create_shader_module(wgpu::include_wgsl!("face.wgsl"));
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("pde-face shader"),
+            source: wgpu::ShaderSource::Wgsl(FACE_WGSL.into()),
+        });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("pde-face bind group layout"),
             entries: &[
@@ -84,85 +205,14 @@ impl Gpu {
                 },
             ],
         });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("pde-face pipeline layout"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let attribute = |location, format| [wgpu::VertexAttribute { format, offset: 0, shader_location: location }];
         let position = attribute(0, wgpu::VertexFormat::Float32x3);
         let normal = attribute(1, wgpu::VertexFormat::Float32x3);
         let uv = attribute(2, wgpu::VertexFormat::Float32x2);
-        let buffer = |stride: u64, attributes| {
-            Some(wgpu::VertexBufferLayout { array_stride: stride, step_mode: wgpu::VertexStepMode::Vertex, attributes })
-        };
-        let depth = |write, compare| {
-            Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(write),
-                depth_compare: Some(compare),
-                stencil: Default::default(),
-                bias: Default::default(),
-            })
-        };
-        let target = |blend| [Some(wgpu::ColorTargetState { format, blend, write_mask: wgpu::ColorWrites::ALL })];
-        let (opaque, blended) = (target(None), target(Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING)));
-        let fragment = |entry, targets| {
-            Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some(entry),
-                compilation_options: Default::default(),
-                targets,
-            })
-        };
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("pde-face pipeline"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[buffer(12, &position), buffer(12, &normal), buffer(8, &uv)],
-            },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                front_face: wgpu::FrontFace::Ccw,
-                // The face is an open surface: its inside shows at the edges
-                // when it turns, so both sides are drawn.
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: depth(true, wgpu::CompareFunction::Less),
-            multisample: wgpu::MultisampleState { count: samples, ..Default::default() },
-            fragment: fragment("fs_main", &opaque),
-            multiview_mask: None,
-            cache: None,
-        });
-        let colour = [wgpu::VertexAttribute { format: wgpu::VertexFormat::Float32x4, offset: 0, shader_location: 1 }];
-        let line_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("pde-face line pipeline"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_line"),
-                compilation_options: Default::default(),
-                buffers: &[
-                    buffer(12, &position),
-                    Some(wgpu::VertexBufferLayout {
-                        array_stride: 16,
-                        step_mode: wgpu::VertexStepMode::Instance,
-                        attributes: &colour,
-                    }),
-                ],
-            },
-            primitive: wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::LineList, ..Default::default() },
-            // Lines are tested against the face's depth but leave it as it is.
-            depth_stencil: depth(false, wgpu::CompareFunction::LessEqual),
-            multisample: wgpu::MultisampleState { count: samples, ..Default::default() },
-            fragment: fragment("fs_line", &blended),
-            multiview_mask: None,
-            cache: None,
-        });
+        let colour = attribute(1, wgpu::VertexFormat::Float32x4);
+        let plan = Pipelines { device: &device, layouts: &[&layout], format, samples };
+        let pipeline =
+            plan.face(&shader, "vs_main", &[vertices(12, &position), vertices(12, &normal), vertices(8, &uv)]);
+        let line_pipeline = plan.lines(&shader, "vs_line", &[vertices(12, &position), per_line(&colour)]);
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("pde-face sampler"),
             address_mode_u: wgpu::AddressMode::ClampToEdge,
@@ -173,7 +223,84 @@ impl Gpu {
             ..Default::default()
         });
         let placeholder = Rc::new(upload_texture(&device, &queue, 1, 1, &[255, 255, 255, 255]));
-        Gpu { device, queue, format, samples, pipeline, line_pipeline, layout, sampler, placeholder }
+        Gpu {
+            device,
+            queue,
+            format,
+            samples,
+            pipeline,
+            line_pipeline,
+            layout,
+            sampler,
+            placeholder,
+            surface: OnceCell::new(),
+        }
+    }
+
+    /// The pipelines of a surface evaluated on the GPU (the pass that
+    /// evaluates it, `surface_evaluate.wgsl`, and the face and lines that
+    /// read it, `face_surface.wgsl`), made when a renderer first draws one.
+    pub(super) fn surface(&self) -> &SurfacePipelines {
+        self.surface.get_or_init(|| {
+            let module = |label, source: String| {
+                self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some(label),
+                    source: wgpu::ShaderSource::Wgsl(source.into()),
+                })
+            };
+            let evaluation =
+                module("pde-face surface evaluation", format!("{}\n{}", surface::SURFACE_WGSL, surface::EVALUATE_WGSL));
+            let shader =
+                module("pde-face surface shader", format!("{FACE_WGSL}\n{}", include_str!("face_surface.wgsl")));
+            let tables = surface::tables_layout(&self.device, wgpu::ShaderStages::FRAGMENT);
+            let evaluated = surface::evaluated_layout(&self.device);
+            let layout = self.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("pde-face surface evaluation"),
+                bind_group_layouts: &[None, Some(&tables)],
+                immediate_size: 0,
+            });
+            let target = Some(wgpu::ColorTargetState {
+                format: surface::EVALUATED_FORMAT,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            });
+            let evaluate = self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("pde-face surface evaluation"),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &evaluation,
+                    entry_point: Some("vs_evaluate"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: Default::default(),
+                depth_stencil: None,
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &evaluation,
+                    entry_point: Some("fs_evaluate"),
+                    compilation_options: Default::default(),
+                    targets: &[target.clone(), target],
+                }),
+                multiview_mask: None,
+                cache: None,
+            });
+            let plan = Pipelines {
+                device: &self.device,
+                layouts: &[&self.layout, &evaluated],
+                format: self.format,
+                samples: self.samples,
+            };
+            let uv = attribute(2, wgpu::VertexFormat::Float32x2);
+            let colour = attribute(1, wgpu::VertexFormat::Float32x4);
+            SurfacePipelines {
+                evaluate,
+                face: plan.face(&shader, "vs_surface", &[vertices(8, &uv)]),
+                lines: plan.lines(&shader, "vs_surface_line", &[per_line(&colour)]),
+                tables,
+                evaluated,
+            }
+        })
     }
 
     pub fn device(&self) -> &wgpu::Device {

@@ -36,6 +36,7 @@ pub use lines::{Lines, LIFT};
 pub use readback::Readback;
 
 use lines::GpuLines;
+use surface::{EvaluatedSurface, SurfaceGrid, SurfaceTextures};
 
 /// What went wrong in the renderer, or with what it was given.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
@@ -74,6 +75,8 @@ pub enum RenderError {
     Lines(String),
     #[error("the surface's tables: {0}")]
     Tables(String),
+    #[error("the renderer is drawing {drawing}, so {call} does not apply")]
+    Drawing { drawing: &'static str, call: &'static str },
 }
 
 /// A mesh as the renderer takes it: parallel vertex arrays and a triangle list.
@@ -98,14 +101,83 @@ impl MeshData<'_> {
         if self.normals.len() != n || self.uvs.len() != n {
             return Err(RenderError::MeshShape { positions: n, normals: self.normals.len(), uvs: self.uvs.len() });
         }
-        if !self.indices.len().is_multiple_of(3) {
-            return Err(RenderError::IndexCount(self.indices.len()));
-        }
-        if let Some((at, &value)) = self.indices.iter().enumerate().find(|(_, &i)| i as usize >= n) {
-            return Err(RenderError::IndexRange { at, value, vertices: n });
-        }
+        check_triangles(self.indices, n)?;
         check_finite(self.positions)
     }
+}
+
+/// A surface as the renderer takes it (see [`surface`]): the grid's
+/// tables, a state's fit table, and the welded grid's texture coordinates
+/// and triangles, as for a [`MeshData`] of the same grid. Its vertex k is
+/// the welded grid's: `P (nu − 1) + 1` rows of `nv`.
+#[derive(Clone, Copy, Debug)]
+pub struct SurfaceData<'a> {
+    pub grid: SurfaceGrid<'a>,
+    pub fit: &'a [f32],
+    pub uvs: &'a [[f32; 2]],
+    pub indices: &'a [u32],
+}
+
+impl SurfaceData<'_> {
+    /// Vertices of the welded grid.
+    pub fn vertices(&self) -> usize {
+        (self.grid.patches * (self.grid.nu.max(1) - 1) + 1) * self.grid.nv
+    }
+
+    /// Checks the tables' shapes, one texture coordinate per vertex and the
+    /// triangles (the fit is checked as it is written).
+    pub fn validate(&self) -> Result<(), RenderError> {
+        self.grid.validate()?;
+        let n = self.vertices();
+        if self.uvs.len() != n {
+            return Err(RenderError::MeshShape { positions: n, normals: n, uvs: self.uvs.len() });
+        }
+        check_triangles(self.indices, n)
+    }
+}
+
+/// Encodes the pass that evaluates `surface`'s fit at every vertex into its
+/// targets (`surface_evaluate.wgsl`).
+fn evaluate(encoder: &mut wgpu::CommandEncoder, pipelines: &gpu::SurfacePipelines, surface: &GpuSurface) {
+    let target = |view| {
+        Some(wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT), store: wgpu::StoreOp::Store },
+        })
+    };
+    let [positions, normals] = &surface.evaluated.views;
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("pde-face surface evaluation"),
+        color_attachments: &[target(positions), target(normals)],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    pass.set_pipeline(&pipelines.evaluate);
+    pass.set_bind_group(1, surface.tables.bind_group(), &[]);
+    pass.draw(0..3, 0..1);
+}
+
+/// A buffer made with `contents`, for `usage` and later writes.
+fn buffer(device: &wgpu::Device, label: &str, contents: &[u8], usage: wgpu::BufferUsages) -> wgpu::Buffer {
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some(label),
+        contents,
+        usage: usage | wgpu::BufferUsages::COPY_DST,
+    })
+}
+
+fn check_triangles(indices: &[u32], vertices: usize) -> Result<(), RenderError> {
+    if !indices.len().is_multiple_of(3) {
+        return Err(RenderError::IndexCount(indices.len()));
+    }
+    if let Some((at, &value)) = indices.iter().enumerate().find(|(_, &i)| i as usize >= vertices) {
+        return Err(RenderError::IndexRange { at, value, vertices });
+    }
+    Ok(())
 }
 
 fn check_finite(positions: &[[f32; 3]]) -> Result<(), RenderError> {
@@ -217,8 +289,7 @@ pub fn required_limits(adapter: &wgpu::Adapter) -> wgpu::Limits {
 }
 
 struct GpuMesh {
-    positions: wgpu::Buffer,
-    normals: wgpu::Buffer,
+    source: Source,
     uvs: wgpu::Buffer,
     indices: wgpu::Buffer,
     vertices: usize,
@@ -230,8 +301,35 @@ struct GpuMesh {
 /// its handle, which a page making and removing faces may outrun.
 impl Drop for GpuMesh {
     fn drop(&mut self) {
-        for buffer in [&self.positions, &self.normals, &self.uvs, &self.indices] {
-            buffer.destroy();
+        if let Source::Buffers { positions, normals } = &self.source {
+            positions.destroy();
+            normals.destroy();
+        }
+        self.uvs.destroy();
+        self.indices.destroy();
+    }
+}
+
+/// Where a mesh's positions and normals come from: buffers the CPU wrote,
+/// or the surface evaluated on the GPU from its tables and fit.
+enum Source {
+    Buffers { positions: wgpu::Buffer, normals: wgpu::Buffer },
+    Surface(Box<GpuSurface>),
+}
+
+/// A surface on the GPU: its tables and fit, the targets they are
+/// evaluated into, and whether those are behind the fit.
+struct GpuSurface {
+    tables: SurfaceTextures,
+    evaluated: EvaluatedSurface,
+    stale: bool,
+}
+
+impl Source {
+    fn name(&self) -> &'static str {
+        match self {
+            Source::Buffers { .. } => "a mesh",
+            Source::Surface(_) => "a surface from its fit",
         }
     }
 }
@@ -330,24 +428,64 @@ impl Renderer {
     /// drawn so far stays, with its lines.
     pub fn set_mesh(&mut self, mesh: MeshData<'_>) -> Result<(), RenderError> {
         mesh.validate()?;
-        let buffer = |label, contents: &[u8], usage| {
-            self.gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents,
-                usage: usage | wgpu::BufferUsages::COPY_DST,
-            })
-        };
+        let buffer = |label, contents: &[u8], usage| buffer(&self.gpu.device, label, contents, usage);
         let vertex = wgpu::BufferUsages::VERTEX;
-        self.mesh = Some(GpuMesh {
+        let source = Source::Buffers {
             positions: buffer("pde-face positions", bytemuck::cast_slice(mesh.positions), vertex),
             normals: buffer("pde-face normals", bytemuck::cast_slice(mesh.normals), vertex),
-            uvs: buffer("pde-face uvs", bytemuck::cast_slice(mesh.uvs), vertex),
-            indices: buffer("pde-face indices", bytemuck::cast_slice(mesh.indices), wgpu::BufferUsages::INDEX),
-            vertices: mesh.positions.len(),
-            index_count: mesh.indices.len() as u32,
+        };
+        self.set_geometry(source, mesh.uvs, mesh.indices);
+        Ok(())
+    }
+
+    /// Replaces the mesh with a surface that the GPU evaluates
+    /// from its tables and fit (see [`surface`]), after
+    /// [`SurfaceData::validate`], and clears the lines. Each state after
+    /// this is one [`Renderer::set_fit`]. On an error the mesh drawn so far
+    /// stays, with its lines.
+    pub fn set_surface(&mut self, surface: SurfaceData<'_>) -> Result<(), RenderError> {
+        surface.validate()?;
+        let pipelines = self.gpu.surface();
+        let tables = SurfaceTextures::new(&self.gpu.device, &self.gpu.queue, &surface.grid, &pipelines.tables)?;
+        tables.set_fit(&self.gpu.queue, surface.fit)?;
+        let evaluated = EvaluatedSurface::new(&self.gpu.device, &surface.grid, &pipelines.evaluated)?;
+        let surface_on_gpu = GpuSurface { tables, evaluated, stale: true };
+        self.set_geometry(Source::Surface(Box::new(surface_on_gpu)), surface.uvs, surface.indices);
+        Ok(())
+    }
+
+    /// A new state of the surface being drawn: its fit table, in the
+    /// layout of the [`SurfaceGrid`] it was set with (one texture write).
+    /// On an error the state drawn so far stays.
+    pub fn set_fit(&mut self, fit: &[f32]) -> Result<(), RenderError> {
+        match self.mesh.as_mut().map(|m| &mut m.source) {
+            Some(Source::Surface(surface)) => {
+                surface.tables.set_fit(&self.gpu.queue, fit)?;
+                surface.stale = true;
+                Ok(())
+            }
+            other => {
+                let drawing = other.map_or("nothing", |s| s.name());
+                Err(RenderError::Drawing { drawing, call: "set_fit" })
+            }
+        }
+    }
+
+    /// Whether the mesh being drawn is a surface evaluated on the GPU.
+    pub fn draws_surface(&self) -> bool {
+        matches!(self.mesh.as_ref().map(|m| &m.source), Some(Source::Surface(_)))
+    }
+
+    fn set_geometry(&mut self, source: Source, uvs: &[[f32; 2]], indices: &[u32]) {
+        let buffer = |label, contents: &[u8], usage| buffer(&self.gpu.device, label, contents, usage);
+        self.mesh = Some(GpuMesh {
+            source,
+            uvs: buffer("pde-face uvs", bytemuck::cast_slice(uvs), wgpu::BufferUsages::VERTEX),
+            indices: buffer("pde-face indices", bytemuck::cast_slice(indices), wgpu::BufferUsages::INDEX),
+            vertices: uvs.len(),
+            index_count: indices.len() as u32,
         });
         self.lines.clear();
-        Ok(())
     }
 
     /// Sets the lines drawn over the mesh (see [`Lines`]), after checking
@@ -361,13 +499,7 @@ impl Renderer {
             set.validate(vertices).map_err(|e| RenderError::Lines(format!("set {k}: {e}")))?;
         }
         let device = &self.gpu.device;
-        let buffer = |label, contents: &[u8], usage| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents,
-                usage: usage | wgpu::BufferUsages::COPY_DST,
-            })
-        };
+        let buffer = |label, contents: &[u8], usage| buffer(device, label, contents, usage);
         self.lines.truncate(sets.len());
         for (k, set) in sets.iter().enumerate() {
             let colour = set.linear_colour();
@@ -420,9 +552,13 @@ impl Renderer {
             }
         }
         check_finite(positions)?;
-        if let Some(mesh) = &self.mesh {
-            self.gpu.queue.write_buffer(&mesh.positions, 0, bytemuck::cast_slice(positions));
-            self.gpu.queue.write_buffer(&mesh.normals, 0, bytemuck::cast_slice(normals));
+        match self.mesh.as_ref().map(|m| &m.source) {
+            Some(Source::Buffers { positions: p, normals: n }) => {
+                self.gpu.queue.write_buffer(p, 0, bytemuck::cast_slice(positions));
+                self.gpu.queue.write_buffer(n, 0, bytemuck::cast_slice(normals));
+            }
+            Some(surface) => return Err(RenderError::Drawing { drawing: surface.name(), call: "update_mesh" }),
+            None => {}
         }
         Ok(())
     }
@@ -485,6 +621,12 @@ impl Renderer {
         };
         let mut encoder =
             self.gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("pde-face frame") });
+        if let Some(Source::Surface(surface)) = self.mesh.as_mut().map(|m| &mut m.source) {
+            if surface.stale {
+                evaluate(&mut encoder, self.gpu.surface(), surface);
+                surface.stale = false;
+            }
+        }
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("pde-face pass"),
@@ -504,21 +646,37 @@ impl Renderer {
                 multiview_mask: None,
             });
             if let Some(mesh) = &self.mesh {
-                pass.set_pipeline(&self.gpu.pipeline);
                 pass.set_bind_group(0, &self.bind_group, &[]);
-                pass.set_vertex_buffer(0, mesh.positions.slice(..));
-                pass.set_vertex_buffer(1, mesh.normals.slice(..));
-                pass.set_vertex_buffer(2, mesh.uvs.slice(..));
+                match &mesh.source {
+                    Source::Buffers { positions, normals } => {
+                        pass.set_pipeline(&self.gpu.pipeline);
+                        pass.set_vertex_buffer(0, positions.slice(..));
+                        pass.set_vertex_buffer(1, normals.slice(..));
+                        pass.set_vertex_buffer(2, mesh.uvs.slice(..));
+                    }
+                    Source::Surface(surface) => {
+                        pass.set_pipeline(&self.gpu.surface().face);
+                        pass.set_bind_group(1, &surface.evaluated.bind_group, &[]);
+                        pass.set_vertex_buffer(0, mesh.uvs.slice(..));
+                    }
+                }
                 pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..mesh.index_count, 0, 0..1);
-                let mut sets = self.lines.iter().filter(|set| set.ends > 0).peekable();
-                if sets.peek().is_some() {
-                    pass.set_pipeline(&self.gpu.line_pipeline);
-                }
-                for set in sets {
-                    let points = set.points.as_ref().map_or(&mesh.positions, |p| &p.0);
-                    pass.set_vertex_buffer(0, points.slice(..));
-                    pass.set_vertex_buffer(1, set.colour.slice(..));
+                for set in self.lines.iter().filter(|set| set.ends > 0) {
+                    // A set of its own points, or of the mesh's vertices: from
+                    // the buffers, or evaluated again from the surface.
+                    match (&set.points, &mesh.source) {
+                        (Some((points, _)), _) | (None, Source::Buffers { positions: points, .. }) => {
+                            pass.set_pipeline(&self.gpu.line_pipeline);
+                            pass.set_vertex_buffer(0, points.slice(..));
+                            pass.set_vertex_buffer(1, set.colour.slice(..));
+                        }
+                        (None, Source::Surface(surface)) => {
+                            pass.set_pipeline(&self.gpu.surface().lines);
+                            pass.set_bind_group(1, &surface.evaluated.bind_group, &[]);
+                            pass.set_vertex_buffer(0, set.colour.slice(..));
+                        }
+                    }
                     pass.set_index_buffer(set.segments.slice(..), wgpu::IndexFormat::Uint32);
                     pass.draw_indexed(0..set.ends as u32, 0, 0..1);
                 }

@@ -6,7 +6,7 @@
 //! through EGL from `libegl-mesa0`); `WGPU_BACKEND=vulkan` or `gl` picks one,
 //! `WGPU_ADAPTER_NAME` a named adapter, as wgpu reads them.
 
-use super::{required_limits, sample_count, Camera, Lines, MeshData, RenderError, Renderer, Style};
+use super::{required_limits, sample_count, Camera, Lines, MeshData, RenderError, Renderer, Style, SurfaceData};
 
 /// The offscreen target's format: sRGB, so the bytes read back are the
 /// encoded colours a PNG stores.
@@ -77,15 +77,38 @@ impl Offscreen {
         camera: &Camera,
         style: &Style,
     ) -> Result<Vec<u8>, RenderError> {
+        self.render_with(|r| r.set_mesh(mesh), lines, (width, height), camera, style)
+    }
+
+    /// [`Offscreen::render`] of a surface the GPU evaluates from
+    /// its tables and fit ([`Renderer::set_surface`]).
+    pub fn render_surface(
+        &mut self,
+        surface: SurfaceData<'_>,
+        lines: &[Lines<'_>],
+        width: u32,
+        height: u32,
+        camera: &Camera,
+        style: &Style,
+    ) -> Result<Vec<u8>, RenderError> {
+        self.render_with(|r| r.set_surface(surface), lines, (width, height), camera, style)
+    }
+
+    fn render_with(
+        &mut self,
+        set: impl FnOnce(&mut Renderer) -> Result<(), RenderError>,
+        lines: &[Lines<'_>],
+        (width, height): (u32, u32),
+        camera: &Camera,
+        style: &Style,
+    ) -> Result<Vec<u8>, RenderError> {
         self.renderer.check_frame_size(width, height)?;
         // What the checks cannot foresee (memory, above all, for a large
         // frame) comes back as an error, not as wgpu's panic.
         let device = self.renderer.device().clone();
         let invalid = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let memory = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
-        let drawn = self
-            .renderer
-            .set_mesh(mesh)
+        let drawn = set(&mut self.renderer)
             .and_then(|()| self.renderer.set_lines(lines))
             .and_then(|()| self.renderer.draw_for_readback(width, height, camera, style));
         let (memory, invalid) = (pollster::block_on(memory.pop()), pollster::block_on(invalid.pop()));

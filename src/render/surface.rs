@@ -3,9 +3,15 @@
 //! which sums them as `pde::grid` documents. The renderer takes the tables
 //! as slices; it never fits or solves.
 //!
-//! Every table is an `Rgba32Float` texture read by `textureLoad`, which
-//! vertex shaders can do on WebGL2 as well as on WebGPU. Once per grid the
-//! tables go up; per state, only the fit.
+//! Every table is an `Rgba32Float` texture read by `textureLoad` (no
+//! storage buffers, so WebGL2 runs it as WebGPU does). Once per grid the
+//! tables go up; per state, only the fit. A state is evaluated once, by a
+//! render pass (`surface_evaluate.wgsl`) that writes every welded vertex's
+//! position and normal into an [`EvaluatedSurface`], which the face's vertex
+//! shader reads: a frame that changes no state evaluates nothing, and the
+//! vertex shader does two texel reads per vertex however often a vertex is
+//! shaded. (Evaluating in the vertex shader itself made a frame 2.3× slower
+//! than the CPU mesh's on SwiftShader, which shades each triangle corner.)
 
 use std::num::NonZeroU64;
 
@@ -28,6 +34,10 @@ pub struct SurfaceGrid<'a> {
     pub stencil_samples: &'a [u32],
     /// `stencil_weights[8 j + k]`, then the slopes at `8 j + 4 + k`.
     pub stencil_weights: &'a [f32],
+    /// At sixth order, where `|X_u|` on a join row is at most this fraction
+    /// of the row's longest, the normal is the next row's inside the patch
+    /// (the mesher's `pde::VANISHING_TANGENT`).
+    pub vanishing: f32,
 }
 
 impl SurfaceGrid<'_> {
@@ -59,10 +69,13 @@ impl SurfaceGrid<'_> {
                 return Err(RenderError::Tables(format!("the {name} table has {found} numbers, not {expected}")));
             }
         }
-        if !matches!(self.conditions, 4 | 6) || self.patches == 0 {
+        if !(self.vanishing >= 0.0 && self.vanishing < 1.0) {
+            return Err(RenderError::Tables(format!("the vanishing fraction {} is not in [0, 1)", self.vanishing)));
+        }
+        if !matches!(self.conditions, 4 | 6) || self.patches == 0 || self.nu < 2 || self.nv == 0 {
             return Err(RenderError::Tables(format!(
-                "{} conditions per patch over {} patches",
-                self.conditions, self.patches
+                "{} conditions per patch over {} patches of {} × {}",
+                self.conditions, self.patches, self.nu, self.nv
             )));
         }
         Ok(())
@@ -79,7 +92,8 @@ struct GridUniform {
     modes: u32,
     conditions: u32,
     curves: u32,
-    pad: [u32; 2],
+    vanishing: f32,
+    pad: u32,
 }
 
 /// A grid's tables on the GPU, and the fit texture a state writes: bind
@@ -89,18 +103,17 @@ pub struct SurfaceTextures {
     textures: [wgpu::Texture; 4],
     uniform: wgpu::Buffer,
     fit_size: (u32, u32),
-    layout: wgpu::BindGroupLayout,
     bind_group: wgpu::BindGroup,
     points: usize,
 }
 
 impl SurfaceTextures {
-    /// Uploads `grid`'s tables, for shaders of the stages `visibility`.
+    /// Uploads `grid`'s tables, bound by a [`tables_layout`].
     pub fn new(
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         grid: &SurfaceGrid<'_>,
-        visibility: wgpu::ShaderStages,
+        layout: &wgpu::BindGroupLayout,
     ) -> Result<Self, RenderError> {
         grid.validate()?;
         let (nu, nv, modes, groups) = (grid.nu, grid.nv, grid.modes, grid.modes + 2);
@@ -130,7 +143,8 @@ impl SurfaceTextures {
             modes: modes as u32,
             conditions: grid.conditions as u32,
             curves: grid.curves() as u32,
-            pad: [0; 2],
+            vanishing: grid.vanishing,
+            pad: 0,
         };
         let buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("pde-face grid"),
@@ -139,35 +153,6 @@ impl SurfaceTextures {
             mapped_at_creation: false,
         });
         queue.write_buffer(&buffer, 0, bytemuck::bytes_of(&uniform));
-        let texture_entry = |binding| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility,
-            ty: wgpu::BindingType::Texture {
-                sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                view_dimension: wgpu::TextureViewDimension::D2,
-                multisampled: false,
-            },
-            count: None,
-        };
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("pde-face surface tables"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: NonZeroU64::new(std::mem::size_of::<GridUniform>() as u64),
-                    },
-                    count: None,
-                },
-                texture_entry(1),
-                texture_entry(2),
-                texture_entry(3),
-                texture_entry(4),
-            ],
-        });
         let textures = [u, v, stencils, fit];
         let views = textures.each_ref().map(|t| t.create_view(&Default::default()));
         let mut entries = vec![wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }];
@@ -179,11 +164,11 @@ impl SurfaceTextures {
         }
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("pde-face surface tables"),
-            layout: &layout,
+            layout,
             entries: &entries,
         });
         let points = grid.patches * nu * nv;
-        Ok(Self { textures, uniform: buffer, fit_size, layout, bind_group, points })
+        Ok(Self { textures, uniform: buffer, fit_size, bind_group, points })
     }
 
     /// Writes a state's fit table (`pde::GridPlan::write_fit`'s layout:
@@ -200,11 +185,6 @@ impl SurfaceTextures {
         let texels: Vec<[f32; 4]> = fit.chunks_exact(3).map(|p| [p[0], p[1], p[2], 0.0]).collect();
         write_texels(queue, &self.textures[3], (width, height), &texels);
         Ok(())
-    }
-
-    /// Bind group 0's layout, for a pipeline that reads the surface.
-    pub fn layout(&self) -> &wgpu::BindGroupLayout {
-        &self.layout
     }
 
     pub fn bind_group(&self) -> &wgpu::BindGroup {
@@ -226,9 +206,125 @@ impl Drop for SurfaceTextures {
     }
 }
 
+/// The layout of the tables' bind group (`surface.wgsl`'s group 1), for
+/// shaders of the stages `visibility`.
+pub fn tables_layout(device: &wgpu::Device, visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayout {
+    let texture_entry = |binding| float_texture_entry(binding, visibility);
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("pde-face surface tables"),
+        entries: &[
+            wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: NonZeroU64::new(std::mem::size_of::<GridUniform>() as u64),
+                },
+                count: None,
+            },
+            texture_entry(1),
+            texture_entry(2),
+            texture_entry(3),
+            texture_entry(4),
+        ],
+    })
+}
+
+/// The layout of the evaluated surface's bind group (`face_surface.wgsl`'s
+/// group 1): its positions and normals, read by the vertex stage.
+pub fn evaluated_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+    let entry = |binding| float_texture_entry(binding, wgpu::ShaderStages::VERTEX);
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("pde-face evaluated surface"),
+        entries: &[entry(0), entry(1)],
+    })
+}
+
+/// A 2D float texture read by `textureLoad` (not filterable) at `binding`.
+fn float_texture_entry(binding: u32, visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: false },
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        },
+        count: None,
+    }
+}
+
+/// The format of the evaluated surface's targets.
+pub const EVALUATED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+
+/// Whether `adapter` can evaluate a surface for drawing: render into
+/// [`EVALUATED_FORMAT`] (WebGPU always can; WebGL2 with
+/// EXT_color_buffer_float).
+pub fn evaluates_on(adapter: &wgpu::Adapter) -> bool {
+    let features = adapter.get_texture_format_features(EVALUATED_FORMAT);
+    features.allowed_usages.contains(wgpu::TextureUsages::RENDER_ATTACHMENT)
+}
+
+/// The surface evaluated at every vertex of the welded grid: positions and
+/// normals, two [`EVALUATED_FORMAT`] targets of `nv × rows` texels (vertex k
+/// at column `k mod nv`, row `k div nv`), written by `surface_evaluate.wgsl`
+/// once per state and read by the face's vertex shader.
+pub struct EvaluatedSurface {
+    textures: [wgpu::Texture; 2],
+    pub(super) views: [wgpu::TextureView; 2],
+    pub(super) bind_group: wgpu::BindGroup,
+}
+
+impl EvaluatedSurface {
+    /// Targets for `grid`'s welded vertices, bound by an [`evaluated_layout`].
+    pub fn new(
+        device: &wgpu::Device,
+        grid: &SurfaceGrid<'_>,
+        layout: &wgpu::BindGroupLayout,
+    ) -> Result<Self, RenderError> {
+        let (width, height) = (grid.nv as u32, (grid.patches * (grid.nu - 1) + 1) as u32);
+        let max = device.limits().max_texture_dimension_2d;
+        if width > max || height > max {
+            return Err(RenderError::TextureSize { width, height, max });
+        }
+        let textures = ["pde-face evaluated positions", "pde-face evaluated normals"].map(|label| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: EVALUATED_FORMAT,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+                view_formats: &[],
+            })
+        });
+        let views = textures.each_ref().map(|t| t.create_view(&Default::default()));
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("pde-face evaluated surface"),
+            layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&views[0]) },
+                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&views[1]) },
+            ],
+        });
+        Ok(Self { textures, views, bind_group })
+    }
+}
+
+impl Drop for EvaluatedSurface {
+    fn drop(&mut self) {
+        self.textures.iter().for_each(wgpu::Texture::destroy);
+    }
+}
+
 /// `surface.wgsl`, for a module that reads the surface (its own entry
 /// points appended).
 pub const SURFACE_WGSL: &str = include_str!("surface.wgsl");
+
+/// `surface_evaluate.wgsl`: the pass that fills an [`EvaluatedSurface`].
+pub(super) const EVALUATE_WGSL: &str = include_str!("surface_evaluate.wgsl");
 
 /// An `Rgba32Float` texture of `size` texels (`texels` row by row, or none
 /// to fill later), for `textureLoad`.
@@ -274,16 +370,37 @@ fn write_texels(queue: &wgpu::Queue, texture: &wgpu::Texture, (width, height): (
     );
 }
 
-/// Natively: `surface_at` at every grid point, in a compute pass, read
-/// back as `[X, X_u, X_v]` per point (patch, then row, then column). The
-/// check that the shader's sum is the mesher's; `device` needs compute and
-/// a storage buffer, and `textures` made with compute in their visibility.
+/// What [`evaluate`] reads back.
+#[cfg(not(target_arch = "wasm32"))]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Evaluated {
+    /// `[X, X_u, X_v]` at every grid point, patch by patch, each patch row
+    /// by row (`surface_at`).
+    GridPoints,
+    /// `[position, normal, 0]` at every vertex of the welded grid
+    /// (`welded_vertex`: what the face is drawn with).
+    Vertices,
+}
+
+/// Natively: the surface of `grid` with the fit table `fit`, evaluated in a
+/// compute pass by the shader's own functions and read back. The check
+/// that the shader's sum, and its vertices, are the mesher's; `device`
+/// needs compute and a storage buffer.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn evaluate(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
-    textures: &SurfaceTextures,
+    grid: &SurfaceGrid<'_>,
+    fit: &[f32],
+    what: Evaluated,
 ) -> Result<Vec<[[f32; 3]; 3]>, RenderError> {
+    let tables = tables_layout(device, wgpu::ShaderStages::COMPUTE);
+    let textures = SurfaceTextures::new(device, queue, grid, &tables)?;
+    textures.set_fit(queue, fit)?;
+    let (entry, count) = match what {
+        Evaluated::GridPoints => ("cs_evaluate", textures.points()),
+        Evaluated::Vertices => ("cs_welded", (grid.patches * (grid.nu - 1) + 1) * grid.nv),
+    };
     let source = format!("{SURFACE_WGSL}\n{}", include_str!("surface_compute.wgsl"));
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("pde-face surface evaluation"),
@@ -304,18 +421,18 @@ pub fn evaluate(
     });
     let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some("pde-face surface evaluation"),
-        bind_group_layouts: &[Some(textures.layout()), Some(&out_layout)],
+        bind_group_layouts: &[Some(&out_layout), Some(&tables)],
         immediate_size: 0,
     });
     let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
         label: Some("pde-face surface evaluation"),
         layout: Some(&pipeline_layout),
         module: &module,
-        entry_point: Some("cs_evaluate"),
+        entry_point: Some(entry),
         compilation_options: Default::default(),
         cache: None,
     });
-    let size = (textures.points() * 3 * 16) as u64;
+    let size = (count * 3 * 16) as u64;
     let buffer = |usage| {
         device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("pde-face evaluated"),
@@ -335,9 +452,9 @@ pub fn evaluate(
     {
         let mut pass = encoder.begin_compute_pass(&Default::default());
         pass.set_pipeline(&pipeline);
-        pass.set_bind_group(0, textures.bind_group(), &[]);
-        pass.set_bind_group(1, &out, &[]);
-        pass.dispatch_workgroups(textures.points().div_ceil(64) as u32, 1, 1);
+        pass.set_bind_group(0, &out, &[]);
+        pass.set_bind_group(1, textures.bind_group(), &[]);
+        pass.dispatch_workgroups(count.div_ceil(64) as u32, 1, 1);
     }
     encoder.copy_buffer_to_buffer(&storage, 0, &staging, 0, size);
     queue.submit([encoder.finish()]);

@@ -16,19 +16,21 @@ struct Grid {
     modes: u32,
     conditions: u32,
     curves: u32,
-    _pad0: u32,
-    _pad1: u32,
+    // At sixth order, where |X_u| on a join row is at most this fraction of
+    // the row's longest, the normal is the next row's (pde::VANISHING_TANGENT).
+    vanishing: f32,
+    _pad: u32,
 }
 
-@group(0) @binding(0) var<uniform> grid: Grid;
+@group(1) @binding(0) var<uniform> grid: Grid;
 // x: row i, y: g L + l; (U, U_u).
-@group(0) @binding(1) var u_table: texture_2d<f32>;
+@group(1) @binding(1) var u_table: texture_2d<f32>;
 // x: column j, y: n − 1; (cos n v, sin n v, −n sin n v, n cos n v).
-@group(0) @binding(2) var v_table: texture_2d<f32>;
+@group(1) @binding(2) var v_table: texture_2d<f32>;
 // x: column j, y: 0 the four samples it reads (as floats), 1 their weights, 2 their v-slopes.
-@group(0) @binding(3) var stencils: texture_2d<f32>;
+@group(1) @binding(3) var stencils: texture_2d<f32>;
 // x: 0 the mean, n a_n, N + n b_n, 2N + 1 + m the residual of sample m; y: the source.
-@group(0) @binding(4) var fit: texture_2d<f32>;
+@group(1) @binding(4) var fit: texture_2d<f32>;
 
 struct SurfacePoint {
     position: vec3<f32>,
@@ -48,37 +50,142 @@ fn fit_entry(x: u32, source: u32) -> vec3<f32> {
     return textureLoad(fit, vec2<u32>(x, source), 0).xyz;
 }
 
-fn surface_at(p: u32, i: u32, j: u32) -> SurfacePoint {
-    var out = SurfacePoint(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
+struct Stencil {
+    samples: vec4<f32>,
+    weights: vec4<f32>,
+    slopes: vec4<f32>,
+}
+
+fn stencil_at(j: u32) -> Stencil {
+    return Stencil(
+        textureLoad(stencils, vec2<u32>(j, 0u), 0),
+        textureLoad(stencils, vec2<u32>(j, 1u), 0),
+        textureLoad(stencils, vec2<u32>(j, 2u), 0),
+    );
+}
+
+// Group g's part of source s at column j, and its v-derivative: the mean
+// (g = 0), a_g cos g v + b_g sin g v (g = 1..N), or the residual d(v_j).
+struct Term {
+    h: vec3<f32>,
+    hv: vec3<f32>,
+}
+
+fn term(s: u32, g: u32, j: u32, stencil: Stencil) -> Term {
     let n_modes = grid.modes;
-    let samples = textureLoad(stencils, vec2<u32>(j, 0u), 0);
-    let weights = textureLoad(stencils, vec2<u32>(j, 1u), 0);
-    let slopes = textureLoad(stencils, vec2<u32>(j, 2u), 0);
-    for (var l = 0u; l < grid.conditions; l++) {
-        let s = condition_source(p, l);
-        for (var g = 0u; g < n_modes + 2u; g++) {
-            let b = textureLoad(u_table, vec2<u32>(i, g * grid.conditions + l), 0).xy;
-            var h = vec3<f32>(0.0);
-            var hv = vec3<f32>(0.0);
-            if g == 0u {
-                h = fit_entry(0u, s);
-            } else if g <= n_modes {
-                let t = textureLoad(v_table, vec2<u32>(j, g - 1u), 0);
-                let a = fit_entry(g, s);
-                let bn = fit_entry(n_modes + g, s);
-                h = a * t.x + bn * t.y;
-                hv = a * t.z + bn * t.w;
-            } else {
-                for (var k = 0u; k < 4u; k++) {
-                    let r = fit_entry(2u * n_modes + 1u + u32(samples[k]), s);
-                    h += r * weights[k];
-                    hv += r * slopes[k];
-                }
-            }
-            out.position += h * b.x;
-            out.du += h * b.y;
-            out.dv += hv * b.x;
+    var out = Term(vec3<f32>(0.0), vec3<f32>(0.0));
+    if g == 0u {
+        out.h = fit_entry(0u, s);
+    } else if g <= n_modes {
+        let t = textureLoad(v_table, vec2<u32>(j, g - 1u), 0);
+        let a = fit_entry(g, s);
+        let b = fit_entry(n_modes + g, s);
+        out.h = a * t.x + b * t.y;
+        out.hv = a * t.z + b * t.w;
+    } else {
+        for (var k = 0u; k < 4u; k++) {
+            let r = fit_entry(2u * n_modes + 1u + u32(stencil.samples[k]), s);
+            out.h += r * stencil.weights[k];
+            out.hv += r * stencil.slopes[k];
         }
     }
     return out;
+}
+
+// Source s (a curve or a tangent) at column j: the series and residual
+// with no u-function, Σ_g h_g.
+fn source_at(s: u32, j: u32) -> vec3<f32> {
+    let stencil = stencil_at(j);
+    var sum = vec3<f32>(0.0);
+    for (var g = 0u; g < grid.modes + 2u; g++) {
+        sum += term(s, g, j, stencil).h;
+    }
+    return sum;
+}
+
+fn surface_at(p: u32, i: u32, j: u32) -> SurfacePoint {
+    var out = SurfacePoint(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
+    let stencil = stencil_at(j);
+    for (var l = 0u; l < grid.conditions; l++) {
+        let s = condition_source(p, l);
+        for (var g = 0u; g < grid.modes + 2u; g++) {
+            let b = textureLoad(u_table, vec2<u32>(i, g * grid.conditions + l), 0).xy;
+            let t = term(s, g, j, stencil);
+            out.position += t.h * b.x;
+            out.du += t.h * b.y;
+            out.dv += t.hv * b.x;
+        }
+    }
+    return out;
+}
+
+// Vertex k of the welded grid (rows climbing through the patches, nv
+// columns; the last row of a patch is the next one's first) is grid point
+// (p, i, j), and its normal follows the mesher's rules
+// (pde::Mesher::write_patch):
+// - X_v × X_u, normalised;
+// - at sixth order, on a join row where |X_u| is at most `grid.vanishing`
+//   of the row's longest, the normal of the next row inside the patch;
+// - on a row two patches share, the normalised sum of both patches'
+//   normals, and the upper patch's position.
+
+fn unit(c: vec3<f32>) -> vec3<f32> {
+    let length2 = dot(c, c);
+    if length2 > 0.0 {
+        return c * inverseSqrt(length2);
+    }
+    return vec3<f32>(0.0);
+}
+
+// On a join row X_u is the tangent there (its u-function's derivative is 1
+// and every other's 0): the row's longest |X_u|² is the tangent's longest.
+fn longest_tangent2(s: u32) -> f32 {
+    var longest = 0.0;
+    for (var j = 0u; j < grid.nv; j++) {
+        let t = source_at(s, j);
+        longest = max(longest, dot(t, t));
+    }
+    return longest;
+}
+
+// Patch p's unit normal at its grid point (i, j), `point` being surface_at(p, i, j).
+fn patch_normal(p: u32, i: u32, j: u32, point: SurfacePoint) -> vec3<f32> {
+    let last = grid.nu - 1u;
+    if grid.conditions > 4u && grid.nu > 2u && (i == 0u || i == last) {
+        let tangent = grid.curves + p + select(0u, 1u, i == last);
+        let limit = longest_tangent2(tangent) * grid.vanishing * grid.vanishing;
+        if dot(point.du, point.du) <= limit {
+            let inner = surface_at(p, select(1u, last - 1u, i == last), j);
+            return unit(cross(inner.dv, inner.du));
+        }
+    }
+    return unit(cross(point.dv, point.du));
+}
+
+struct Vertex {
+    position: vec3<f32>,
+    normal: vec3<f32>,
+}
+
+// Vertex k of the welded grid.
+fn welded_vertex(k: u32) -> Vertex {
+    let row = k / grid.nv;
+    let j = k % grid.nv;
+    let steps = grid.nu - 1u;
+    // Row r > 0 is row i ≥ 1 of patch p: the shared rows belong to the lower patch here.
+    var p = 0u;
+    var i = 0u;
+    if row > 0u {
+        p = (row - 1u) / steps;
+        i = row - p * steps;
+    }
+    let point = surface_at(p, i, j);
+    var normal = patch_normal(p, i, j, point);
+    var position = point.position;
+    if i == steps && p + 1u < grid.patches {
+        let above = surface_at(p + 1u, 0u, j);
+        normal = unit(normal + patch_normal(p + 1u, 0u, j, above));
+        position = above.position;
+    }
+    return Vertex(position, normal);
 }
