@@ -33,7 +33,7 @@ try {
     const page = await chrome.page();
     await page.goto(`${server.url}/tests/browser/pages/bench.html?backend=${backend}`);
     const r = await page.evaluate(() => window.benchResult);
-    rows.push({ where: `Chromium (${r.variant})`, resolve_us: r.resolve_us, blend_us: r.blend_us });
+    rows.push({ where: `Chromium (${r.variant})`, ...r });
     await page.close();
   }
 } finally {
@@ -41,9 +41,15 @@ try {
   await server.close();
 }
 
-const f = (x) => (x === undefined ? '—' : x.toFixed(1).padStart(8));
+const f = (x) => (x === undefined ? '—' : x.toFixed(1)).padStart(8);
 const ratio = (x, n) => (x && n ? `${(x / n).toFixed(2)}×` : '—').padStart(7);
-console.log(`${'median µs, james 31×41'.padEnd(28)}${'re-solve'.padStart(8)}${'ratio'.padStart(7)}${'blend'.padStart(9)}${'ratio'.padStart(7)}`);
+console.log(`${'median µs, james 31×41'.padEnd(28)}${'re-solve'.padStart(8)}${'ratio'.padStart(7)}${'blend+mesh'.padStart(11)}${'ratio'.padStart(7)}${'blend'.padStart(8)}`);
 for (const r of rows) {
-  console.log(`${r.where.padEnd(28)}${f(r.resolve_us)}${ratio(r.resolve_us, native.resolve_us)} ${f(r.blend_us)}${ratio(r.blend_us, native.blend_us)}`);
+  const blendMesh = r.blend_mesh_us ?? r.blend_us;
+  console.log(`${r.where.padEnd(28)}${f(r.resolve_us)}${ratio(r.resolve_us, native.resolve_us)} ${f(blendMesh).padStart(10)}${ratio(blendMesh, native.blend_us)}${f(r.blend_mesh_us === undefined ? undefined : r.blend_us)}`);
+}
+console.log('\n(native "blend" is criterion\'s blend + mesh; in wasm, "blend" is the rig\'s blend alone: the mesh is made when asked for)');
+console.log(`\nthe CPU's share of an expression change as a view uploads it (setExpression + View.prepare), median µs:`);
+for (const r of rows.filter((r) => r.gpu_change_us !== undefined)) {
+  console.log(`${r.where.padEnd(28)}GPU path (the fit table) ${f(r.gpu_change_us)}   CPU path (the mesh) ${f(r.cpu_change_us)}   (paths run: ${r.gpu_path}, ${r.cpu_path})`);
 }

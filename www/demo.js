@@ -344,7 +344,7 @@ document.getElementById('download-glb').addEventListener('click', async () => {
 setInterval(() => {
   if (!face.loaded) return;
   const ms = (x) => (x ? `${x.toFixed(2)} ms` : 'none yet');
-  document.getElementById('readout').textContent = `update ${ms(face.updateTime)} · frame ${ms(face.frameTime)} (medians over the last second)`;
+  document.getElementById('readout').textContent = `update ${ms(face.updateTime)} · frame ${ms(face.frameTime)} (medians over the last second) · surface from the ${face.pathInUse ?? '?'} path`;
   const hash = state();
   if (hash !== location.hash.slice(1)) history.replaceState(null, '', hash ? `#${hash}` : location.pathname + location.search);
 }, 500);

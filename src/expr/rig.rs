@@ -91,8 +91,20 @@ impl Rig {
     /// by blending fits. On error, `mesh` is left as it was.
     pub fn update(&mut self, state: &Expression, mesh: &mut Mesh) -> Result<(), ExprError> {
         self.fit(state)?;
-        self.mesher.update_fitted(&self.blend, mesh).expect("the rig's fits match its mesher");
+        self.mesh_fitted(mesh);
         Ok(())
+    }
+
+    /// The fit the last [`Rig::fit`], [`Rig::update`] or [`Rig::mesh`]
+    /// blended (the neutral fit before any).
+    pub fn fitted(&self) -> &CurveFit {
+        &self.blend
+    }
+
+    /// Meshes [`Rig::fitted`] into `mesh` (one of this rig's shape): a
+    /// state's mesh made later than its fit, when it is asked for.
+    pub fn mesh_fitted(&mut self, mesh: &mut Mesh) {
+        self.mesher.update_fitted(&self.blend, mesh).expect("the rig's fits match its mesher");
     }
 
     /// The fit of the face in `state`: the neutral fit plus each active

@@ -10,15 +10,25 @@ use crate::expr::{
     QUOTED_CHARS,
 };
 use crate::face::{self, FaceMesher, FaceModel};
+use crate::face::{CURVES, SAMPLES};
 #[cfg(feature = "gltf-export")]
 use crate::pde::{write_glb, GlbTexture, MeshArrays};
-use crate::pde::{write_obj, Mesh, MeshOptions, Order, SolverOptions, DEFAULT_ORDER, DEFAULT_TANGENTS};
+use crate::pde::{
+    write_obj, GridPlan, GridTables, Mesh, MeshOptions, Order, SolverOptions, DEFAULT_ORDER, DEFAULT_TANGENTS,
+};
 
 /// A distinct number for each face made, so that a view can tell faces apart.
 fn next_id() -> u64 {
     use std::sync::atomic::{AtomicU64, Ordering};
     static NEXT: AtomicU64 = AtomicU64::new(1);
     NEXT.fetch_add(1, Ordering::Relaxed)
+}
+
+/// A grid's tables ([`GridPlan`]) and the fit table of generation `written`.
+struct Grid {
+    plan: GridPlan,
+    table: Vec<f32>,
+    written: u64,
 }
 
 /// A morph under way: the timeline and the time (s) it started.
@@ -29,11 +39,23 @@ struct Morph {
 
 /// A face: the neutral model, the expression asked for, what is shown now
 /// (the same, or a frame of a morph, with a blink on top), and its mesh.
+///
+/// A change of state costs only the rig's blend of fits. The mesh is made
+/// when it is asked for (by the JS API's arrays and exports, the overlays,
+/// a view that draws the CPU mesh); a view that evaluates the surface on
+/// the GPU asks for the fit table instead.
 #[wasm_bindgen]
 pub struct Face {
     id: u64,
     rig: Rig,
+    /// The mesh of generation `meshed` (behind `generation` until asked for).
     mesh: Mesh,
+    meshed: u64,
+    /// The generation the rig's mesher last meshed (`solve` meshes apart).
+    rig_meshed: u64,
+    /// The grid's tables and the shown state's fit table, for a view that
+    /// evaluates the surface, made when one first asks.
+    grid: Option<Grid>,
     /// The expression asked for: what `expression()` returns.
     target: Expression,
     /// The expression on the mesh now.
@@ -313,6 +335,7 @@ impl Face {
         };
         solver.update(&model, &mut self.mesh).map_err(js_error)?;
         self.generation += 1;
+        self.meshed = self.generation;
         Ok(())
     }
 
@@ -323,13 +346,13 @@ impl Face {
     }
 
     /// The mesh's positions, x y z per vertex (a copy).
-    pub fn positions(&self) -> Float32Array {
-        Float32Array::from(self.mesh.positions().as_flattened())
+    pub fn positions(&mut self) -> Float32Array {
+        Float32Array::from(self.mesh_now().positions().as_flattened())
     }
 
     /// The mesh's unit normals, x y z per vertex (a copy).
-    pub fn normals(&self) -> Float32Array {
-        Float32Array::from(self.mesh.normals().as_flattened())
+    pub fn normals(&mut self) -> Float32Array {
+        Float32Array::from(self.mesh_now().normals().as_flattened())
     }
 
     /// The surface's (U, V) per vertex (conventions §3; a copy).
@@ -344,7 +367,7 @@ impl Face {
     }
 
     /// `{positions, normals, uvs, indices}` in one object.
-    pub fn mesh(&self) -> Result<Object, JsError> {
+    pub fn mesh(&mut self) -> Result<Object, JsError> {
         let out = Object::new();
         let set = |key: &str, value: JsValue| Reflect::set(&out, &key.into(), &value).map(|_| ());
         set("positions", self.positions().into())
@@ -358,10 +381,10 @@ impl Face {
     /// The mesh as Wavefront OBJ (welded, with normals and texture
     /// coordinates; material `face` of `face.mtl`).
     #[wasm_bindgen(js_name = toObj)]
-    pub fn to_obj(&self) -> String {
+    pub fn to_obj(&mut self) -> String {
         let header = format!("pde-face mesh of model {:?}, expression {:?}", self.name(), self.expression());
         let mut out = Vec::new();
-        write_obj(&self.mesh, &header, &mut out).expect("writing to memory cannot fail");
+        write_obj(self.mesh_now(), &header, &mut out).expect("writing to memory cannot fail");
         String::from_utf8(out).expect("OBJ text is UTF-8")
     }
 
@@ -388,8 +411,9 @@ impl Face {
     /// "image/jpeg" or "image/png") as its base colour when given.
     #[cfg(feature = "gltf-export")]
     #[wasm_bindgen(js_name = toGlb)]
-    pub fn to_glb(&self, texture: Option<Vec<u8>>, mime_type: Option<String>) -> Result<Vec<u8>, JsError> {
-        glb((&self.mesh).into(), &self.name(), texture, mime_type)
+    pub fn to_glb(&mut self, texture: Option<Vec<u8>>, mime_type: Option<String>) -> Result<Vec<u8>, JsError> {
+        let name = self.name();
+        glb(self.mesh_now().into(), &name, texture, mime_type)
     }
 
     /// The names in the expression that move nothing on this face (tracker
@@ -446,9 +470,11 @@ impl Face {
         let mesh = rig.mesh(&self.shown).map_err(js_error)?;
         self.rig = rig;
         self.mesh = mesh;
+        self.grid = None;
         self.solver = None;
         self.generation += 1;
         self.topology += 1;
+        (self.meshed, self.rig_meshed) = (self.generation, self.generation);
         Ok(())
     }
 
@@ -459,6 +485,9 @@ impl Face {
             id: next_id(),
             rig,
             mesh,
+            meshed: 1,
+            rig_meshed: 1,
+            grid: None,
             target: Expression::neutral(),
             shown: Expression::neutral(),
             morph: None,
@@ -477,17 +506,66 @@ impl Face {
         }
     }
 
-    /// Puts `state` on the mesh; on an error the mesh stays.
+    /// Shows `state`: the rig blends its fit (the mesh follows when asked
+    /// for). On an error nothing changes.
     fn show(&mut self, state: &Expression) -> Result<(), ExprError> {
-        self.rig.update(state, &mut self.mesh)?;
+        self.rig.fit(state)?;
         self.shown = state.clone();
         self.generation += 1;
         Ok(())
     }
 
-    /// The mesh, for the renderer.
-    pub fn mesh_ref(&self) -> &Mesh {
+    /// The mesh of the shown state, made now if it is behind.
+    pub fn mesh_now(&mut self) -> &Mesh {
+        if self.meshed != self.generation {
+            self.remesh();
+        }
         &self.mesh
+    }
+
+    /// The rig, its mesher holding the shown state's mesh (whose curves
+    /// the overlays draw), and the mesh with it.
+    pub fn rig_now(&mut self) -> &Rig {
+        if self.rig_meshed != self.generation {
+            self.remesh();
+        }
+        &self.rig
+    }
+
+    fn remesh(&mut self) {
+        self.rig.mesh_fitted(&mut self.mesh);
+        (self.meshed, self.rig_meshed) = (self.generation, self.generation);
+    }
+
+    /// The mesh as last made: its triangles, texture coordinates and
+    /// shape are those of every state (only positions and normals follow
+    /// [`Face::mesh_now`]).
+    pub fn mesh_shape(&self) -> &Mesh {
+        &self.mesh
+    }
+
+    /// Brings the grid's tables, and the shown state's fit table in their
+    /// layout (`pde::grid`), up to date, for a view that evaluates the
+    /// surface on the GPU; [`Face::grid`] reads them.
+    pub fn grid_now(&mut self) -> Result<(), JsError> {
+        let grid = match &mut self.grid {
+            Some(grid) => grid,
+            None => {
+                let mesher = self.rig.mesher();
+                let plan = GridPlan::new(CURVES, SAMPLES, mesher.options(), mesher.mesh_options()).map_err(js_error)?;
+                self.grid.insert(Grid { plan, table: Vec::new(), written: 0 })
+            }
+        };
+        if grid.written != self.generation {
+            grid.plan.write_fit(self.rig.fitted(), &mut grid.table);
+            grid.written = self.generation;
+        }
+        Ok(())
+    }
+
+    /// The grid's tables and the fit table as [`Face::grid_now`] left them.
+    pub fn grid(&self) -> Option<(&GridTables, &[f32])> {
+        self.grid.as_ref().map(|g| (g.plan.tables(), &g.table[..]))
     }
 
     /// The rig, whose mesher made the mesh (for the overlays).

@@ -42,6 +42,10 @@ pub(super) struct Stage {
     pub(super) gpu: Rc<render::Gpu>,
     pub(super) backend: &'static str,
     pub(super) adapter_name: String,
+    /// Whether the surface can be evaluated on the GPU (float targets:
+    /// WebGL2 needs EXT_color_buffer_float); views fall back to the CPU
+    /// mesh where not.
+    pub(super) surface_path: bool,
     /// Textures by key, while a view shows them (a page has a few).
     textures: RefCell<Vec<(String, Weak<render::Texture>)>>,
     /// The first GPU error since a view last drew, from wgpu's callback
@@ -201,6 +205,7 @@ impl Gpu {
             caps.alpha_modes[0]
         };
         let samples = render::sample_count(&adapter, srgb);
+        let surface_path = render::surface::evaluates_on(&adapter);
         let gpu = Rc::new(render::Gpu::new(device, queue, srgb, samples));
         let config = surface_config(format, usage, alpha_mode, (1, 1));
         #[cfg(not(feature = "webgl"))]
@@ -229,6 +234,7 @@ impl Gpu {
             gpu,
             backend: if webgpu { "webgpu" } else { "webgl2" },
             adapter_name: info.name,
+            surface_path,
             textures: RefCell::new(Vec::new()),
             errors,
             loss,

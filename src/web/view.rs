@@ -16,7 +16,7 @@ use {wasm_bindgen::JsCast, web_sys::CanvasRenderingContext2d};
 use super::face::Face;
 use super::gpu::{err, Gpu, Stage};
 use crate::expr::{Overlay, OverlayOptions};
-use crate::render::{Bounds, Camera, Lines, MeshData, Renderer, Style};
+use crate::render::{Bounds, Camera, Lines, MeshData, Renderer, Style, SurfaceData};
 
 /// A canvas, the renderer drawing on it, and the camera.
 #[wasm_bindgen]
@@ -37,6 +37,24 @@ pub struct View {
     /// The lines over the face, and the face versions they were made for.
     overlay: Overlay,
     overlaid: Option<(u64, u64, u64)>,
+    path: Path,
+}
+
+/// How a view gets the surface's points: evaluated on the GPU
+/// from the fit (the default), or from the CPU mesh.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Path {
+    Gpu,
+    Cpu,
+}
+
+impl Path {
+    fn name(self) -> &'static str {
+        match self {
+            Path::Gpu => "gpu",
+            Path::Cpu => "cpu",
+        }
+    }
 }
 
 /// Where a view's frames go: on WebGPU the canvas's own context,
@@ -117,7 +135,6 @@ impl View {
         };
         Ok(View {
             renderer: Renderer::on(stage.gpu.clone()),
-            stage,
             target,
             size,
             camera: None,
@@ -127,6 +144,8 @@ impl View {
             uploaded: None,
             overlay: Overlay::default(),
             overlaid: None,
+            path: if stage.surface_path { Path::Gpu } else { Path::Cpu },
+            stage,
         })
     }
 
@@ -134,6 +153,34 @@ impl View {
     #[wasm_bindgen(getter)]
     pub fn backend(&self) -> String {
         self.stage.backend.to_string()
+    }
+
+    /// Where the surface's points come from: "gpu", evaluated in the vertex
+    /// shader from the state's fit (the default: an expression change
+    /// uploads the fit table alone), or "cpu", the CPU mesh uploaded whole.
+    #[wasm_bindgen(getter)]
+    pub fn path(&self) -> String {
+        self.path.name().to_string()
+    }
+
+    /// Sets [`path`](Self::path): "gpu" or "cpu". The next draw uploads
+    /// the face anew; the camera stays. An unknown name is an error and
+    /// the path stays. Where the GPU cannot evaluate the surface (WebGL2
+    /// without float targets) "gpu" keeps "cpu", and `path` says so.
+    #[wasm_bindgen(js_name = setPath)]
+    pub fn set_path(&mut self, name: &str) -> Result<(), JsError> {
+        let path = match name {
+            "gpu" if self.stage.surface_path => Path::Gpu,
+            "gpu" => Path::Cpu,
+            "cpu" => Path::Cpu,
+            _ => return Err(JsError::new(&format!("path: {name:?} is not \"gpu\" or \"cpu\""))),
+        };
+        if path != self.path {
+            self.path = path;
+            self.uploaded = None;
+            self.overlaid = None;
+        }
+        Ok(())
     }
 
     /// The adapter's name, as the browser reports it (may be empty).
@@ -265,15 +312,23 @@ impl View {
         self.breath = if lift.is_finite() { lift.clamp(-0.05, 0.05) } else { 0.0 };
     }
 
+    /// Uploads what changed in `face` since the last draw or prepare (its
+    /// fit table on the GPU path, its mesh on the CPU path, the overlay)
+    /// without drawing: the CPU's share of an expression change, for a
+    /// page to spread its work or to measure it. Refuses as `draw` does.
+    pub fn prepare(&mut self, face: &mut Face) -> Result<(), JsError> {
+        self.usable()?;
+        self.upload(face)?;
+        self.lay_over(face)
+    }
+
     /// Draws `face` (uploading its mesh, and its overlay, if they changed
     /// since the last draw).
     ///
     /// Once the GPU is lost it refuses, with a message starting
     /// "context-lost:", and touches nothing.
-    pub fn draw(&mut self, face: &Face) -> Result<(), JsError> {
-        self.usable()?;
-        self.upload(face)?;
-        self.lay_over(face)?;
+    pub fn draw(&mut self, face: &mut Face) -> Result<(), JsError> {
+        self.prepare(face)?;
         let mut camera = self.camera.expect("framed by upload");
         camera.target.y += self.breath * camera.framing * 0.3;
         let device = self.renderer.device().clone();
@@ -323,12 +378,15 @@ impl View {
     }
 
     /// Remakes the overlay's lines for a new face version or new options.
-    fn lay_over(&mut self, face: &Face) -> Result<(), JsError> {
+    fn lay_over(&mut self, face: &mut Face) -> Result<(), JsError> {
         let versions = face.versions();
         if self.overlaid == Some(versions) {
             return Ok(());
         }
-        self.overlay.update(face.rig(), face.shown(), face.mesh_ref());
+        if self.overlay.options().any() {
+            face.rig_now();
+        }
+        self.overlay.update(face.rig(), face.shown(), face.mesh_shape());
         let sets = self.overlay.sets();
         let lines: Vec<Lines> =
             sets.iter().map(|s| Lines { points: s.points, segments: s.segments, colour: s.colour }).collect();
@@ -343,34 +401,50 @@ impl View {
         camera.zoom(zoom);
     }
 
-    fn upload(&mut self, face: &Face) -> Result<(), JsError> {
+    fn upload(&mut self, face: &mut Face) -> Result<(), JsError> {
         let versions = face.versions();
         if self.uploaded == Some(versions) {
             return Ok(());
         }
-        let mesh = face.mesh_ref();
         let same_shape = self.uploaded.is_some_and(|(id, shape, _)| (id, shape) == (versions.0, versions.1));
-        if same_shape {
-            self.renderer.update_mesh(mesh.positions(), mesh.normals()).map_err(|e| err("the mesh", e))?;
-        } else {
-            let data = MeshData {
-                positions: mesh.positions(),
-                normals: mesh.normals(),
-                uvs: mesh.uvs(),
-                indices: mesh.indices(),
-            };
-            self.renderer.set_mesh(data).map_err(|e| err("the mesh", e))?;
-            if self.camera.is_none() || self.uploaded.is_some_and(|u| u.0 != versions.0) {
-                let bounds =
-                    Bounds::of(mesh.positions()).ok_or_else(|| JsError::new("the mesh has no finite points"))?;
-                // A new face keeps the angles and zoom the user had.
-                let aim = self
-                    .camera
-                    .map_or(self.pending, |c| (c.yaw.to_degrees(), c.pitch.to_degrees(), c.distance / c.framing));
-                let mut camera = Camera::framing(bounds);
-                Self::aim(&mut camera, aim);
-                self.camera = Some(camera);
+        match (self.path, same_shape) {
+            (Path::Gpu, shaped) => {
+                face.grid_now()?;
+                let (tables, fit) = face.grid().expect("made just above");
+                let drawn = if shaped {
+                    self.renderer.set_fit(fit)
+                } else {
+                    let mesh = face.mesh_shape();
+                    let surface = SurfaceData { grid: tables.into(), fit, uvs: mesh.uvs(), indices: mesh.indices() };
+                    self.renderer.set_surface(surface)
+                };
+                drawn.map_err(|e| err("the surface", e))?;
             }
+            (Path::Cpu, true) => {
+                let mesh = face.mesh_now();
+                self.renderer.update_mesh(mesh.positions(), mesh.normals()).map_err(|e| err("the mesh", e))?;
+            }
+            (Path::Cpu, false) => {
+                let mesh = face.mesh_now();
+                let data = MeshData {
+                    positions: mesh.positions(),
+                    normals: mesh.normals(),
+                    uvs: mesh.uvs(),
+                    indices: mesh.indices(),
+                };
+                self.renderer.set_mesh(data).map_err(|e| err("the mesh", e))?;
+            }
+        }
+        if !same_shape && (self.camera.is_none() || self.uploaded.is_some_and(|u| u.0 != versions.0)) {
+            let bounds =
+                Bounds::of(face.mesh_now().positions()).ok_or_else(|| JsError::new("the mesh has no finite points"))?;
+            // A new face keeps the angles and zoom the user had.
+            let aim = self
+                .camera
+                .map_or(self.pending, |c| (c.yaw.to_degrees(), c.pitch.to_degrees(), c.distance / c.framing));
+            let mut camera = Camera::framing(bounds);
+            Self::aim(&mut camera, aim);
+            self.camera = Some(camera);
         }
         self.uploaded = Some(versions);
         Ok(())

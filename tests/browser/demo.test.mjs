@@ -255,8 +255,14 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.equal(doc.images?.[0]?.mimeType, 'image/jpeg', 'james.jpg embedded');
     t.diagnostic(`glTF: ${glb.length} bytes, ${doc.accessors[0].count} vertices, ${doc.accessors[3].count / 3} triangles`);
 
-    // The readout shows medians once the face has drawn.
-    await page.waitForFunction(() => /update [\d.]+ ms · frame [\d.]+ ms/.test(document.getElementById('readout').textContent));
+    // The readout shows medians once the face has drawn and changed (each
+    // poll changes it again: the medians are over the last second), and
+    // the path the surface comes from.
+    await page.waitForFunction(() => {
+      const face = document.getElementById('face');
+      face.setExpression(face.face.expression === 'smile:0.2' ? 'smile:0.3' : 'smile:0.2');
+      return /update [\d.]+ ms · frame [\d.]+ ms .* from the gpu path/.test(document.getElementById('readout').textContent);
+    }, null, { polling: 200 });
     t.diagnostic(`readout: ${await page.locator('#readout').textContent()}`);
 
     // On a phone-sized viewport the face and the controls are both there.

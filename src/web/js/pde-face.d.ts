@@ -25,6 +25,7 @@ export interface PdeFaceAttributes {
   background?: string;
   overlay?: string;
   order?: '4' | '6' | 4 | 6;
+  path?: 'gpu' | 'cpu';
 }
 
 /** The details of the element's events. */
@@ -64,14 +65,22 @@ export declare class PdeFaceElement extends HTMLElement {
   overlay: string | null;
   /** The PDE's order: "6" (default: tangent-continuous joins) or "4" (the paper's configuration, a = 1, creased at the joins). */
   order: string | null;
+  /**
+   * Where the surface's points come from: "gpu" (default: the GPU evaluates
+   * the surface from the state's fit, so an expression change
+   * uploads about 32 KB) or "cpu" (the CPU mesh, uploaded whole).
+   */
+  path: string | null;
   /** The renderer in use once loaded. */
   readonly renderer: 'webgpu' | 'webgl2' | null;
+  /** The path drawing now, once loaded (a bad `path` attribute leaves it as it was). */
+  readonly pathInUse: 'gpu' | 'cpu' | null;
   readonly loaded: boolean;
   /** Frames drawn since the element was made; it changes only when a frame is drawn (wait on it, not on the clock). */
   readonly frames: number;
   /** Milliseconds per drawn frame: the median over the last second. */
   readonly frameTime: number;
-  /** Milliseconds per expression update (curves → coefficients → mesh): the median over the last second. */
+  /** Milliseconds per expression update (the rig's blend of fits, and its upload: the fit table on the GPU path, the mesh on the CPU path): the median over the last second. */
   readonly updateTime: number;
   /** The names `model` takes, once loaded. */
   readonly models: string[];

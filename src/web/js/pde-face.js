@@ -107,7 +107,7 @@ function styleSheet() {
 
 const ATTRIBUTES = [
   'src', 'model', 'expression', 'alt', 'camera-controls', 'auto-rotate', 'animate', 'loading', 'poster',
-  'backend', 'background', 'overlay', 'order',
+  'backend', 'background', 'overlay', 'order', 'path',
 ];
 const BOOLEAN = new Set(['camera-controls', 'auto-rotate', 'animate']);
 // Each attribute's property is its camelCase name, but for `animate`: every
@@ -153,7 +153,7 @@ export class PdeFaceElement extends ElementBase {
   #clock0 = performance.now();
   #frameTimes = []; // [when, ms] of recent draws
   #frames = 0; // frames drawn since the element was made
-  #updateTimes = []; // [when, ms] of recent expression updates (curves → mesh)
+  #updateTimes = []; // [when, ms] of recent expression updates (the blend of fits, and its upload)
 
   constructor() {
     super();
@@ -193,6 +193,11 @@ export class PdeFaceElement extends ElementBase {
     return this.#backend?.backend ?? null;
   }
 
+  /** The path drawing now ("gpu" or "cpu"; a bad `path` attribute leaves it as it was), once loaded. */
+  get pathInUse() {
+    return this.#view?.path ?? null;
+  }
+
   /** Whether the face has drawn its first frame. */
   get loaded() {
     return this.#loadedOnce;
@@ -211,7 +216,7 @@ export class PdeFaceElement extends ElementBase {
     return recentMedian(this.#frameTimes);
   }
 
-  /** Milliseconds per expression update (curves → coefficients → mesh), as `frameTime`. */
+  /** Milliseconds per expression update (the rig's blend of fits, and the fit table or mesh uploaded), as `frameTime`. */
   get updateTime() {
     return recentMedian(this.#updateTimes);
   }
@@ -296,6 +301,9 @@ export class PdeFaceElement extends ElementBase {
         break;
       case 'order':
         this.#applyOrder();
+        break;
+      case 'path':
+        this.#applyPath();
         break;
       default:
         this.#wake();
@@ -421,6 +429,7 @@ export class PdeFaceElement extends ElementBase {
     this.#fit();
     this.#applyBackground();
     this.#applyOverlay();
+    this.#applyPath();
     if (this.#face) await this.#showTexture(this.#textureUrl);
   }
 
@@ -602,6 +611,7 @@ export class PdeFaceElement extends ElementBase {
   #setShown(spec) {
     const t0 = performance.now();
     this.#face.setExpression(spec);
+    this.#prepare();
     record(this.#updateTimes, t0);
     this.#settle();
     this.#expressionChanged();
@@ -632,6 +642,22 @@ export class PdeFaceElement extends ElementBase {
     if (!this.#view) return;
     try {
       this.#view.setOverlay(this.getAttribute('overlay') ?? '');
+    } catch (e) {
+      this.#report('attribute', e);
+    }
+    this.#dirty = true;
+    this.#wake();
+  }
+
+  /**
+   * The `path` attribute on the view: "gpu" (or none) evaluates the surface
+   * on the GPU from the state's fit, "cpu" draws the CPU mesh. A
+   * bad value is reported and the path drawn stays.
+   */
+  #applyPath() {
+    if (!this.#view) return;
+    try {
+      this.#view.setPath((this.getAttribute('path') ?? 'gpu').trim());
     } catch (e) {
       this.#report('attribute', e);
     }
@@ -737,6 +763,7 @@ export class PdeFaceElement extends ElementBase {
     try {
       const t0 = performance.now();
       if (this.#face.tick(now)) {
+        this.#prepare();
         record(this.#updateTimes, t0);
         this.#dirty = true;
       }
@@ -761,14 +788,27 @@ export class PdeFaceElement extends ElementBase {
     if (idle || this.#face.animating || this.hasAttribute('auto-rotate')) this.#wake();
   }
 
+  /** Uploads a changed state (the fit table, or the mesh on the CPU path), so that an update's time counts it. */
+  #prepare() {
+    try {
+      this.#view?.prepare(this.#face);
+    } catch (e) {
+      this.#renderFailed(e);
+    }
+  }
+
+  #renderFailed(e) {
+    const type = typeOf(e, 'render');
+    if (type === 'context-lost') this[GPU_LOST](this.#gpu, e.message);
+    else this.#report(type, e);
+  }
+
   #draw() {
     const t0 = performance.now();
     try {
       this.#view.draw(this.#face);
     } catch (e) {
-      const type = typeOf(e, 'render');
-      if (type === 'context-lost') this[GPU_LOST](this.#gpu, e.message);
-      else this.#report(type, e);
+      this.#renderFailed(e);
       return;
     }
     this.#dirty = false;

@@ -130,6 +130,12 @@ export declare class View {
   setTextured(on: boolean): void;
   /** Lines over the face: any of "curves" (the 28 generating curves; those the expression moves in orange), "patches", "wireframe"; "" for none. Throws for an unknown name. */
   setOverlay(names: string): void;
+  /** Where the surface's points come from: "gpu" (default: evaluated on the GPU from the state's fit) or "cpu" (the CPU mesh). */
+  readonly path: 'gpu' | 'cpu';
+  /** Sets `path`; the next draw uploads the face anew, the camera stays. Throws on another name, and the path stays. */
+  setPath(path: 'gpu' | 'cpu'): void;
+  /** Uploads what changed in `face` since the last draw (its fit table, or its mesh on the CPU path) without drawing: the CPU's share of an expression change. */
+  prepare(face: Face): void;
   orbit(yaw: number, pitch: number): void;
   zoom(factor: number): void;
   setCamera(yawDeg: number, pitchDeg: number, zoom: number): void;

@@ -2,7 +2,7 @@
 // state as benches/update.rs ("expression re-solve" and "expression blend").
 export const STATE = 'smile:0.8, au2-left:0.5, blink:0.3';
 
-function median(values) {
+export function median(values) {
   const v = [...values].sort((a, b) => a - b);
   return v[v.length >> 1];
 }
@@ -30,7 +30,13 @@ export function measure(Face) {
   return {
     // Curves → Fourier coefficients → mesh (the solver route).
     resolve_us: time(() => face.solve()),
-    // A change of weights alone: the rig blends precomputed fits (includes parsing the string).
+    // A change of weights alone: the rig blends precomputed fits (includes
+    // parsing the string). The mesh is not made until something asks.
     blend_us: time(() => face.setExpression(STATE)),
+    // The same, then the mesh (copied out to JS, as a user reading it would).
+    blend_mesh_us: time(() => {
+      face.setExpression(STATE);
+      face.positions();
+    }),
   };
 }
