@@ -148,13 +148,34 @@ fn longest_tangent2(s: u32) -> f32 {
     return longest;
 }
 
+// An upper bound of |T(v)| over every v for source s, from its fit alone:
+// |a_0| + Σ_n (|a_n| + |b_n|) + 1.25 max_m |r_m| (a uniform Catmull–Rom
+// stencil's weights sum, in absolute value, to 1 + s − s², at most 1.25),
+// with a margin for f32 rounding: so that a join row's X_u needs the row's
+// longest tangent (`longest_tangent2`, a loop over the row) only where it
+// is short against this bound.
+fn tangent_bound(s: u32) -> f32 {
+    var bound = length(fit_entry(0u, s));
+    for (var n = 1u; n <= 2u * grid.modes; n++) {
+        bound += length(fit_entry(n, s));
+    }
+    var residual = 0.0;
+    let samples = textureDimensions(fit).x - 2u * grid.modes - 1u;
+    for (var m = 0u; m < samples; m++) {
+        residual = max(residual, length(fit_entry(2u * grid.modes + 1u + m, s)));
+    }
+    return (bound + 1.25 * residual) * 1.001;
+}
+
 // Patch p's unit normal at its grid point (i, j), `point` being surface_at(p, i, j).
 fn patch_normal(p: u32, i: u32, j: u32, point: SurfacePoint) -> vec3<f32> {
     let last = grid.nu - 1u;
     if grid.conditions > 4u && grid.nu > 2u && (i == 0u || i == last) {
         let tangent = grid.curves + p + select(0u, 1u, i == last);
-        let limit = longest_tangent2(tangent) * grid.vanishing * grid.vanishing;
-        if dot(point.du, point.du) <= limit {
+        let du2 = dot(point.du, point.du);
+        let fraction2 = grid.vanishing * grid.vanishing;
+        let bound = tangent_bound(tangent);
+        if du2 <= bound * bound * fraction2 && du2 <= longest_tangent2(tangent) * fraction2 {
             let inner = surface_at(p, select(1u, last - 1u, i == last), j);
             return unit(cross(inner.dv, inner.du));
         }

@@ -8,8 +8,11 @@ import { controlsOf } from '../meaning.js';
 
 const el = document.getElementById('face');
 const out = document.getElementById('result');
-const backend = new URLSearchParams(location.search).get('backend');
+const params = new URLSearchParams(location.search);
+const backend = params.get('backend');
 if (backend) el.setAttribute('backend', backend);
+// ?path=cpu measures the CPU mesh's path instead of the default GPU one.
+if (params.get('path')) el.setAttribute('path', params.get('path'));
 await import('../node_modules/pde-face/pde-face.js');
 
 // The two expressions the frames alternate between.
@@ -101,7 +104,7 @@ async function run() {
   const material = new THREE.MeshStandardMaterial({ color: 0xd9a88c, roughness: 0.6 });
 
   const lines = [
-    `pde-face ${el.renderer} vs three.js r${THREE.REVISION} WebGL2 (${controls.length} morph targets); medians over ${FRAMES} frames, ms:`,
+    `pde-face ${el.renderer} (the ${el.pathInUse} path) vs three.js r${THREE.REVISION} WebGL2 (${controls.length} morph targets); medians over ${FRAMES} frames, ms:`,
     'work = the update and draw calls; frame = the interval between frames; ratio = ours / three.js per frame;',
     'finished = each frame read back (1 pixel through a 2D canvas), which waits for the GPU, for both',
   ];
