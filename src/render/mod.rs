@@ -121,7 +121,7 @@ pub struct SurfaceData<'a> {
 impl SurfaceData<'_> {
     /// Vertices of the welded grid.
     pub fn vertices(&self) -> usize {
-        (self.grid.patches * (self.grid.nu.max(1) - 1) + 1) * self.grid.nv
+        self.grid.rows() * self.grid.nv
     }
 
     /// Checks the tables' shapes, one texture coordinate per vertex and the
@@ -446,7 +446,7 @@ impl Renderer {
     pub fn set_surface(&mut self, surface: SurfaceData<'_>) -> Result<(), RenderError> {
         surface.validate()?;
         let pipelines = self.gpu.surface();
-        let tables = SurfaceTextures::new(&self.gpu.device, &self.gpu.queue, &surface.grid, &pipelines.tables)?;
+        let mut tables = SurfaceTextures::new(&self.gpu.device, &self.gpu.queue, &surface.grid, &pipelines.tables)?;
         tables.set_fit(&self.gpu.queue, surface.fit)?;
         let evaluated = EvaluatedSurface::new(&self.gpu.device, &surface.grid, &pipelines.evaluated)?;
         let surface_on_gpu = GpuSurface { tables, evaluated, stale: true };
@@ -469,11 +469,6 @@ impl Renderer {
                 Err(RenderError::Drawing { drawing, call: "set_fit" })
             }
         }
-    }
-
-    /// Whether the mesh being drawn is a surface evaluated on the GPU.
-    pub fn draws_surface(&self) -> bool {
-        matches!(self.mesh.as_ref().map(|m| &m.source), Some(Source::Surface(_)))
     }
 
     fn set_geometry(&mut self, source: Source, uvs: &[[f32; 2]], indices: &[u32]) {

@@ -50,6 +50,11 @@ impl SurfaceGrid<'_> {
         self.curves() + if self.conditions > 4 { self.patches + 1 } else { 0 }
     }
 
+    /// Rows of the welded grid, each shared row once: `P (nu − 1) + 1`.
+    pub fn rows(&self) -> usize {
+        self.patches * (self.nu.max(1) - 1) + 1
+    }
+
     /// Entries per source in the fit table: the mean, `a_n`, `b_n`, the residuals.
     pub fn fit_entries(&self) -> usize {
         2 * self.modes + 1 + self.samples
@@ -104,7 +109,8 @@ pub struct SurfaceTextures {
     uniform: wgpu::Buffer,
     fit_size: (u32, u32),
     bind_group: wgpu::BindGroup,
-    points: usize,
+    /// The fit as texels, kept between states: a state's upload allocates nothing.
+    texels: Vec<[f32; 4]>,
 }
 
 impl SurfaceTextures {
@@ -167,13 +173,12 @@ impl SurfaceTextures {
             layout,
             entries: &entries,
         });
-        let points = grid.patches * nu * nv;
-        Ok(Self { textures, uniform: buffer, fit_size, bind_group, points })
+        Ok(Self { textures, uniform: buffer, fit_size, bind_group, texels: Vec::new() })
     }
 
     /// Writes a state's fit table (`pde::GridPlan::write_fit`'s layout:
     /// per source its entries, each x, y, z).
-    pub fn set_fit(&self, queue: &wgpu::Queue, fit: &[f32]) -> Result<(), RenderError> {
+    pub fn set_fit(&mut self, queue: &wgpu::Queue, fit: &[f32]) -> Result<(), RenderError> {
         let (width, height) = self.fit_size;
         let expected = 3 * width as usize * height as usize;
         if fit.len() != expected {
@@ -182,18 +187,14 @@ impl SurfaceTextures {
         if let Some(at) = fit.iter().position(|x| !x.is_finite()) {
             return Err(RenderError::Tables(format!("the fit table's number {at} is not finite")));
         }
-        let texels: Vec<[f32; 4]> = fit.chunks_exact(3).map(|p| [p[0], p[1], p[2], 0.0]).collect();
-        write_texels(queue, &self.textures[3], (width, height), &texels);
+        self.texels.clear();
+        self.texels.extend(fit.chunks_exact(3).map(|p| [p[0], p[1], p[2], 0.0]));
+        write_texels(queue, &self.textures[3], (width, height), &self.texels);
         Ok(())
     }
 
     pub fn bind_group(&self) -> &wgpu::BindGroup {
         &self.bind_group
-    }
-
-    /// Grid points: patches × nu × nv.
-    pub fn points(&self) -> usize {
-        self.points
     }
 }
 
@@ -283,7 +284,7 @@ impl EvaluatedSurface {
         grid: &SurfaceGrid<'_>,
         layout: &wgpu::BindGroupLayout,
     ) -> Result<Self, RenderError> {
-        let (width, height) = (grid.nv as u32, (grid.patches * (grid.nu - 1) + 1) as u32);
+        let (width, height) = (grid.nv as u32, grid.rows() as u32);
         let max = device.limits().max_texture_dimension_2d;
         if width > max || height > max {
             return Err(RenderError::TextureSize { width, height, max });
@@ -395,11 +396,11 @@ pub fn evaluate(
     what: Evaluated,
 ) -> Result<Vec<[[f32; 3]; 3]>, RenderError> {
     let tables = tables_layout(device, wgpu::ShaderStages::COMPUTE);
-    let textures = SurfaceTextures::new(device, queue, grid, &tables)?;
+    let mut textures = SurfaceTextures::new(device, queue, grid, &tables)?;
     textures.set_fit(queue, fit)?;
     let (entry, count) = match what {
-        Evaluated::GridPoints => ("cs_evaluate", textures.points()),
-        Evaluated::Vertices => ("cs_welded", (grid.patches * (grid.nu - 1) + 1) * grid.nv),
+        Evaluated::GridPoints => ("cs_evaluate", grid.patches * grid.nu * grid.nv),
+        Evaluated::Vertices => ("cs_welded", grid.rows() * grid.nv),
     };
     let source = format!("{SURFACE_WGSL}\n{}", include_str!("surface_compute.wgsl"));
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {

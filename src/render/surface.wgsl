@@ -1,7 +1,7 @@
 // The surface of `pde::grid`'s sum (see src/pde/grid.rs), evaluated from
 // its tables and a state's fit, every table a texture read by textureLoad
-// alone, so that a vertex shader can read them on WebGL2 too (no storage
-// buffers there). At grid point (patch p, row i, column j), over patch p's
+// alone (no storage buffers, so WebGL2 runs it as WebGPU does; the
+// evaluation pass reads them in its fragment stage). At grid point (patch p, row i, column j), over patch p's
 // conditions l and the groups g of u-functions (0 mode 0, n = 1..N mode n,
 // N + 1 the remainder):
 //
