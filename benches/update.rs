@@ -5,8 +5,8 @@
 //!
 //! And one expression change on james, both ways (issue 4): moving the curves
 //! and re-solving, against blending the rig's precomputed fits; and the
-//! change as a GPU reader of the surface would take it (issue 19): the
-//! blend of fits and its fit table, no mesh.
+//! change as a GPU reader of the surface takes it (issue 19): the check
+//! of the moved curves and the rig's blend of fit tables, no fit, no mesh.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use pde_face::expr::{Expression, Rig};
@@ -46,9 +46,11 @@ fn expression(c: &mut Criterion) {
         c.bench_function(&format!("expression blend order {order} 31x41"), |b| {
             b.iter(|| rig.update(&state, &mut mesh).unwrap())
         });
-        let (mut grid, mut table) = (GridPlan::new(CURVES, SAMPLES, &options, &mesh_options).unwrap(), Vec::new());
+        let mut grid = GridPlan::new(CURVES, SAMPLES, &options, &mesh_options).unwrap();
+        let (tables, mut table) = (rig.tables(&mut grid), Vec::new());
+        c.bench_function(&format!("expression check order {order} 31x41"), |b| b.iter(|| rig.check(&state).unwrap()));
         c.bench_function(&format!("expression fit table order {order} 31x41"), |b| {
-            b.iter(|| grid.write_fit(rig.fit(&state).unwrap(), &mut table))
+            b.iter(|| tables.blend(&rig.check(&state).unwrap(), &mut table))
         });
         c.bench_function(&format!("rig new order {order}"), |b| {
             b.iter(|| Rig::new(&james, &options, &mesh_options).unwrap())

@@ -6,7 +6,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use glam::DVec3;
 use pde_face::face::{self, analytic_test_face, FaceMesher, CURVES, SAMPLES};
-use pde_face::pde::{sample_parameter, GridPlan, GridTables, Mesh, MeshOptions, SolverOptions, Tangents};
+use pde_face::pde::{sample_parameter, GridPlan, GridTables, Mesh, MeshOptions, SolverOptions, Tangents, ENTRY_FLOATS};
 
 /// Where curve j (from 0) is met: its patch and u-knot.
 fn patch_and_u(j: usize) -> (usize, f64) {
@@ -198,7 +198,7 @@ fn from_tables(t: &GridTables, fit: &[f32], (p, i, j): (usize, usize, usize), dr
     let mut out = [DVec3::ZERO; 3];
     for l in 0..t.conditions {
         let source = &fit[t.source(p, l) * stride..][..stride];
-        let row = |r: usize| DVec3::from_array(std::array::from_fn(|a| source[3 * r + a] as f64));
+        let row = |r: usize| DVec3::from_array(std::array::from_fn(|a| source[ENTRY_FLOATS * r + a] as f64));
         for g in (0..modes + 2).filter(|&g| Some(g) != drop) {
             let at = ((g * t.conditions + l) * t.nu + i) * 2;
             let (b, db) = (t.u[at] as f64, t.u[at + 1] as f64);
@@ -242,6 +242,7 @@ fn the_grid_tables_and_a_fit_table_give_the_mesh() {
             plan.write_fit(&fit, &mut table);
             let t = plan.tables();
             assert_eq!(table.len(), t.sources() * t.fit_stride());
+            assert!(table.chunks_exact(ENTRY_FLOATS).all(|e| e[3] == 0.0), "each entry's fourth float is a zero");
             let (mut far, mut turn, mut broken) = (0.0f64, 0.0f64, 0.0f64);
             for p in 0..t.patches {
                 for i in 0..t.nu {

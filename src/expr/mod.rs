@@ -30,7 +30,7 @@ pub use facs::{facs_letter, ActionUnit, Design, Sides, ACTION_UNITS, FACS_LETTER
 pub use names::{arkit_names, Name, Source};
 pub use overlay::{colours, LineSet, Overlay, OverlayOptions};
 pub use paper::{brow_raise, mouth_open, smile_or_frown, zero, Displacement};
-pub use rig::Rig;
+pub use rig::{Rig, TableRig, Weights};
 
 /// Why an expression string or state was refused.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -375,8 +375,8 @@ pub(crate) mod tests {
     use glam::DVec3;
 
     use super::*;
-    use crate::face::{self, ModelMeta};
-    use crate::pde::{MeshOptions, SolverOptions};
+    use crate::face::{self, ModelMeta, CURVES, SAMPLES};
+    use crate::pde::{GridPlan, MeshOptions, SolverOptions};
 
     /// A face of straight lines: point i of curve j at `((i − 12) + 0.1 j,
     /// j, 10 + 0.02 j)` (tilted back a little: a model is never flat).
@@ -555,6 +555,35 @@ pub(crate) mod tests {
         let err = rig.update(&Expression::parse("paper-frown").unwrap(), &mut mesh).unwrap_err();
         assert!(matches!(err, ExprError::Invalid(_)));
         assert_eq!(mesh, before);
+    }
+
+    /// Issue 19: a state's fit table blended from the rig's tables is the
+    /// table of the blended fit, to f32 rounding of the face's size, at
+    /// both orders (the sixth's tangent sources included).
+    #[test]
+    fn blending_tables_equals_the_table_of_the_blended_fit() {
+        let james = face::builtin("james").unwrap();
+        let mesh_options = MeshOptions::default();
+        let tolerance = 8.0 * f32::EPSILON * james.size() as f32;
+        for options in [SolverOptions::default(), SolverOptions::paper()] {
+            let mut rig = Rig::new(&james, &options, &mesh_options).unwrap();
+            let mut plan = GridPlan::new(CURVES, SAMPLES, &options, &mesh_options).unwrap();
+            let tables = rig.tables(&mut plan);
+            let (mut want, mut got, mut neutral) = (Vec::new(), Vec::new(), Vec::new());
+            tables.blend(&rig.check(&Expression::neutral()).unwrap(), &mut neutral);
+            for text in ["", "smile:0.8, au2-left:0.5, blink", "surprise", "paper-mouth-open:0.6", "fear"] {
+                let weights = rig.check(&Expression::parse(text).unwrap()).unwrap();
+                plan.write_fit(rig.fit_checked(&weights), &mut want);
+                tables.blend(&weights, &mut got);
+                assert_eq!(got.len(), want.len());
+                let miss = got.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0, f32::max);
+                assert!(miss <= tolerance, "{:?} {text:?}: off by {miss} (tolerance {tolerance})", options.order);
+                if !text.is_empty() {
+                    let moved = got.iter().zip(&neutral).filter(|(a, b)| a != b).count();
+                    assert!(moved > 0, "{text:?} moves the table");
+                }
+            }
+        }
     }
 
     #[test]

@@ -3,7 +3,7 @@
 
 use crate::expr::{add_scaled, moved, zero, Control, Displacement, ExprError, Expression};
 use crate::face::{FaceModel, CURVES, SAMPLES};
-use crate::pde::{CurveFit, Mesh, MeshOptions, Mesher, SolveError, SolverOptions, SparseFit};
+use crate::pde::{CurveFit, GridPlan, Mesh, MeshOptions, Mesher, SolveError, SolverOptions, SparseFit, SparseTable};
 
 /// A neutral face with, for each control c, its displacement `D_c` and the
 /// fit of that displacement `ΔF_c = F(neutral + D_c) − F(neutral)`.
@@ -95,28 +95,75 @@ impl Rig {
         Ok(())
     }
 
-    /// The fit the last [`Rig::fit`], [`Rig::update`] or [`Rig::mesh`]
-    /// blended (the neutral fit before any).
-    pub fn fitted(&self) -> &CurveFit {
-        &self.blend
-    }
-
-    /// Meshes [`Rig::fitted`] into `mesh` (one of this rig's shape): a
-    /// state's mesh made later than its fit, when it is asked for.
+    /// Meshes the fit the last [`Rig::fit`], [`Rig::fit_checked`],
+    /// [`Rig::update`] or [`Rig::mesh`] blended (the neutral fit before
+    /// any) into `mesh` (one of this rig's shape): a state's mesh made
+    /// later than its fit, when it is asked for.
     pub fn mesh_fitted(&mut self, mesh: &mut Mesh) {
         self.mesher.update_fitted(&self.blend, mesh).expect("the rig's fits match its mesher");
     }
 
     /// The fit of the face in `state`: the neutral fit plus each active
-    /// control's fit delta times its weight, which is all of an expression
-    /// change that a [`GridPlan`](crate::pde::GridPlan)'s reader needs.
+    /// control's fit delta times its weight.
     pub fn fit(&mut self, state: &Expression) -> Result<&CurveFit, ExprError> {
+        let weights = self.check(state)?;
+        Ok(self.fit_checked(&weights))
+    }
+
+    /// The control weights of `state`, once the face in it is checked as
+    /// [`Rig::face`] checks it: all that [`Rig::fit_checked`] and
+    /// [`TableRig::blend`] need, so a caller may check a state now and
+    /// blend later.
+    pub fn check(&self, state: &Expression) -> Result<Weights, ExprError> {
         let weights = state.weights();
         self.face_of(&weights)?;
+        Ok(Weights(weights))
+    }
+
+    /// [`Rig::fit`] of a state already checked.
+    pub fn fit_checked(&mut self, weights: &Weights) -> &CurveFit {
         self.blend.assign(&self.neutral_fit);
-        for &(control, w) in &weights {
+        for &(control, w) in &weights.0 {
             self.blend.add_sparse(w, &self.deltas[control.index()]);
         }
-        Ok(&self.blend)
+        &self.blend
+    }
+
+    /// The rig's fits as fit tables of `plan`'s grid: what a reader of the
+    /// grid (a shader) takes from a state, blended without the fits.
+    ///
+    /// # Panics
+    /// If `plan` is not planned for this rig's chain and options.
+    pub fn tables(&self, plan: &mut GridPlan) -> TableRig {
+        let mut neutral = Vec::new();
+        plan.write_fit(&self.neutral_fit, &mut neutral);
+        let deltas = self.deltas.iter().map(|d| plan.sparse_table(&d.dense())).collect();
+        TableRig { neutral, deltas }
+    }
+}
+
+/// A state's control weights, from [`Rig::check`] (so its face was checked).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Weights(Vec<(Control, f64)>);
+
+/// A [`Rig`] as fit tables of one grid ([`GridPlan::write_fit`]'s layout):
+/// the neutral table `T_0` and each control's `T_c`, the table of its fit
+/// delta. The table is linear in the fit, so a state's is
+/// `T_0 + Σ_c w_c T_c`, which is [`GridPlan::write_fit`] of
+/// [`Rig::fit`] to f32 rounding, with no fit blended and no tangents
+/// combined.
+#[derive(Clone, Debug)]
+pub struct TableRig {
+    neutral: Vec<f32>,
+    deltas: Vec<SparseTable>,
+}
+
+impl TableRig {
+    /// The fit table of a checked state into `out`, reusing its storage.
+    pub fn blend(&self, weights: &Weights, out: &mut Vec<f32>) {
+        out.clone_from(&self.neutral);
+        for &(control, w) in &weights.0 {
+            self.deltas[control.index()].add_to(w as f32, out);
+        }
     }
 }

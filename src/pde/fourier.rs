@@ -367,6 +367,21 @@ impl SparseFit {
     pub fn curves(&self) -> &[usize] {
         &self.curves
     }
+
+    /// The whole fit it was made from (its left-out curves zero).
+    pub fn dense(&self) -> CurveFit {
+        let (curves, samples, modes) = self.shape;
+        let width = 3 * curves;
+        let mut fit = CurveFit {
+            curves,
+            samples,
+            modes,
+            coefficients: vec![0.0; (2 * modes + 1) * width],
+            residual: vec![0.0; samples * width],
+        };
+        fit.add_sparse(1.0, self);
+        fit
+    }
 }
 
 /// The discrete Fourier transform of closed curves of `S` samples, truncated

@@ -22,11 +22,13 @@
 //! normalised sum of both patches' normals; at sixth order, where `X_u`
 //! vanishes on a join row, the next row's normal inside the patch).
 
-use glam::DVec3;
-
 use crate::pde::fourier::CurveFit;
 use crate::pde::spline::Stencil;
 use crate::pde::{MeshOptions, SolveError, SolverOptions, TangentPlan, UBasis, CURVES_PER_PATCH};
+
+/// Floats per entry of a fit table: x, y, z and a zero, so that the table
+/// is whole 4-vectors, which a reader may take as they are.
+pub const ENTRY_FLOATS: usize = 4;
 
 /// The fixed tables of one grid, f32, each in the layout its field says.
 #[derive(Clone, Debug, PartialEq)]
@@ -75,10 +77,11 @@ impl GridTables {
         }
     }
 
-    /// Floats per source in a fit table: `3 (2N + 1)` coefficients, then
-    /// `3 S` residuals (see [`GridPlan::write_fit`]).
+    /// Floats per source in a fit table: `2N + 1` coefficients, then `S`
+    /// residuals, each an entry of [`ENTRY_FLOATS`] (see
+    /// [`GridPlan::write_fit`]).
     pub fn fit_stride(&self) -> usize {
-        3 * (2 * self.modes + 1 + self.samples)
+        ENTRY_FLOATS * (2 * self.modes + 1 + self.samples)
     }
 }
 
@@ -138,10 +141,11 @@ impl GridPlan {
     /// The fit table of a state from its curves' `fit` (from
     /// [`Mesher::fit`](crate::pde::Mesher::fit), or a blend of fits), into
     /// `out`, reusing its storage: source s (see [`GridTables::source`]) at
-    /// `s · stride` ([`GridTables::fit_stride`]), then its mean at `+ axis`,
-    /// `a_n` at `+ 3n + axis`, `b_n` at `+ 3 (N + n) + axis`, and the
-    /// residual of sample m at `+ 3 (2N + 1 + m) + axis`. At sixth order the
-    /// tangents' fit is the [`TangentPlan`]'s combination of the curves'.
+    /// `s · stride` ([`GridTables::fit_stride`]), then its entries of
+    /// [`ENTRY_FLOATS`] each (x, y, z and a zero): entry 0 the mean, n
+    /// `a_n`, N + n `b_n` and 2N + 1 + m the residual of sample m. At sixth
+    /// order the tangents' fit is the [`TangentPlan`]'s combination of the
+    /// curves'.
     ///
     /// # Panics
     /// If `fit` is not of the planned chain's shape.
@@ -158,6 +162,55 @@ impl GridPlan {
             write_sources(&self.tangent_fit, out);
         }
     }
+
+    /// The fit table of `fit` as [`GridPlan::write_fit`] writes it, with
+    /// its all-zero sources left out: for the fit of a displacement, whose
+    /// table a state adds with its weight (the tangents' sources are
+    /// combinations of every curve, so they are mostly kept).
+    ///
+    /// # Panics
+    /// As [`GridPlan::write_fit`].
+    pub fn sparse_table(&mut self, fit: &CurveFit) -> SparseTable {
+        let mut table = Vec::new();
+        self.write_fit(fit, &mut table);
+        let stride = self.tables.fit_stride();
+        let sources: Vec<usize> =
+            (0..self.tables.sources()).filter(|&s| table[s * stride..][..stride].iter().any(|&x| x != 0.0)).collect();
+        let values = sources.iter().flat_map(|&s| &table[s * stride..][..stride]).copied().collect();
+        SparseTable { stride, sources, values }
+    }
+}
+
+/// A fit table kept only for the sources it does not leave at zero (see
+/// [`GridPlan::sparse_table`]): what a rig keeps per control, most of which
+/// move a few curves. The table is linear in the fit, so a state's table is
+/// the neutral table plus `Σ_c w_c T_c` over its controls' tables `T_c`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SparseTable {
+    stride: usize,
+    /// The sources kept, ascending.
+    sources: Vec<usize>,
+    /// Their entries, one stride each, in the order of `sources`.
+    values: Vec<f32>,
+}
+
+impl SparseTable {
+    /// The sources it holds (the others are zero).
+    pub fn sources(&self) -> &[usize] {
+        &self.sources
+    }
+
+    /// `table += t · self`, for a whole table of the same grid.
+    ///
+    /// # Panics
+    /// If `table` is too short for a source this holds.
+    pub fn add_to(&self, t: f32, table: &mut [f32]) {
+        for (&s, values) in self.sources.iter().zip(self.values.chunks_exact(self.stride)) {
+            for (a, b) in table[s * self.stride..][..self.stride].iter_mut().zip(values) {
+                *a += t * b;
+            }
+        }
+    }
 }
 
 /// Appends each curve of `fit` as a source of the fit table (no allocation
@@ -165,12 +218,12 @@ impl GridPlan {
 fn write_sources(fit: &CurveFit, out: &mut Vec<f32>) {
     let (modes, width, residual) = (fit.modes(), 3 * fit.curves(), fit.residual_rows());
     for c in 0..fit.curves() {
-        let mut push = |p: DVec3| out.extend(p.to_array().map(|x| x as f32));
-        push(fit.mean(c));
-        (1..=modes).for_each(|n| push(fit.mode(c, n).0));
-        (1..=modes).for_each(|n| push(fit.mode(c, n).1));
+        let mut push = |p: &[f64]| out.extend([p[0] as f32, p[1] as f32, p[2] as f32, 0.0]);
+        push(&fit.mean(c).to_array());
+        (1..=modes).for_each(|n| push(&fit.mode(c, n).0.to_array()));
+        (1..=modes).for_each(|n| push(&fit.mode(c, n).1.to_array()));
         for m in 0..fit.samples() {
-            out.extend(residual[m * width + 3 * c..][..3].iter().map(|&x| x as f32));
+            push(&residual[m * width + 3 * c..][..3]);
         }
     }
 }

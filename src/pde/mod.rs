@@ -37,7 +37,7 @@ pub use fourier::{
 };
 #[cfg(feature = "gltf-export")]
 pub use glb::{write_glb, GlbTexture, GltfError, MeshArrays};
-pub use grid::{GridPlan, GridTables};
+pub use grid::{GridPlan, GridTables, SparseTable, ENTRY_FLOATS};
 pub use mesh::{push_run, Mesh, Mesher, VANISHING_TANGENT};
 pub use options::{
     MeshOptions, Order, SolverOptions, Tangents, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV, DEFAULT_ORDER,

@@ -136,8 +136,8 @@ impl SurfaceData<'_> {
     }
 }
 
-/// Encodes the pass that evaluates `surface`'s fit at every vertex into its
-/// targets (`surface_evaluate.wgsl`).
+/// Encodes the copy of `surface`'s fit into its texture and the pass that
+/// evaluates it at every vertex into its targets (`surface_evaluate.wgsl`).
 fn evaluate(encoder: &mut wgpu::CommandEncoder, pipelines: &gpu::SurfacePipelines, surface: &GpuSurface) {
     let target = |view| {
         Some(wgpu::RenderPassColorAttachment {
@@ -147,6 +147,7 @@ fn evaluate(encoder: &mut wgpu::CommandEncoder, pipelines: &gpu::SurfacePipeline
             ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT), store: wgpu::StoreOp::Store },
         })
     };
+    surface.tables.copy_fit(encoder);
     let [positions, normals] = &surface.evaluated.views;
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("pde-face surface evaluation"),

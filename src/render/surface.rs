@@ -5,7 +5,9 @@
 //!
 //! Every table is an `Rgba32Float` texture read by `textureLoad` (no
 //! storage buffers, so WebGL2 runs it as WebGPU does). Once per grid the
-//! tables go up; per state, only the fit. A state is evaluated once, by a
+//! tables go up; per state, only the fit: one buffer write, copied into the
+//! fit's texture by the GPU before the state is evaluated (in Chromium a
+//! 32 KB `writeBuffer` costs the CPU a third of a `writeTexture`). A state is evaluated once, by a
 //! render pass (`surface_evaluate.wgsl`) that writes every welded vertex's
 //! position and normal into an [`EvaluatedSurface`], which the face's vertex
 //! shader reads: a frame that changes no state evaluates nothing, and the
@@ -98,8 +100,14 @@ struct GridUniform {
     conditions: u32,
     curves: u32,
     vanishing: f32,
-    pad: u32,
+    entries: u32,
 }
+
+/// Texels per row of the fit's texture, which holds the fit table's entries
+/// one after another (entry k of the table at `(k mod W, k div W)`), so
+/// that a row is 1 KiB, a whole number of the copy's row alignment.
+pub const FIT_WIDTH: u32 = 64;
+const _: () = assert!((FIT_WIDTH * 16).is_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT));
 
 /// A grid's tables on the GPU, and the fit texture a state writes: bind
 /// group 0 of `surface.wgsl`.
@@ -107,10 +115,12 @@ pub struct SurfaceTextures {
     /// The u table, the v table, the stencils and the fit.
     textures: [wgpu::Texture; 4],
     uniform: wgpu::Buffer,
-    fit_size: (u32, u32),
+    /// Floats in a fit table, and the fit texture's rows.
+    fit_floats: usize,
+    fit_rows: u32,
+    /// Where a state's fit table goes up, for [`SurfaceTextures::copy_fit`].
+    fit_upload: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
-    /// The fit as texels, kept between states: a state's upload allocates nothing.
-    texels: Vec<[f32; 4]>,
 }
 
 impl SurfaceTextures {
@@ -140,8 +150,15 @@ impl SurfaceTextures {
         let u = float_texture(device, queue, "pde-face u table", (nu, groups * grid.conditions), &u)?;
         let v = float_texture(device, queue, "pde-face v table", (nv, modes), &v)?;
         let stencils = float_texture(device, queue, "pde-face stencils", (nv, 3), &stencils)?;
-        let fit_size = (grid.fit_entries() as u32, grid.sources() as u32);
-        let fit = float_texture(device, queue, "pde-face fit", (fit_size.0 as usize, fit_size.1 as usize), &[])?;
+        let fit_entries = grid.fit_entries() * grid.sources();
+        let fit_rows = fit_entries.div_ceil(FIT_WIDTH as usize);
+        let fit = float_texture(device, queue, "pde-face fit", (FIT_WIDTH as usize, fit_rows), &[])?;
+        let fit_upload = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("pde-face fit upload"),
+            size: fit_rows as u64 * FIT_WIDTH as u64 * 16,
+            usage: wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
         let uniform = GridUniform {
             patches: grid.patches as u32,
             nu: nu as u32,
@@ -150,7 +167,7 @@ impl SurfaceTextures {
             conditions: grid.conditions as u32,
             curves: grid.curves() as u32,
             vanishing: grid.vanishing,
-            pad: 0,
+            entries: grid.fit_entries() as u32,
         };
         let buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("pde-face grid"),
@@ -173,24 +190,43 @@ impl SurfaceTextures {
             layout,
             entries: &entries,
         });
-        Ok(Self { textures, uniform: buffer, fit_size, bind_group, texels: Vec::new() })
+        let fit_floats = 4 * fit_entries;
+        Ok(Self { textures, uniform: buffer, fit_floats, fit_rows: fit_rows as u32, fit_upload, bind_group })
     }
 
     /// Writes a state's fit table (`pde::GridPlan::write_fit`'s layout:
-    /// per source its entries, each x, y, z).
+    /// per source its entries, each x, y, z and a zero) into the upload
+    /// buffer; [`SurfaceTextures::copy_fit`] then moves it into the fit's
+    /// texture.
     pub fn set_fit(&mut self, queue: &wgpu::Queue, fit: &[f32]) -> Result<(), RenderError> {
-        let (width, height) = self.fit_size;
-        let expected = 3 * width as usize * height as usize;
-        if fit.len() != expected {
+        if fit.len() != self.fit_floats {
+            let expected = self.fit_floats;
             return Err(RenderError::Tables(format!("the fit table has {} numbers, not {expected}", fit.len())));
         }
-        if let Some(at) = fit.iter().position(|x| !x.is_finite()) {
+        // One pass with no early exit (it vectorises); the place only on an error.
+        if !fit.iter().fold(true, |finite, x| finite & x.is_finite()) {
+            let at = fit.iter().position(|x| !x.is_finite()).expect("a number is not finite");
             return Err(RenderError::Tables(format!("the fit table's number {at} is not finite")));
         }
-        self.texels.clear();
-        self.texels.extend(fit.chunks_exact(3).map(|p| [p[0], p[1], p[2], 0.0]));
-        write_texels(queue, &self.textures[3], (width, height), &self.texels);
+        queue.write_buffer(&self.fit_upload, 0, bytemuck::cast_slice(fit));
         Ok(())
+    }
+
+    /// Encodes the copy of the last [`SurfaceTextures::set_fit`] into the
+    /// fit's texture, before a pass that reads it.
+    pub fn copy_fit(&self, encoder: &mut wgpu::CommandEncoder) {
+        encoder.copy_buffer_to_texture(
+            wgpu::TexelCopyBufferInfo {
+                buffer: &self.fit_upload,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(16 * FIT_WIDTH),
+                    rows_per_image: Some(self.fit_rows),
+                },
+            },
+            self.textures[3].as_image_copy(),
+            wgpu::Extent3d { width: FIT_WIDTH, height: self.fit_rows, depth_or_array_layers: 1 },
+        );
     }
 
     pub fn bind_group(&self) -> &wgpu::BindGroup {
@@ -204,6 +240,7 @@ impl Drop for SurfaceTextures {
     fn drop(&mut self) {
         self.textures.iter().for_each(wgpu::Texture::destroy);
         self.uniform.destroy();
+        self.fit_upload.destroy();
     }
 }
 
@@ -450,6 +487,7 @@ pub fn evaluate(
         entries: &[wgpu::BindGroupEntry { binding: 0, resource: storage.as_entire_binding() }],
     });
     let mut encoder = device.create_command_encoder(&Default::default());
+    textures.copy_fit(&mut encoder);
     {
         let mut pass = encoder.begin_compute_pass(&Default::default());
         pass.set_pipeline(&pipeline);
@@ -471,4 +509,14 @@ pub fn evaluate(
     let mapped = staging.slice(..).get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
     let floats: &[f32] = bytemuck::cast_slice(&mapped);
     Ok(floats.chunks_exact(12).map(|p| std::array::from_fn(|k| [p[4 * k], p[4 * k + 1], p[4 * k + 2]])).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_shader_packs_the_fit_as_the_renderer_does() {
+        assert!(SURFACE_WGSL.contains(&format!("const FIT_WIDTH: u32 = {FIT_WIDTH}u;")));
+    }
 }

@@ -19,7 +19,8 @@ struct Grid {
     // At sixth order, where |X_u| on a join row is at most this fraction of
     // the row's longest, the normal is the next row's (pde::VANISHING_TANGENT).
     vanishing: f32,
-    _pad: u32,
+    // Entries per source in the fit: 2N + 1 coefficients, then the residuals.
+    entries: u32,
 }
 
 @group(1) @binding(0) var<uniform> grid: Grid;
@@ -29,8 +30,11 @@ struct Grid {
 @group(1) @binding(2) var v_table: texture_2d<f32>;
 // x: column j, y: 0 the four samples it reads (as floats), 1 their weights, 2 their v-slopes.
 @group(1) @binding(3) var stencils: texture_2d<f32>;
-// x: 0 the mean, n a_n, N + n b_n, 2N + 1 + m the residual of sample m; y: the source.
+// The fit table's entries one after another, FIT_WIDTH to a row: entry x of
+// source s is entry k = s entries + x, at (k mod FIT_WIDTH, k div FIT_WIDTH);
+// x: 0 the mean, n a_n, N + n b_n, 2N + 1 + m the residual of sample m.
 @group(1) @binding(4) var fit: texture_2d<f32>;
+const FIT_WIDTH: u32 = 64u;
 
 struct SurfacePoint {
     position: vec3<f32>,
@@ -47,7 +51,8 @@ fn condition_source(p: u32, l: u32) -> u32 {
 }
 
 fn fit_entry(x: u32, source: u32) -> vec3<f32> {
-    return textureLoad(fit, vec2<u32>(x, source), 0).xyz;
+    let k = source * grid.entries + x;
+    return textureLoad(fit, vec2<u32>(k % FIT_WIDTH, k / FIT_WIDTH), 0).xyz;
 }
 
 struct Stencil {
@@ -160,7 +165,7 @@ fn tangent_bound(s: u32) -> f32 {
         bound += length(fit_entry(n, s));
     }
     var residual = 0.0;
-    let samples = textureDimensions(fit).x - 2u * grid.modes - 1u;
+    let samples = grid.entries - 2u * grid.modes - 1u;
     for (var m = 0u; m < samples; m++) {
         residual = max(residual, length(fit_entry(2u * grid.modes + 1u + m, s)));
     }

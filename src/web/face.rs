@@ -6,8 +6,8 @@ use js_sys::{Float32Array, Object, Reflect, Uint32Array};
 use wasm_bindgen::prelude::*;
 
 use crate::expr::{
-    quoted, Blinker, Easing, ExprError, Expression, Rig, Timeline, BLINK_TIME_LIMIT, MAX_EXPRESSION_LENGTH,
-    QUOTED_CHARS,
+    quoted, Blinker, Easing, ExprError, Expression, Rig, TableRig, Timeline, Weights, BLINK_TIME_LIMIT,
+    MAX_EXPRESSION_LENGTH, QUOTED_CHARS,
 };
 use crate::face::{self, FaceMesher, FaceModel};
 use crate::face::{CURVES, SAMPLES};
@@ -24,9 +24,11 @@ fn next_id() -> u64 {
     NEXT.fetch_add(1, Ordering::Relaxed)
 }
 
-/// A grid's tables ([`GridPlan`]) and the fit table of generation `written`.
+/// A grid's tables ([`GridPlan`]), the rig as fit tables of that grid, and
+/// the fit table of generation `written`.
 struct Grid {
     plan: GridPlan,
+    rig: TableRig,
     table: Vec<f32>,
     written: u64,
 }
@@ -40,10 +42,11 @@ struct Morph {
 /// A face: the neutral model, the expression asked for, what is shown now
 /// (the same, or a frame of a morph, with a blink on top), and its mesh.
 ///
-/// A change of state costs only the rig's blend of fits. The mesh is made
-/// when it is asked for (by the JS API's arrays and exports, the overlays,
-/// a view that draws the CPU mesh); a view that evaluates the surface on
-/// the GPU asks for the fit table instead.
+/// A change of state costs only the rig's check of the moved curves. The
+/// fits are blended and the mesh is made when it is asked for (by the JS
+/// API's arrays and exports, the overlays, a view that draws the CPU mesh);
+/// a view that evaluates the surface on the GPU asks for the fit table
+/// instead, blended from the rig's tables.
 #[wasm_bindgen]
 pub struct Face {
     id: u64,
@@ -58,8 +61,9 @@ pub struct Face {
     grid: Option<Grid>,
     /// The expression asked for: what `expression()` returns.
     target: Expression,
-    /// The expression on the mesh now.
+    /// The expression on the mesh now, and its checked weights.
     shown: Expression,
+    weights: Weights,
     morph: Option<Morph>,
     blinker: Option<Blinker>,
     /// Bumped whenever the mesh's positions change.
@@ -468,6 +472,7 @@ impl Face {
     fn rerig(&mut self, options: &SolverOptions, mesh_options: &MeshOptions) -> Result<(), JsError> {
         let mut rig = Rig::new(self.rig.neutral(), options, mesh_options).map_err(js_error)?;
         let mesh = rig.mesh(&self.shown).map_err(js_error)?;
+        self.weights = rig.check(&self.shown).map_err(js_error)?;
         self.rig = rig;
         self.mesh = mesh;
         self.grid = None;
@@ -481,6 +486,7 @@ impl Face {
     fn of(model: FaceModel) -> Result<Face, JsError> {
         let mut rig = Rig::new(&model, &SolverOptions::default(), &MeshOptions::default()).map_err(js_error)?;
         let mesh = rig.mesh(&Expression::neutral()).map_err(js_error)?;
+        let weights = rig.check(&Expression::neutral()).map_err(js_error)?;
         Ok(Face {
             id: next_id(),
             rig,
@@ -490,6 +496,7 @@ impl Face {
             grid: None,
             target: Expression::neutral(),
             shown: Expression::neutral(),
+            weights,
             morph: None,
             blinker: None,
             generation: 1,
@@ -506,10 +513,10 @@ impl Face {
         }
     }
 
-    /// Shows `state`: the rig blends its fit (the mesh follows when asked
-    /// for). On an error nothing changes.
+    /// Shows `state`: the rig checks it (its fit, table or mesh follow when
+    /// asked for). On an error nothing changes.
     fn show(&mut self, state: &Expression) -> Result<(), ExprError> {
-        self.rig.fit(state)?;
+        self.weights = self.rig.check(state)?;
         self.shown = state.clone();
         self.generation += 1;
         Ok(())
@@ -533,6 +540,7 @@ impl Face {
     }
 
     fn remesh(&mut self) {
+        self.rig.fit_checked(&self.weights);
         self.rig.mesh_fitted(&mut self.mesh);
         (self.meshed, self.rig_meshed) = (self.generation, self.generation);
     }
@@ -552,12 +560,14 @@ impl Face {
             Some(grid) => grid,
             None => {
                 let mesher = self.rig.mesher();
-                let plan = GridPlan::new(CURVES, SAMPLES, mesher.options(), mesher.mesh_options()).map_err(js_error)?;
-                self.grid.insert(Grid { plan, table: Vec::new(), written: 0 })
+                let mut plan =
+                    GridPlan::new(CURVES, SAMPLES, mesher.options(), mesher.mesh_options()).map_err(js_error)?;
+                let rig = self.rig.tables(&mut plan);
+                self.grid.insert(Grid { plan, rig, table: Vec::new(), written: 0 })
             }
         };
         if grid.written != self.generation {
-            grid.plan.write_fit(self.rig.fitted(), &mut grid.table);
+            grid.rig.blend(&self.weights, &mut grid.table);
             grid.written = self.generation;
         }
         Ok(())
