@@ -12,6 +12,7 @@ mod animation;
 mod controls;
 mod designed;
 mod facs;
+mod guard;
 mod names;
 mod overlay;
 mod paper;
@@ -244,7 +245,9 @@ pub(crate) fn add_scaled(total: &mut Displacement, t: f64, d: &Displacement) {
 
 /// `neutral`'s face points moved by `d`, as a checked model. Beyond the
 /// model's own rules, no curve may pass down through its lower neighbour at
-/// any point where it was above it (the surface would fold there).
+/// any point where it was above it (the surface would fold there). A rig
+/// passes most states without it (`guard.rs`, by bounds, and these same
+/// gaps and triangles where the bounds prove too little).
 pub(crate) fn moved(neutral: &FaceModel, d: &Displacement) -> Result<FaceModel, ExprError> {
     let curves = neutral.curves().iter().zip(d).map(|(curve, d)| std::array::from_fn(|i| curve[i] + d[i])).collect();
     let face = FaceModel::new(neutral.meta().clone(), neutral.z_mirror(), curves).map_err(ExprError::Invalid)?;
@@ -270,6 +273,20 @@ pub(crate) fn moved(neutral: &FaceModel, d: &Displacement) -> Result<FaceModel, 
 /// lip's shifts).
 const MOUTH_CURVES: std::ops::RangeInclusive<usize> = 4..=11;
 
+/// A triangle [`folded`] takes faces the viewer when its projection on the
+/// (x, y) plane is over this fraction of its area ...
+const FACING: f64 = 0.2;
+/// ... and folds when that projection turns over and grows past this
+/// fraction of its neutral size the other way.
+const FOLD: f64 = 0.1;
+
+/// A triangle's area vector's z and its length (twice the projected and
+/// the whole area), as [`folded`] and the rig's quick pass take them.
+fn facing_area(a: DVec3, b: DVec3, c: DVec3) -> (f64, f64) {
+    let n = (b - a).cross(c - a);
+    (n.z, n.length())
+}
+
 /// Where the strip between two neighbouring curves of the mouth turns over
 /// seen from the front, as `(curve below, point)` (from 1), if it does
 /// anywhere: a triangle of the quad between points i and i + 1 of curves
@@ -285,12 +302,6 @@ const MOUTH_CURVES: std::ops::RangeInclusive<usize> = 4..=11;
 /// chin's corners of a mask-like scan) a projected flip of a strip that
 /// turns away is no fold one sees.
 fn folded(neutral: &FaceModel, face: &FaceModel) -> Option<(usize, usize)> {
-    const FACING: f64 = 0.2;
-    const FOLD: f64 = 0.1;
-    let area = |a: DVec3, b: DVec3, c: DVec3| {
-        let n = (b - a).cross(c - a);
-        (n.z, n.length())
-    };
     for below in *MOUTH_CURVES.start()..*MOUTH_CURVES.end() {
         for point in 1..POINTS {
             let corners = |f: &FaceModel| {
@@ -303,11 +314,11 @@ fn folded(neutral: &FaceModel, face: &FaceModel) -> Option<(usize, usize)> {
             };
             let (n, m) = (corners(neutral), corners(face));
             for [a, b, c] in [[0, 1, 2], [0, 2, 3]] {
-                let (front, whole) = area(n[a], n[b], n[c]);
+                let (front, whole) = facing_area(n[a], n[b], n[c]);
                 if front.abs() <= FACING * whole {
                     continue;
                 }
-                let (moved, _) = area(m[a], m[b], m[c]);
+                let (moved, _) = facing_area(m[a], m[b], m[c]);
                 if moved / front < -FOLD {
                     return Some((below, point));
                 }
@@ -583,6 +594,47 @@ pub(crate) mod tests {
                     assert!(moved > 0, "{text:?} moves the table");
                 }
             }
+        }
+    }
+
+    /// The rig's quick pass of its check (`guard.rs`) gives the whole
+    /// check's verdict and error on states that pass and states that are
+    /// refused, on every built-in face; and it is taken: many states pass
+    /// by it alone.
+    #[test]
+    fn the_rigs_quick_check_is_the_whole_check() {
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed as usize
+        };
+        let controls: Vec<Control> = Control::all().collect();
+        for model in face::BUILTIN_MODELS {
+            let neutral = face::builtin(model).unwrap();
+            let grid = MeshOptions::default().with_grid(5, 7);
+            let mut rig = Rig::new(&neutral, &SolverOptions::default(), &grid).unwrap();
+            let (mut quick, mut refused, states) = (0, 0, 1000);
+            for _ in 0..states {
+                let mut picked: Vec<Control> = (0..1 + next() % 5).map(|_| controls[next() % controls.len()]).collect();
+                picked.sort();
+                picked.dedup();
+                let items: Vec<String> = picked
+                    .iter()
+                    .map(|control| {
+                        let w = if next() % 4 == 0 { 1.0 } else { (next() % 1001) as f64 / 1000.0 };
+                        format!("{}:{w}", control.name())
+                    })
+                    .collect();
+                let state = Expression::parse(&items.join(", ")).unwrap();
+                let whole = state.apply(&neutral).map(|_| ()).map_err(|e| e.to_string());
+                quick += usize::from(rig.passes_quickly(&state));
+                let checked = rig.check(&state).map(|_| ()).map_err(|e| e.to_string());
+                assert_eq!(checked, whole, "{model}: {state}");
+                refused += usize::from(whole.is_err());
+            }
+            assert!(refused >= 40 && quick >= 500, "{model}: {refused} refused, {quick} passed quickly, of {states}");
         }
     }
 

@@ -1,6 +1,7 @@
 //! A face rigged for expressions: its neutral fit and every control's fit
 //! delta, solved once, so that an expression costs a blend, not a solve.
 
+use crate::expr::guard::Guard;
 use crate::expr::{add_scaled, moved, zero, Control, Displacement, ExprError, Expression};
 use crate::face::{FaceModel, CURVES, SAMPLES};
 use crate::pde::{CurveFit, GridPlan, Mesh, MeshOptions, Mesher, SolveError, SolverOptions, SparseFit, SparseTable};
@@ -24,6 +25,9 @@ pub struct Rig {
     /// Each control's fit, without the curves it leaves at rest.
     deltas: Vec<SparseFit>,
     blend: CurveFit,
+    /// The quick pass of [`Rig::check`] (per set of controls, the checks
+    /// their states could fail).
+    guard: Guard,
 }
 
 impl Rig {
@@ -39,7 +43,8 @@ impl Rig {
             displacements.push(d);
         }
         let blend = neutral_fit.clone();
-        Ok(Self { neutral: neutral.clone(), mesher, neutral_fit, displacements, deltas, blend })
+        let guard = Guard::default();
+        Ok(Self { neutral: neutral.clone(), mesher, neutral_fit, displacements, deltas, blend, guard })
     }
 
     pub fn neutral(&self) -> &FaceModel {
@@ -113,11 +118,22 @@ impl Rig {
     /// The control weights of `state`, once the face in it is checked as
     /// [`Rig::face`] checks it: all that [`Rig::fit_checked`] and
     /// [`TableRig::blend`] need, so a caller may check a state now and
-    /// blend later.
-    pub fn check(&self, state: &Expression) -> Result<Weights, ExprError> {
+    /// blend later. The same verdict and error as [`Rig::face`], mostly
+    /// quicker: the rig keeps, for the last few sets of controls asked
+    /// about, the few checks their states could fail (`guard.rs`), and runs
+    /// the whole check only where one of those fails or none is known.
+    pub fn check(&mut self, state: &Expression) -> Result<Weights, ExprError> {
         let weights = state.weights();
-        self.face_of(&weights)?;
+        if !self.guard.passes(&self.neutral, &self.displacements, &weights) {
+            self.face_of(&weights)?;
+        }
         Ok(Weights(weights))
+    }
+
+    /// Whether [`Rig::check`] passes `state` by its quick pass alone.
+    #[cfg(test)]
+    pub(crate) fn passes_quickly(&mut self, state: &Expression) -> bool {
+        self.guard.passes(&self.neutral, &self.displacements, &state.weights())
     }
 
     /// [`Rig::fit`] of a state already checked.

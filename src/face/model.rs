@@ -201,6 +201,8 @@ impl FaceModel {
         )
     }
 
+    /// The model's rules. `expr::guard` bounds them (all but the midline's
+    /// order) for a rig's states: a rule added here needs its bound there.
     fn validate(&self) -> Result<(), ModelError> {
         if self.curves.len() != CURVES {
             return Err(ModelError::CurveCount { found: self.curves.len() });
