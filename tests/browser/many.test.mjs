@@ -51,6 +51,8 @@ for (const backend of ['webgpu', 'webgl2']) {
     const second = await grid.screenshot({ path: join(ARTIFACTS, `many-${backend}.png`) });
     const frame = await page.evaluate(() => frameInterval(10));
     t.diagnostic(`a frame of ${FACES} faces: ${frame.toFixed(0)} ms, median of 10 (SwiftShader, no GPU)`);
+    const cpu = await page.evaluate(() => cpuShare());
+    t.diagnostic(`the CPU's share of a frame of ${FACES} faces (${cpu.path} path): draw calls ${cpu.draw.toFixed(1)} ms + updates ${cpu.update.toFixed(1)} ms, summed over the faces' medians`);
     const stats = await page.evaluate(
       ([a, b, cell, columns, n]) => cellStats(a, b, cell, columns, n),
       [first.toString('base64'), second.toString('base64'), CELL, COLUMNS, FACES],

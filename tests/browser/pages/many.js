@@ -108,3 +108,14 @@ window.frameInterval = async (n) => {
   times.sort((a, b) => a - b);
   return times[n >> 1];
 };
+
+/**
+ * The CPU's share of one frame of every face in the grid, ms: the sum over
+ * the faces of each one's median draw call (`frameTime`) and median update
+ * (`updateTime`: a blink's check and upload), each over its last second.
+ */
+window.cpuShare = () => {
+  const faces = [...document.querySelectorAll('#grid pde-face')];
+  const sum = (f) => faces.reduce((s, el) => s + f(el), 0);
+  return { draw: sum((el) => el.frameTime), update: sum((el) => el.updateTime), path: faces[0]?.pathInUse };
+};
