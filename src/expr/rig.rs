@@ -159,7 +159,7 @@ impl Rig {
 }
 
 /// A state's control weights, from [`Rig::check`] (so its face was checked).
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Weights(Vec<(Control, f64)>);
 
 /// A [`Rig`] as fit tables of one grid ([`GridPlan::write_fit`]'s layout):

@@ -195,11 +195,6 @@ pub struct SparseTable {
 }
 
 impl SparseTable {
-    /// The sources it holds (the others are zero).
-    pub fn sources(&self) -> &[usize] {
-        &self.sources
-    }
-
     /// `table += t · self`, for a whole table of the same grid.
     ///
     /// # Panics

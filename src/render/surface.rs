@@ -7,8 +7,8 @@
 //! storage buffers, so WebGL2 runs it as WebGPU does). Once per grid the
 //! tables go up; per state, only the fit: one buffer write, copied into the
 //! fit's texture by the GPU before the state is evaluated (in Chromium a
-//! 32 KB `writeBuffer` costs the CPU a third of a `writeTexture`). A state is evaluated once, by a
-//! render pass (`surface_evaluate.wgsl`) that writes every welded vertex's
+//! 32 KB `writeBuffer` costs the CPU a third of a `writeTexture`). A state
+//! is evaluated once, by a render pass (`surface_evaluate.wgsl`) that writes every welded vertex's
 //! position and normal into an [`EvaluatedSurface`], which the face's vertex
 //! shader reads: a frame that changes no state evaluates nothing, and the
 //! vertex shader does two texel reads per vertex however often a vertex is

@@ -465,14 +465,23 @@ pub fn mesh_to_glb(
     glb(MeshArrays { positions, normals, uvs, indices }, name, texture, mime_type)
 }
 
+/// `state` checked on a new `rig`, and its mesh: what a face shows first.
+fn shown_on(rig: &mut Rig, state: &Expression) -> Result<(Mesh, Weights), JsError> {
+    let weights = rig.check(state).map_err(js_error)?;
+    rig.fit_checked(&weights);
+    let mut mesh = rig.mesher().new_mesh();
+    rig.mesh_fitted(&mut mesh);
+    Ok((mesh, weights))
+}
+
 /// Rust-side helpers, for the view and the tests.
 impl Face {
     /// Rigs the face again with these options, keeping the expression; on
     /// an error nothing changes.
     fn rerig(&mut self, options: &SolverOptions, mesh_options: &MeshOptions) -> Result<(), JsError> {
         let mut rig = Rig::new(self.rig.neutral(), options, mesh_options).map_err(js_error)?;
-        let mesh = rig.mesh(&self.shown).map_err(js_error)?;
-        self.weights = rig.check(&self.shown).map_err(js_error)?;
+        let (mesh, weights) = shown_on(&mut rig, &self.shown)?;
+        self.weights = weights;
         self.rig = rig;
         self.mesh = mesh;
         self.grid = None;
@@ -485,8 +494,7 @@ impl Face {
 
     fn of(model: FaceModel) -> Result<Face, JsError> {
         let mut rig = Rig::new(&model, &SolverOptions::default(), &MeshOptions::default()).map_err(js_error)?;
-        let mesh = rig.mesh(&Expression::neutral()).map_err(js_error)?;
-        let weights = rig.check(&Expression::neutral()).map_err(js_error)?;
+        let (mesh, weights) = shown_on(&mut rig, &Expression::neutral())?;
         Ok(Face {
             id: next_id(),
             rig,
