@@ -97,6 +97,23 @@ impl Overlay {
     /// ([`Rig::update`]): the curves are the rig's mesher's
     /// [`curve_points`](crate::pde::Mesher::curve_points), so they lie on it.
     pub fn update(&mut self, rig: &Rig, state: &Expression, mesh: &Mesh) {
+        let mut curves = Vec::new();
+        if self.options.curves {
+            rig.mesher().curve_points(&mut curves);
+        }
+        self.update_with(rig, state, mesh, &curves);
+    }
+
+    /// As [`Overlay::update`], with the curves given: `3P + 1` curves of
+    /// the mesh's `nv` points, curve by curve, as
+    /// [`curve_points`](crate::pde::Mesher::curve_points) or
+    /// [`GridTables::curve_points`](crate::pde::GridTables::curve_points)
+    /// give them. `mesh` gives only the grid's shape here (its positions
+    /// need not be made); the curves are read only when their option is on.
+    ///
+    /// # Panics
+    /// If the curves option is on and `curves` is not of the mesh's shape.
+    pub fn update_with(&mut self, rig: &Rig, state: &Expression, mesh: &Mesh, curves: &[[f32; 3]]) {
         if !self.options.any() {
             return;
         }
@@ -113,8 +130,10 @@ impl Overlay {
         if !self.options.curves {
             return;
         }
+        assert_eq!(curves.len(), CURVES * shape.2, "the curves are not of the mesh's shape");
+        self.curve_points.clear();
+        self.curve_points.extend_from_slice(curves);
         let nv = shape.2;
-        rig.mesher().curve_points(&mut self.curve_points);
         let moved = rig.moved_curves(state);
         self.moved_points.clear();
         for (c, _) in moved.iter().enumerate().filter(|(_, &m)| m) {

@@ -83,6 +83,40 @@ impl GridTables {
     pub fn fit_stride(&self) -> usize {
         ENTRY_FLOATS * (2 * self.modes + 1 + self.samples)
     }
+
+    /// The chain's curves as the surface of the fit table `fit` carries
+    /// them, into `out` (reusing its storage): `3P + 1` curves of `nv`
+    /// points, curve by curve. Point j of curve c is the surface at c's
+    /// u-knot and `v_j`, where the cardinal u-functions leave c's own
+    /// condition alone (eqs. 2 and 6): `a_0 + Σ_n (a_n cos n v_j + b_n sin n
+    /// v_j) + Σ_k w_jk r[m_jk]`, the module's sum with `U = 1` for c and 0
+    /// for every other condition. It is
+    /// [`Mesher::curve_points`](crate::pde::Mesher::curve_points) read from
+    /// the table (in f32), so a reader of the table needs no mesh for
+    /// the curves, or for their bounds.
+    ///
+    /// # Panics
+    /// If `fit` is shorter than the curves' sources.
+    pub fn curve_points(&self, fit: &[f32], out: &mut Vec<[f32; 3]>) {
+        let (stride, modes) = (self.fit_stride(), self.modes);
+        out.clear();
+        for c in 0..3 * self.patches + 1 {
+            let source = &fit[c * stride..][..stride];
+            let entry = |k: usize| glam::Vec3::from_slice(&source[ENTRY_FLOATS * k..]);
+            for j in 0..self.nv {
+                let mut p = entry(0);
+                for n in 1..=modes {
+                    let trig = &self.v[(j * modes + n - 1) * 4..];
+                    p += entry(n) * trig[0] + entry(modes + n) * trig[1];
+                }
+                for k in 0..4 {
+                    let m = self.stencil_samples[4 * j + k] as usize;
+                    p += entry(2 * modes + 1 + m) * self.stencil_weights[8 * j + k];
+                }
+                out.push(p.to_array());
+            }
+        }
+    }
 }
 
 /// The tables of a grid, and the fit of a state laid out for them.
@@ -270,6 +304,38 @@ mod tests {
                 let at_zero: Vec<f32> = (0..l).map(|c| t.u[((g * l + c) * 5) * 2]).collect();
                 assert!(at_zero.iter().enumerate().all(|(c, &b)| (b - f32::from(c == 0)).abs() < 1e-6), "{at_zero:?}");
             }
+        }
+    }
+
+    #[test]
+    fn the_tables_curves_are_the_meshers() {
+        use crate::pde::test_curves::{every_order, smooth_chain, CurveShape};
+        use crate::pde::Mesher;
+        let curves = smooth_chain(10, 46, CurveShape::Wavy);
+        let grid = MeshOptions::default().with_grid(7, 13);
+        for options in every_order() {
+            let mut mesher = Mesher::new(10, 46, &options, &grid).unwrap();
+            mesher.mesh(&curves).unwrap();
+            let (mut want, mut got, mut table) = (Vec::new(), Vec::new(), Vec::new());
+            mesher.curve_points(&mut want);
+            let mut plan = GridPlan::new(10, 46, &options, &grid).unwrap();
+            plan.write_fit(&mesher.fit(&curves).unwrap(), &mut table);
+            plan.tables().curve_points(&table, &mut got);
+            assert_eq!(got.len(), 10 * 13);
+            // The chain is about 10 units tall; f32 holds 1e-6 of that.
+            let worst = want.iter().zip(&got).map(|(a, b)| (glam::Vec3::from(*a) - glam::Vec3::from(*b)).length());
+            let worst = worst.fold(0.0, f32::max);
+            assert!(worst < 1e-5, "{options:?}: the table's curves are {worst} from the mesher's");
+            // And they do depend on the residuals: without them, points move.
+            let mut bare = table.clone();
+            let stride = plan.tables().fit_stride();
+            for c in 0..10 {
+                bare[c * stride + ENTRY_FLOATS * (2 * options.modes + 1)..][..ENTRY_FLOATS * 46].fill(0.0);
+            }
+            plan.tables().curve_points(&bare, &mut got);
+            let moved =
+                want.iter().zip(&got).any(|(a, b)| (glam::Vec3::from(*a) - glam::Vec3::from(*b)).length() > 1e-3);
+            assert!(moved, "{options:?}: the residuals changed nothing");
         }
     }
 

@@ -44,9 +44,10 @@ struct Morph {
 ///
 /// A change of state costs only the rig's check of the moved curves. The
 /// fits are blended and the mesh is made when it is asked for (by the JS
-/// API's arrays and exports, the overlays, a view that draws the CPU mesh);
-/// a view that evaluates the surface on the GPU asks for the fit table
-/// instead, blended from the rig's tables.
+/// API's arrays and exports, a view that draws the CPU mesh); a view that
+/// evaluates the surface on the GPU asks for the fit table instead,
+/// blended from the rig's tables, and reads the curves it frames and
+/// overlays from it, so that it never needs the mesh. A new face makes none.
 #[wasm_bindgen]
 pub struct Face {
     id: u64,
@@ -465,14 +466,18 @@ pub fn mesh_to_glb(
     glb(MeshArrays { positions, normals, uvs, indices }, name, texture, mime_type)
 }
 
-/// `state` checked on a new `rig`, and its mesh: what a face shows first.
+/// `state` checked on a new `rig`, and the rig's mesh shape (its
+/// triangles and texture coordinates; the positions are made when first
+/// asked for): what a face shows first. A view on the GPU path draws its
+/// first frame, framed by the curves of the fit table, without a CPU mesh.
 fn shown_on(rig: &mut Rig, state: &Expression) -> Result<(Mesh, Weights), JsError> {
     let weights = rig.check(state).map_err(js_error)?;
-    rig.fit_checked(&weights);
-    let mut mesh = rig.mesher().new_mesh();
-    rig.mesh_fitted(&mut mesh);
-    Ok((mesh, weights))
+    Ok((rig.mesher().new_mesh(), weights))
 }
+
+/// The generation a new rig's mesh and mesher are at: before any, so that
+/// the first that asks for a mesh makes it.
+const UNMESHED: u64 = 0;
 
 /// Rust-side helpers, for the view and the tests.
 impl Face {
@@ -488,7 +493,7 @@ impl Face {
         self.solver = None;
         self.generation += 1;
         self.topology += 1;
-        (self.meshed, self.rig_meshed) = (self.generation, self.generation);
+        (self.meshed, self.rig_meshed) = (UNMESHED, UNMESHED);
         Ok(())
     }
 
@@ -499,8 +504,8 @@ impl Face {
             id: next_id(),
             rig,
             mesh,
-            meshed: 1,
-            rig_meshed: 1,
+            meshed: UNMESHED,
+            rig_meshed: UNMESHED,
             grid: None,
             target: Expression::neutral(),
             shown: Expression::neutral(),
@@ -581,6 +586,27 @@ impl Face {
         Ok(())
     }
 
+    /// The shown state's generating curves as the surface carries them,
+    /// into `out` (see `pde::Mesher::curve_points`): read from the fit
+    /// table where `from_table` (a view on the GPU path, which then needs
+    /// no CPU mesh), else from the rig's mesh.
+    pub fn curves_into(&mut self, from_table: bool, out: &mut Vec<[f32; 3]>) -> Result<(), JsError> {
+        if from_table {
+            self.grid_now()?;
+            let (tables, fit) = self.grid().expect("made just above");
+            tables.curve_points(fit, out);
+        } else {
+            self.rig_now().mesher().curve_points(out);
+        }
+        Ok(())
+    }
+
+    /// Whether the mesh of the shown state has been made (a test hook: a
+    /// view on the GPU path never needs it).
+    pub fn meshed(&self) -> bool {
+        self.meshed == self.generation
+    }
+
     /// The grid's tables and the fit table as [`Face::grid_now`] left them.
     pub fn grid(&self) -> Option<(&GridTables, &[f32])> {
         self.grid.as_ref().map(|g| (g.plan.tables(), &g.table[..]))
@@ -599,5 +625,36 @@ impl Face {
     /// (face, shape, positions) versions: a view re-uploads what changed.
     pub fn versions(&self) -> (u64, u64, u64) {
         (self.id, self.topology, self.generation)
+    }
+}
+
+#[cfg(all(test, target_arch = "wasm32"))]
+mod tests {
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::*;
+
+    #[test]
+    fn a_face_drawn_from_its_fit_table_is_never_meshed() {
+        let mut face = Face::new(None).unwrap_or_else(|_| panic!("james loads"));
+        face.set_expression(js_sys::JsString::from("smile:0.8, blink:0.3")).unwrap_or_else(|_| panic!("a good state"));
+        let mut curves = Vec::new();
+        face.curves_into(true, &mut curves).unwrap_or_else(|_| panic!("the grid is made"));
+        assert!(!face.meshed(), "the curves of the fit table made a mesh");
+        // They are the mesh's rows at the curves' knots (every knot is a
+        // row at the default 31 rows per patch).
+        let (nu, nv) = (face.nu(), face.nv());
+        assert_eq!((nu - 1) % 3, 0);
+        let tolerance = 1e-5 * face.rig().neutral().size() as f32;
+        let mesh = face.mesh_now();
+        assert_eq!(curves.len(), CURVES * nv);
+        for (c, curve) in curves.chunks(nv).enumerate() {
+            let row = c / 3 * (nu - 1) + c % 3 * (nu - 1) / 3;
+            for (j, p) in curve.iter().enumerate() {
+                let q = mesh.positions()[row * nv + j];
+                assert!((0..3).all(|k| (p[k] - q[k]).abs() < tolerance), "curve {c}, point {j}: {p:?} against {q:?}");
+            }
+        }
+        assert!(face.meshed());
     }
 }

@@ -37,6 +37,8 @@ pub struct View {
     /// The lines over the face, and the face versions they were made for.
     overlay: Overlay,
     overlaid: Option<(u64, u64, u64)>,
+    /// The shown state's curves, for the overlay and the framing (scratch).
+    curves: Vec<[f32; 3]>,
     path: Path,
 }
 
@@ -144,6 +146,7 @@ impl View {
             uploaded: None,
             overlay: Overlay::default(),
             overlaid: None,
+            curves: Vec::new(),
             path: if stage.surface_path { Path::Gpu } else { Path::Cpu },
             stage,
         })
@@ -383,10 +386,10 @@ impl View {
         if self.overlaid == Some(versions) {
             return Ok(());
         }
-        if self.overlay.options().any() {
-            face.rig_now();
+        if self.overlay.options().curves {
+            face.curves_into(self.path == Path::Gpu, &mut self.curves)?;
         }
-        self.overlay.update(face.rig(), face.shown(), face.mesh_shape());
+        self.overlay.update_with(face.rig(), face.shown(), face.mesh_shape(), &self.curves);
         let sets = self.overlay.sets();
         let lines: Vec<Lines> =
             sets.iter().map(|s| Lines { points: s.points, segments: s.segments, colour: s.colour }).collect();
@@ -436,8 +439,10 @@ impl View {
             }
         }
         if !same_shape && (self.camera.is_none() || self.uploaded.is_some_and(|u| u.0 != versions.0)) {
-            let bounds =
-                Bounds::of(face.mesh_now().positions()).ok_or_else(|| JsError::new("the mesh has no finite points"))?;
+            // Framed by the curves the path draws, so that both paths frame
+            // a face alike, and the GPU path's first frame needs no CPU mesh.
+            face.curves_into(self.path == Path::Gpu, &mut self.curves)?;
+            let bounds = Bounds::of(&self.curves).ok_or_else(|| JsError::new("the curves have no finite points"))?;
             // A new face keeps the angles and zoom the user had.
             let aim = self
                 .camera
