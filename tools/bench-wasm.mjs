@@ -19,7 +19,8 @@ for (const line of out.split('\n')) {
   const m = /^test expression (re-solve|blend) order 6 31x41 \.\.\. bench:\s+([\d,]+) ns\/iter/.exec(line);
   if (m) native[m[1] === 're-solve' ? 'resolve_us' : 'blend_us'] = Number(m[2].replace(/,/g, '')) / 1000;
 }
-rows.push({ where: 'native (criterion)', ...native });
+// Criterion's blend is the blend and the mesh.
+rows.push({ where: 'native (criterion)', resolve_us: native.resolve_us, blend_mesh_us: native.blend_us });
 
 console.error('bench-wasm: Node (solver variant)…');
 const { Face } = await import('../pkg/node.js');
@@ -45,10 +46,9 @@ const f = (x) => (x === undefined ? '—' : x.toFixed(1)).padStart(8);
 const ratio = (x, n) => (x && n ? `${(x / n).toFixed(2)}×` : '—').padStart(7);
 console.log(`${'median µs, james 31×41'.padEnd(28)}${'re-solve'.padStart(8)}${'ratio'.padStart(7)}${'blend+mesh'.padStart(11)}${'ratio'.padStart(7)}${'blend'.padStart(8)}`);
 for (const r of rows) {
-  const blendMesh = r.blend_mesh_us ?? r.blend_us;
-  console.log(`${r.where.padEnd(28)}${f(r.resolve_us)}${ratio(r.resolve_us, native.resolve_us)} ${f(blendMesh).padStart(10)}${ratio(blendMesh, native.blend_us)}${f(r.blend_mesh_us === undefined ? undefined : r.blend_us)}`);
+  console.log(`${r.where.padEnd(28)}${f(r.resolve_us)}${ratio(r.resolve_us, native.resolve_us)} ${f(r.blend_mesh_us).padStart(10)}${ratio(r.blend_mesh_us, native.blend_us)}${f(r.blend_us)}`);
 }
-console.log('\n(native "blend" is criterion\'s blend + mesh; in wasm, "blend" is the rig\'s blend alone: the mesh is made when asked for)');
+console.log('\n(native "blend+mesh" is criterion\'s blend; in wasm, "blend" is the rig\'s check alone: the fits are blended and the mesh made when asked for; the webgpu build has no CPU mesher, hence no re-solve or mesh)');
 console.log(`\nthe CPU's share of an expression change as a view uploads it (setExpression + View.prepare), median µs:`);
 for (const r of rows.filter((r) => r.gpu_change_us !== undefined)) {
   console.log(`${r.where.padEnd(28)}GPU path (the fit table) ${f(r.gpu_change_us)}   CPU path (the mesh) ${f(r.cpu_change_us)}   (paths run: ${r.gpu_path}, ${r.cpu_path})`);

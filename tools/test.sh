@@ -12,7 +12,7 @@ ensure_browser_and_gpu
 echo "== format and lints"
 cargo fmt --check
 cargo clippy --all-targets --quiet -- -D warnings
-for features in "" web webgpu webgl; do
+for features in "" web webgpu webgl "webgl,cpu-mesh"; do
   cargo clippy --lib --target wasm32-unknown-unknown --no-default-features --features "$features" --quiet -- -D warnings
 done
 

@@ -327,8 +327,12 @@ document.getElementById('download-png').addEventListener('click', async () => {
     status.textContent = e.message;
   }
 });
-document.getElementById('download-obj').addEventListener('click', () => {
-  if (face.face) download(new Blob([face.face.toObj()], { type: 'model/obj' }), 'pde-face.obj');
+document.getElementById('download-obj').addEventListener('click', async () => {
+  try {
+    download(new Blob([await face.toObj()], { type: 'model/obj' }), 'pde-face.obj');
+  } catch (e) {
+    status.textContent = e.message;
+  }
 });
 document.getElementById('download-glb').addEventListener('click', async () => {
   status.textContent = 'Writing the glTF…';

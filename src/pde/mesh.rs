@@ -87,6 +87,21 @@ impl Mesh {
         &self.indices
     }
 
+    /// Replaces every vertex's position and normal with those given (a mesh
+    /// of this shape made elsewhere, by another build's mesher, say); the
+    /// triangles and texture coordinates stay.
+    ///
+    /// # Panics
+    /// If either slice is not one entry per vertex.
+    pub fn set_vertices(&mut self, positions: &[[f32; 3]], normals: &[[f32; 3]]) {
+        assert!(
+            positions.len() == self.positions.len() && normals.len() == self.normals.len(),
+            "the vertices are not of this mesh's shape"
+        );
+        self.positions.copy_from_slice(positions);
+        self.normals.copy_from_slice(normals);
+    }
+
     /// An iterator over the unwelded points, patch by patch, each patch
     /// u-major then v: `P · nu · nv` welded-vertex indices.
     pub fn unwelded(&self) -> impl Iterator<Item = usize> + '_ {

@@ -2,20 +2,24 @@
 //! mesh kept in wasm memory. JS reads the mesh as typed arrays, never one
 //! vertex at a time.
 
-use js_sys::{Float32Array, Object, Reflect, Uint32Array};
+use js_sys::{Float32Array, Uint32Array};
+#[cfg(feature = "cpu-mesh")]
+use js_sys::{Object, Reflect};
 use wasm_bindgen::prelude::*;
 
 use crate::expr::{
     quoted, Blinker, Easing, ExprError, Expression, Rig, TableRig, Timeline, Weights, BLINK_TIME_LIMIT,
     MAX_EXPRESSION_LENGTH, QUOTED_CHARS,
 };
-use crate::face::{self, FaceMesher, FaceModel};
+#[cfg(feature = "cpu-mesh")]
+use crate::face::FaceMesher;
+use crate::face::{self, FaceModel};
 use crate::face::{CURVES, SAMPLES};
+#[cfg(feature = "cpu-mesh")]
+use crate::pde::write_obj;
 #[cfg(feature = "gltf-export")]
 use crate::pde::{write_glb, GlbTexture, MeshArrays};
-use crate::pde::{
-    write_obj, GridPlan, GridTables, Mesh, MeshOptions, Order, SolverOptions, DEFAULT_ORDER, DEFAULT_TANGENTS,
-};
+use crate::pde::{GridPlan, GridTables, Mesh, MeshOptions, Order, SolverOptions, DEFAULT_ORDER, DEFAULT_TANGENTS};
 
 /// A distinct number for each face made, so that a view can tell faces apart.
 fn next_id() -> u64 {
@@ -72,6 +76,7 @@ pub struct Face {
     /// Bumped whenever the mesh's shape (vertex count, triangles) changes.
     topology: u64,
     /// The solver route of [`Face::solve`], made on first use.
+    #[cfg(feature = "cpu-mesh")]
     solver: Option<FaceMesher>,
 }
 
@@ -330,6 +335,7 @@ impl Face {
     /// shown expression's curves are moved, refitted (Fourier coefficients
     /// and remainders, eqs. 2–6) and meshed, instead of blending the rig's
     /// fits. The mesh is the same to rounding.
+    #[cfg(feature = "cpu-mesh")]
     pub fn solve(&mut self) -> Result<(), JsError> {
         let model = self.shown.apply(self.rig.neutral()).map_err(js_error)?;
         let solver = match &mut self.solver {
@@ -351,13 +357,55 @@ impl Face {
     }
 
     /// The mesh's positions, x y z per vertex (a copy).
+    #[cfg(feature = "cpu-mesh")]
     pub fn positions(&mut self) -> Float32Array {
-        Float32Array::from(self.mesh_now().positions().as_flattened())
+        Float32Array::from(self.remeshed().positions().as_flattened())
     }
 
     /// The mesh's unit normals, x y z per vertex (a copy).
+    #[cfg(feature = "cpu-mesh")]
     pub fn normals(&mut self) -> Float32Array {
-        Float32Array::from(self.mesh_now().normals().as_flattened())
+        Float32Array::from(self.remeshed().normals().as_flattened())
+    }
+
+    /// The expression on the surface now: what is asked for, or a frame of
+    /// a morph, with any blink (written out in full, as `expression`).
+    #[wasm_bindgen(getter, js_name = shownExpression)]
+    pub fn shown_expression(&self) -> String {
+        self.shown.to_string()
+    }
+
+    /// Whether the CPU mesh of the state shown now is made (or, in a build
+    /// without the CPU mesher, was given by [`adoptMesh`](Self::adopt_mesh)).
+    #[wasm_bindgen(getter)]
+    pub fn meshed(&self) -> bool {
+        self.meshed == self.generation
+    }
+
+    /// Takes `positions` and `normals` (x y z per vertex, as
+    /// `positions()` and `normals()` of a solver-build face in the state
+    /// shown now give them) as this state's CPU mesh, for a view on the
+    /// CPU path: the WebGPU widget build has no CPU mesher of its own (the
+    /// element gets the mesh from the solver build). Refused, changing
+    /// nothing, where the lengths are not this face's or a number is not finite.
+    #[cfg(not(feature = "cpu-mesh"))]
+    #[wasm_bindgen(js_name = adoptMesh)]
+    pub fn adopt_mesh(&mut self, positions: &[f32], normals: &[f32]) -> Result<(), JsError> {
+        let want = 3 * self.mesh.positions().len();
+        if positions.len() != want || normals.len() != want {
+            return Err(JsError::new(&format!(
+                "adoptMesh: {} positions and {} normals given; this face's mesh takes {want} numbers each",
+                positions.len(),
+                normals.len()
+            )));
+        }
+        if let Some(k) = positions.iter().chain(normals).position(|x| !x.is_finite()) {
+            let (what, k) = if k < want { ("positions", k) } else { ("normals", k - want) };
+            return Err(JsError::new(&format!("adoptMesh: {what}[{k}] is not a finite number")));
+        }
+        self.mesh.set_vertices(positions.as_chunks::<3>().0, normals.as_chunks::<3>().0);
+        self.meshed = self.generation;
+        Ok(())
     }
 
     /// The surface's (U, V) per vertex (conventions §3; a copy).
@@ -372,6 +420,7 @@ impl Face {
     }
 
     /// `{positions, normals, uvs, indices}` in one object.
+    #[cfg(feature = "cpu-mesh")]
     pub fn mesh(&mut self) -> Result<Object, JsError> {
         let out = Object::new();
         let set = |key: &str, value: JsValue| Reflect::set(&out, &key.into(), &value).map(|_| ());
@@ -385,11 +434,12 @@ impl Face {
 
     /// The mesh as Wavefront OBJ (welded, with normals and texture
     /// coordinates; material `face` of `face.mtl`).
+    #[cfg(feature = "cpu-mesh")]
     #[wasm_bindgen(js_name = toObj)]
     pub fn to_obj(&mut self) -> String {
         let header = format!("pde-face mesh of model {:?}, expression {:?}", self.name(), self.expression());
         let mut out = Vec::new();
-        write_obj(self.mesh_now(), &header, &mut out).expect("writing to memory cannot fail");
+        write_obj(self.remeshed(), &header, &mut out).expect("writing to memory cannot fail");
         String::from_utf8(out).expect("OBJ text is UTF-8")
     }
 
@@ -414,11 +464,11 @@ impl Face {
     /// The mesh as binary glTF 2.0 (`.glb`, in metres; see
     /// `pde::write_glb`), with `texture`'s file bytes (`mimeType`
     /// "image/jpeg" or "image/png") as its base colour when given.
-    #[cfg(feature = "gltf-export")]
+    #[cfg(all(feature = "gltf-export", feature = "cpu-mesh"))]
     #[wasm_bindgen(js_name = toGlb)]
     pub fn to_glb(&mut self, texture: Option<Vec<u8>>, mime_type: Option<String>) -> Result<Vec<u8>, JsError> {
         let name = self.name();
-        glb(self.mesh_now().into(), &name, texture, mime_type)
+        glb(self.remeshed().into(), &name, texture, mime_type)
     }
 
     /// The names in the expression that move nothing on this face (tracker
@@ -490,7 +540,10 @@ impl Face {
         self.rig = rig;
         self.mesh = mesh;
         self.grid = None;
-        self.solver = None;
+        #[cfg(feature = "cpu-mesh")]
+        {
+            self.solver = None;
+        }
         self.generation += 1;
         self.topology += 1;
         (self.meshed, self.rig_meshed) = (UNMESHED, UNMESHED);
@@ -514,6 +567,7 @@ impl Face {
             blinker: None,
             generation: 1,
             topology: 1,
+            #[cfg(feature = "cpu-mesh")]
             solver: None,
         })
     }
@@ -535,8 +589,25 @@ impl Face {
         Ok(())
     }
 
+    /// The mesh of the shown state: made now if it is behind, or, in a
+    /// build without the CPU mesher, as [`adoptMesh`](Self::adopt_mesh) gave
+    /// it (an error where it gave none for this state).
+    pub fn mesh_now(&mut self) -> Result<&Mesh, JsError> {
+        #[cfg(feature = "cpu-mesh")]
+        return Ok(self.remeshed());
+        #[cfg(not(feature = "cpu-mesh"))]
+        match self.meshed() {
+            true => Ok(&self.mesh),
+            false => Err(JsError::new(
+                "the CPU mesh of the state shown now was not given: this build (webgpu) has no CPU mesher, \
+                 so a view on the CPU path draws the mesh that Face.adoptMesh takes from the solver build",
+            )),
+        }
+    }
+
     /// The mesh of the shown state, made now if it is behind.
-    pub fn mesh_now(&mut self) -> &Mesh {
+    #[cfg(feature = "cpu-mesh")]
+    fn remeshed(&mut self) -> &Mesh {
         if self.meshed != self.generation {
             self.remesh();
         }
@@ -545,6 +616,7 @@ impl Face {
 
     /// The rig, its mesher holding the shown state's mesh (whose curves
     /// the overlays draw), and the mesh with it.
+    #[cfg(feature = "cpu-mesh")]
     pub fn rig_now(&mut self) -> &Rig {
         if self.rig_meshed != self.generation {
             self.remesh();
@@ -552,6 +624,7 @@ impl Face {
         &self.rig
     }
 
+    #[cfg(feature = "cpu-mesh")]
     fn remesh(&mut self) {
         self.rig.fit_checked(&self.weights);
         self.rig.mesh_fitted(&mut self.mesh);
@@ -589,22 +662,19 @@ impl Face {
     /// The shown state's generating curves as the surface carries them,
     /// into `out` (see `pde::Mesher::curve_points`): read from the fit
     /// table where `from_table` (a view on the GPU path, which then needs
-    /// no CPU mesh), else from the rig's mesh.
+    /// no CPU mesh), else from the rig's mesh; always from the table in a
+    /// build without the CPU mesher.
     pub fn curves_into(&mut self, from_table: bool, out: &mut Vec<[f32; 3]>) -> Result<(), JsError> {
-        if from_table {
-            self.grid_now()?;
-            let (tables, fit) = self.grid().expect("made just above");
-            tables.curve_points(fit, out);
-        } else {
+        #[cfg(feature = "cpu-mesh")]
+        if !from_table {
             self.rig_now().mesher().curve_points(out);
+            return Ok(());
         }
+        let _ = from_table;
+        self.grid_now()?;
+        let (tables, fit) = self.grid().expect("made just above");
+        tables.curve_points(fit, out);
         Ok(())
-    }
-
-    /// Whether the mesh of the shown state has been made (a test hook: a
-    /// view on the GPU path never needs it).
-    pub fn meshed(&self) -> bool {
-        self.meshed == self.generation
     }
 
     /// The grid's tables and the fit table as [`Face::grid_now`] left them.
@@ -628,7 +698,7 @@ impl Face {
     }
 }
 
-#[cfg(all(test, target_arch = "wasm32"))]
+#[cfg(all(test, target_arch = "wasm32", feature = "cpu-mesh"))]
 mod tests {
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
@@ -646,7 +716,7 @@ mod tests {
         let (nu, nv) = (face.nu(), face.nv());
         assert_eq!((nu - 1) % 3, 0);
         let tolerance = 1e-5 * face.rig().neutral().size() as f32;
-        let mesh = face.mesh_now();
+        let mesh = face.mesh_now().unwrap_or_else(|_| panic!("meshed"));
         assert_eq!(curves.len(), CURVES * nv);
         for (c, curve) in curves.chunks(nv).enumerate() {
             let row = c / 3 * (nu - 1) + c % 3 * (nu - 1) / 3;

@@ -424,11 +424,11 @@ impl View {
                 drawn.map_err(|e| err("the surface", e))?;
             }
             (Path::Cpu, true) => {
-                let mesh = face.mesh_now();
+                let mesh = face.mesh_now()?;
                 self.renderer.update_mesh(mesh.positions(), mesh.normals()).map_err(|e| err("the mesh", e))?;
             }
             (Path::Cpu, false) => {
-                let mesh = face.mesh_now();
+                let mesh = face.mesh_now()?;
                 let data = MeshData {
                     positions: mesh.positions(),
                     normals: mesh.normals(),

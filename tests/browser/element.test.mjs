@@ -78,6 +78,34 @@ for (const backend of ['webgpu', 'webgl2']) {
       assert.match(bad.message, /smiel/);
       assert.equal(bad.kept, 'smile');
 
+      // The CPU mesh of the state shown, and its OBJ, from the solver build
+      // (the WebGPU build draws from the fit table and has no CPU mesher).
+      const meshed = await page.evaluate(async () => {
+        const smile = await last.mesh();
+        const obj = await last.toObj();
+        last.expression = '';
+        const neutral = await last.mesh();
+        last.expression = 'smile';
+        let moved = 0;
+        for (let i = 0; i < smile.positions.length; i++) moved = Math.max(moved, Math.abs(smile.positions[i] - neutral.positions[i]));
+        return {
+          lengths: [smile.positions.length, smile.normals.length, smile.uvs.length, smile.indices.length],
+          vertices: last.face.vertexCount,
+          finite: [...smile.positions, ...smile.normals].every(Number.isFinite),
+          header: obj.split('\n')[0],
+          objVertices: obj.split('\n').filter((l) => l.startsWith('v ')).length,
+          moved,
+          meshesItself: typeof last.face.positions === 'function',
+        };
+      });
+      const v = meshed.vertices;
+      assert.deepEqual(meshed.lengths.slice(0, 3), [3 * v, 3 * v, 2 * v], 'a whole mesh');
+      assert.ok(meshed.lengths[3] > 0 && meshed.finite, 'with triangles, finite');
+      assert.equal(meshed.objVertices, v);
+      assert.match(meshed.header, /expression "smile"/, 'the OBJ is of the state shown');
+      assert.ok(meshed.moved > 0.05, `the smile's mesh is the neutral's moved (by at most ${meshed.moved})`);
+      assert.equal(meshed.meshesItself, backend === 'webgl2', 'only the WebGL2 build has a CPU mesher of its own');
+
       // The order: "4" is the paper's configuration (creased at the joins:
       // the shading changes across the face), "6" or none the default; a
       // bad one is an attribute error that keeps the face as it was.

@@ -103,9 +103,12 @@ export function animationFrames(page, n = 2) {
 export function declared(file) {
   const source = ts.createSourceFile(file, readFileSync(file, 'utf8'), ts.ScriptTarget.ES2022, true);
   const classes = {};
+  const bases = {};
   const visit = (node) => {
     if (ts.isClassDeclaration(node) && node.name) {
       classes[node.name.text] = new Map();
+      const base = node.heritageClauses?.find((h) => h.token === ts.SyntaxKind.ExtendsKeyword)?.types[0];
+      if (base) bases[node.name.text] = base.expression.getText(source);
       for (const m of node.members) {
         const kinds = (m.modifiers ?? []).map((x) => x.kind);
         if (!m.name || kinds.includes(ts.SyntaxKind.PrivateKeyword)) continue;
@@ -116,5 +119,7 @@ export function declared(file) {
     ts.forEachChild(node, visit);
   };
   visit(source);
-  return classes;
+  // A class has its base's members too (declared in the same file).
+  const all = (name) => new Map([...(classes[bases[name]] ? all(bases[name]) : []), ...classes[name]]);
+  return Object.fromEntries(Object.keys(classes).map((name) => [name, all(name)]));
 }

@@ -57,8 +57,10 @@ for (const backend of ['webgpu', 'webgl2']) {
       }
       return done;
     };
-    // The allocator's high-water mark settles over the first hundred or so.
-    await cycles(100);
+    // The allocator's high-water mark settles over the first couple of
+    // hundred (on WebGL2, with faces that make no CPU mesh, it still grew
+    // by 8.5 MB from the 100th face to the 600th, then by nothing to the 1100th).
+    await cycles(200);
     const start = await measure();
     const first = await cycles(500);
     const half = await measure();

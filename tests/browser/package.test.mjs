@@ -206,19 +206,27 @@ test('the hand-written declarations name every method of every wasm build, and n
   const ours = { ...declared(join(ROOT, 'pkg', 'types.d.ts')), ...declared(join(ROOT, 'pkg', 'pde-face.d.ts')) };
   const builds = ['solver', 'webgpu', 'webgl2'].map((v) => [v, declared(join(ROOT, 'pkg', 'wasm', v, 'pde_face.d.ts'))]);
   const machinery = new Set(['free', '[Symbol.dispose]']);
+  // The declared class that describes a build's class: the WebGPU build's
+  // Face, with no CPU mesher, is WidgetFace (the others' are Face, which
+  // extends it).
+  const describing = (build, cls) => (build === 'webgpu' && cls === 'Face' ? 'WidgetFace' : cls);
+  const described = (build, cls) => Object.entries(builds.find(([b]) => b === build)[1]).find(([c]) => describing(build, c) === cls)?.[1];
   for (const [build, classes] of builds) {
     for (const [cls, members] of Object.entries(classes)) {
-      assert.ok(ours[cls], `pde-face.d.ts declares the class ${cls} of the ${build} build`);
-      const missing = [...members.keys()].filter((m) => !machinery.has(m) && !ours[cls].has(m));
-      assert.deepEqual(missing, [], `pde-face.d.ts declares every member of ${build}'s ${cls}`);
+      const ourCls = describing(build, cls);
+      assert.ok(ours[ourCls], `pde-face.d.ts declares the class ${ourCls} of the ${build} build`);
+      const missing = [...members.keys()].filter((m) => !machinery.has(m) && !ours[ourCls].has(m));
+      assert.deepEqual(missing, [], `pde-face.d.ts declares every member of ${build}'s ${cls} (as ${ourCls})`);
     }
   }
   for (const [cls, members] of Object.entries(ours)) {
     if (cls === 'PdeFaceElement') continue;
     for (const [m, { optional }] of members) {
-      const having = builds.filter(([, classes]) => classes[cls]?.has(m)).map(([b]) => b);
-      const offering = builds.filter(([, classes]) => classes[cls]).map(([b]) => b);
-      assert.ok(having.length > 0, `${cls}.${m} is in some build`);
+      const having = builds.filter(([b]) => described(b, cls)?.has(m)).map(([b]) => b);
+      const offering = builds.filter(([b]) => described(b, cls)).map(([b]) => b);
+      // (A base's optional member may be in the builds of the other class only: WidgetFace.adoptMesh.)
+      const wasmCls = cls === 'WidgetFace' ? 'Face' : cls;
+      assert.ok(builds.some(([, classes]) => classes[wasmCls]?.has(m)), `${cls}.${m} is in some build`);
       if (!optional) assert.deepEqual(having, offering, `${cls}.${m}, not optional, is in every build with ${cls}`);
     }
   }
@@ -266,7 +274,7 @@ test('TypeScript: the declarations type-check, strictly, a page and a Node progr
   // A page, compiled as a bundler resolves it; and Node, as Node resolves it.
   writeFileSync(join(dir, 'page.ts'), `
     import 'pde-face';
-    import { loadBackend, type Face, type PdeFaceErrorDetail } from 'pde-face';
+    import { loadBackend, type WidgetFace, type PdeFaceErrorDetail } from 'pde-face';
     const el = document.createElement('pde-face');
     el.expression = 'smile:0.6';
     el.cameraControls = true;
@@ -277,13 +285,17 @@ test('TypeScript: the declarations type-check, strictly, a page and a Node progr
     export async function use(): Promise<number> {
       await el.animateTo('frown', { duration: 300, easing: 'ease-in-out' });
       const png: Blob = await el.toBlob('image/png');
-      const face: Face | null = el.face;
+      const face: WidgetFace | null = el.face;
+      const obj: string = await el.toObj();
+      const { positions } = await el.mesh();
+      // @ts-expect-error: the widget's face has no CPU mesh of its own (el.mesh() asks the solver build)
+      face?.positions();
       const { api, backend } = await loadBackend('auto');
       const gpu = await api.Gpu.open();
       const view = api.View.on(gpu, document.createElement('canvas'));
       view.draw(face ?? new api.Face());
       const found = document.querySelector('pde-face');
-      return png.size + (found?.frameTime ?? 0) + (backend === 'webgpu' ? 1 : 2);
+      return png.size + obj.length + positions.length + (found?.frameTime ?? 0) + (backend === 'webgpu' ? 1 : 2);
     }
     // @ts-expect-error: a duration is a number of milliseconds
     el.animateTo('smile', { duration: 'slow' });

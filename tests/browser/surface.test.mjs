@@ -1,7 +1,9 @@
 // The surface evaluated in the vertex shader (the `path="gpu"` default)
 // against the CPU mesh (`path="cpu"`), drawn by one element in headless
 // Chromium on WebGPU and on WebGL2: the same states, the same pixels
-// within a stated tolerance. Needs the package built (tools/build.py).
+// within a stated tolerance. On WebGPU, whose build has no CPU mesher, the
+// CPU mesh is the solver build's, handed over by the element. Needs the
+// package built (tools/build.py).
 import { describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync, writeFileSync } from 'node:fs';
@@ -44,6 +46,9 @@ for (const backend of ['webgpu', 'webgl2']) {
           const drawn = {};
           for (const path of ['gpu', 'cpu']) {
             last.setAttribute('path', path);
+            // On WebGPU the first "cpu" waits for the solver build, which
+            // meshes for that build: until then the path drawn stays.
+            while (last.pathInUse !== path) await new Promise((r) => requestAnimationFrame(r));
             drawn[path] = { img: await grab(), path: last.pathInUse };
           }
           const [a, b] = [drawn.gpu.img.data, drawn.cpu.img.data];

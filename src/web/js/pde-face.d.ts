@@ -1,10 +1,10 @@
 // Types of the package's browser entry (`pde-face`): the <pde-face>
 // element and `loadBackend`. The wasm's classes come as types: they are
 // reached through `loadBackend()`, or `el.face` and `el.view`.
-import type { AnimateOptions, Face, PdeFaceErrorDetail, View } from './types.js';
+import type { AnimateOptions, PdeFaceErrorDetail, View, WidgetFace } from './types.js';
 
 export { loadBackend } from './types.js';
-export type { ActionUnit, AnimateOptions, ExpressionName, Face, Gpu, PdeFaceErrorDetail, PdeFaceErrorType, View } from './types.js';
+export type { ActionUnit, AnimateOptions, ExpressionName, Face, Gpu, PdeFaceErrorDetail, PdeFaceErrorType, View, WidgetFace } from './types.js';
 
 /**
  * The element's attributes as markup gives them (for the JSX declarations
@@ -84,7 +84,8 @@ export declare class PdeFaceElement extends HTMLElement {
   readonly updateTime: number;
   /** The names `model` takes, once loaded. */
   readonly models: string[];
-  readonly face: Face | null;
+  /** The face's API handle, once loaded: on WebGPU with no CPU mesh of its own (see `mesh()`). */
+  readonly face: WidgetFace | null;
   readonly view: View | null;
   setExpression(spec: string): void;
   /** Resolves on arrival (or when another change takes over); rejects, keeping the face, for a bad spec or options. */
@@ -92,6 +93,10 @@ export declare class PdeFaceElement extends HTMLElement {
   toBlob(type?: string, quality?: number): Promise<Blob>;
   /** The mesh shown as binary glTF (model/gltf-binary, in metres) with the texture in use; the first call loads the solver build. */
   toGlb(): Promise<Blob>;
+  /** The CPU mesh of the state shown; the first call loads the solver build, which makes it (the widget draws on the GPU). */
+  mesh(): Promise<{ positions: Float32Array; normals: Float32Array; uvs: Float32Array; indices: Uint32Array }>;
+  /** The state shown as Wavefront OBJ (material `face` of `face.mtl`); loads the solver build as `mesh()` does. */
+  toObj(): Promise<string>;
   addEventListener(type: 'error', listener: (e: CustomEvent<PdeFaceErrorDetail>) => void, options?: boolean | AddEventListenerOptions): void;
   addEventListener(type: 'load', listener: (e: CustomEvent<{ renderer: 'webgpu' | 'webgl2'; adapter: string }>) => void, options?: boolean | AddEventListenerOptions): void;
   addEventListener(type: 'expression-change', listener: (e: CustomEvent<{ expression: string }>) => void, options?: boolean | AddEventListenerOptions): void;

@@ -136,6 +136,9 @@ export class PdeFaceElement extends ElementBase {
   #face = null;
   #view = null;
   #textureUrl = null; // the texture shown, for toGlb and after a lost GPU
+  #source = null; // how the face shown was made, { name } or { text }, for its copy in the solver build
+  #solver = null; // the solver build's API, once loaded (solver.js)
+  #copy = null; // { face, source, options }: a solver-build face, put in the shown state to mesh it
   #started = null;
   #token = 0; // bumped when the element lets its face go: work begun before stops
   #releasing = 0; // the timer that lets the face go after a disconnect
@@ -352,15 +355,27 @@ export class PdeFaceElement extends ElementBase {
   /**
    * The mesh shown now as binary glTF 2.0 (a Blob of model/gltf-binary,
    * in metres), with the texture in use embedded. The first call loads the
-   * solver build (about 170 KB gzipped), which writes it.
+   * solver build (about 200 KB gzipped), which meshes and writes it.
    */
   async toGlb() {
-    this.#requireFace();
-    const { meshToGlb } = await (await import('./solver.js')).loadSolver();
-    const { positions, normals, uvs, indices } = this.#face.mesh();
+    const face = await this.#meshed();
     const texture = this.#textureUrl ? await textureFile(this.#textureUrl) : null;
-    const glb = meshToGlb(positions, normals, uvs, indices, this.#face.name, texture?.bytes, texture?.mime);
-    return new Blob([glb], { type: 'model/gltf-binary' });
+    return new Blob([face.toGlb(texture?.bytes, texture?.mime)], { type: 'model/gltf-binary' });
+  }
+
+  /**
+   * The CPU mesh of the state shown now, `{positions, normals, uvs,
+   * indices}` as the solver build's `Face.mesh()` gives them. The widget
+   * builds draw the surface on the GPU and need no CPU mesh; the first call
+   * loads the solver build (about 200 KB gzipped), which makes it.
+   */
+  async mesh() {
+    return (await this.#meshed()).mesh();
+  }
+
+  /** The state shown now as Wavefront OBJ (as the solver build's `Face.toObj()`; loaded as for `mesh()`). */
+  async toObj() {
+    return (await this.#meshed()).toObj();
   }
 
   /** The face's API handle (see pde-face.d.ts `Face`), once loaded. */
@@ -374,6 +389,50 @@ export class PdeFaceElement extends ElementBase {
   }
 
   // ---- loading --------------------------------------------------------------------------------
+
+  /** The solver build's copy of the face, in the state shown now (the build loaded on first use). */
+  async #meshed() {
+    this.#requireFace();
+    this.#solver ??= await (await import('./solver.js')).loadSolver();
+    this.#requireFace();
+    return this.#copyNow();
+  }
+
+  /**
+   * The solver-build copy of the face shown, made again when the model
+   * changed, with its solver options and the expression shown now (a
+   * morph's frame and a blink included), so that its CPU mesh is this
+   * face's. Needs `#solver`.
+   */
+  #copyNow() {
+    const face = this.#face;
+    if (this.#copy?.source !== this.#source) {
+      this.#copy?.face.free();
+      const { Face } = this.#solver;
+      const source = this.#source;
+      this.#copy = { face: 'text' in source ? Face.fromJson(source.text) : new Face(source.name), source, options: '' };
+    }
+    const copy = this.#copy;
+    const options = [face.modes, face.a, face.nu, face.nv, face.order, face.tangents];
+    if (copy.options !== options.join()) {
+      copy.face.setParameters(...options);
+      copy.options = options.join();
+    }
+    copy.face.setExpression(face.shownExpression);
+    return copy.face;
+  }
+
+  /** Whether this build meshes on the CPU itself (the solver and WebGL2 builds; the WebGPU build asks the solver build). */
+  #meshesItself() {
+    return typeof this.#backend?.api.Face.prototype.adoptMesh !== 'function';
+  }
+
+  /** On the CPU path of a build with no CPU mesher: the copy's mesh of the state shown, handed to the face to draw. */
+  #adopt() {
+    if (this.#view?.path !== 'cpu' || this.#meshesItself() || this.#face.meshed) return;
+    const copy = this.#copyNow();
+    this.#face.adoptMesh(copy.positions(), copy.normals());
+  }
 
   #requireFace() {
     if (!this.#face) throw new Error('<pde-face>: the face is not loaded yet (wait for the "load" event)');
@@ -469,22 +528,28 @@ export class PdeFaceElement extends ElementBase {
     if (!api || !this.#view) return;
     const src = this.getAttribute('src');
     let face;
+    let source;
     let textureUrl;
     try {
       if (src) {
         const url = new URL(src, document.baseURI);
         const response = await fetch(url);
         if (!response.ok) throw new Error(`HTTP ${response.status} ${response.statusText}`);
-        face = api.Face.fromJson(await response.text());
+        const text = await response.text();
+        face = api.Face.fromJson(text);
+        source = { text };
         textureUrl = face.texture ? new URL(face.texture, url) : null;
       } else {
         const name = this.getAttribute('model') ?? 'james';
         if (!api.Face.builtinModels().includes(name) && MODEL_FILES[name]) {
           const response = await fetch(MODEL_FILES[name]());
           if (!response.ok) throw new Error(`HTTP ${response.status} ${response.statusText}`);
-          face = api.Face.fromJson(await response.text());
+          const text = await response.text();
+          face = api.Face.fromJson(text);
+          source = { text };
         } else {
           face = new api.Face(name);
+          source = { name };
         }
         textureUrl = TEXTURES[name]?.() ?? null;
       }
@@ -518,6 +583,7 @@ export class PdeFaceElement extends ElementBase {
     }
     this.#face?.free();
     this.#face = face;
+    this.#source = source;
     this.#kept = null;
     this.#textureUrl = shownTexture;
     face.setBlinking(this.#idle(), 1);
@@ -582,7 +648,8 @@ export class PdeFaceElement extends ElementBase {
     this.#stage?.leave(this);
     this.#view?.free();
     this.#face?.free();
-    this.#view = this.#face = this.#gpu = null;
+    this.#copy?.face.free();
+    this.#view = this.#face = this.#gpu = this.#copy = null;
     this.#started = null;
     this.#loadedOnce = false;
     this.#lostAt = null;
@@ -656,8 +723,24 @@ export class PdeFaceElement extends ElementBase {
    */
   #applyPath() {
     if (!this.#view) return;
+    const path = (this.getAttribute('path') ?? 'gpu').trim();
+    if (path === 'cpu' && !this.#meshesItself() && !this.#solver) {
+      // The WebGPU build has no CPU mesher: the solver build meshes for
+      // it. Until that is loaded the path drawn stays.
+      const token = this.#token;
+      import('./solver.js')
+        .then((m) => m.loadSolver())
+        .then(
+          (api) => {
+            this.#solver ??= api;
+            if (token === this.#token) this.#applyPath();
+          },
+          (e) => this.#report('attribute', new Error(`path "cpu": the solver build, which meshes for it, could not be loaded: ${e.message}`, { cause: e })),
+        );
+      return;
+    }
     try {
-      this.#view.setPath((this.getAttribute('path') ?? 'gpu').trim());
+      this.#view.setPath(path);
     } catch (e) {
       this.#report('attribute', e);
     }
@@ -791,6 +874,7 @@ export class PdeFaceElement extends ElementBase {
   /** Uploads a changed state (the fit table, or the mesh on the CPU path), so that an update's time counts it. */
   #prepare() {
     try {
+      this.#adopt();
       this.#view?.prepare(this.#face);
     } catch (e) {
       this.#renderFailed(e);
@@ -806,6 +890,7 @@ export class PdeFaceElement extends ElementBase {
   #draw() {
     const t0 = performance.now();
     try {
+      this.#adopt();
       this.#view.draw(this.#face);
     } catch (e) {
       this.#renderFailed(e);

@@ -5,12 +5,20 @@
 // `pde-face/solver` in Node) exports as values exactly what its module
 // does, and the rest as types.
 
-/** A face model with its expression state and animation; the mesh lives in wasm memory. */
-export declare class Face {
+/**
+ * A face model with its expression state and animation, as the widget's
+ * builds have it (`el.face`, `loadBackend()`'s `Face`): `Face` less the CPU
+ * mesh's methods. The WebGPU build draws the surface on the GPU from the
+ * state's fit and has no CPU mesher (the element's `mesh()`, `toObj()` and
+ * `toGlb()` ask the solver build); there `adoptMesh` takes a CPU mesh that
+ * the solver build made, for a view on the CPU path. The WebGL2 build's
+ * face has the CPU mesh's methods as `Face` does.
+ */
+export declare class WidgetFace {
   /** A built-in model ("james" when absent; see `Face.builtinModels()`), neutral. Throws for an unknown name. */
   constructor(name?: string | null);
   /** A face from a model file's JSON text. Throws an Error saying what is wrong and where. */
-  static fromJson(text: string): Face;
+  static fromJson(text: string): WidgetFace;
   /** The built-in models' names, the default first. */
   static builtinModels(): string[];
   /** The FACS action units and the expression names that move them. */
@@ -24,6 +32,16 @@ export declare class Face {
   readonly texture: string | undefined;
   /** The expression asked for, in full: "smile:0.8, au2-left:0.5". */
   readonly expression: string;
+  /** The expression on the surface now, in full: the one asked for, or a morph's frame, with any blink. */
+  readonly shownExpression: string;
+  /** Whether the CPU mesh of the state shown now is made (or, on the WebGPU build, given by `adoptMesh`). */
+  readonly meshed: boolean;
+  /**
+   * WebGPU widget build only: takes `positions` and `normals` (as a solver-build `Face` in the state shown
+   * now gives them) as this state's CPU mesh, for a view on the CPU path. Throws, changing nothing, for
+   * arrays of another length or a number that is not finite.
+   */
+  adoptMesh?(positions: Float32Array, normals: Float32Array): void;
   /** Whether a morph is under way. */
   readonly animating: boolean;
   readonly vertexCount: number;
@@ -33,8 +51,6 @@ export declare class Face {
   animateTo(spec: string, duration: number, easing: string, now: number): void;
   /** Idle blinking on or off, seeded. */
   setBlinking(on: boolean, seed: number): void;
-  /** Re-solves the mesh the long way, for comparison and benchmarks: the expression's curves moved, refitted (eqs. 2–6) and meshed, not the rig's fits blended. The same mesh to rounding. */
-  solve(): void;
   /** Advances the animation to `now` (s; throws, changing nothing, unless finite and within ±1e12, which holds `performance.now() / 1000` and `Date.now() / 1000`); true when the mesh changed. */
   tick(now: number): boolean;
   /**
@@ -58,11 +74,28 @@ export declare class Face {
   /** Mesh points per patch along u (chin to forehead) and along v (right to left). */
   readonly nu: number;
   readonly nv: number;
-  positions(): Float32Array;
-  normals(): Float32Array;
   /** The surface's (U, V) per vertex: U chin 0 → forehead 1, V face's right 0 → left 1. */
   uvs(): Float32Array;
   indices(): Uint32Array;
+  /** Names in the expression that move nothing on this face (tracker names with no counterpart). */
+  unsupportedNames(): string[];
+  /** Frees the wasm memory now (otherwise when garbage-collected). */
+  free(): void;
+}
+
+/**
+ * A face model with its expression state and animation, and its CPU mesh
+ * in wasm memory: the solver build's (Node, `pde-face/solver`).
+ */
+export declare class Face extends WidgetFace {
+  /** A built-in model ("james" when absent; see `Face.builtinModels()`), neutral. Throws for an unknown name. */
+  constructor(name?: string | null);
+  /** A face from a model file's JSON text. Throws an Error saying what is wrong and where. */
+  static fromJson(text: string): Face;
+  /** Re-solves the mesh the long way, for comparison and benchmarks: the expression's curves moved, refitted (eqs. 2–6) and meshed, not the rig's fits blended. The same mesh to rounding. */
+  solve(): void;
+  positions(): Float32Array;
+  normals(): Float32Array;
   mesh(): { positions: Float32Array; normals: Float32Array; uvs: Float32Array; indices: Uint32Array };
   /** The mesh as Wavefront OBJ text; it names material `face` of `face.mtl` (see `toMtl`). */
   toObj(): string;
@@ -75,10 +108,6 @@ export declare class Face {
   toMtl?(texture?: string): string;
   /** The mesh as binary glTF 2.0 (in metres), with a texture file (PNG or JPEG) as its base colour when given. Solver build only (Node, `pde-face/solver`). */
   toGlb?(texture?: Uint8Array, mimeType?: 'image/png' | 'image/jpeg'): Uint8Array;
-  /** Names in the expression that move nothing on this face (tracker names with no counterpart). */
-  unsupportedNames(): string[];
-  /** Frees the wasm memory now (otherwise when garbage-collected). */
-  free(): void;
 }
 
 /**
@@ -135,14 +164,14 @@ export declare class View {
   /** Sets `path`; the next draw uploads the face anew, the camera stays. Throws on another name, and the path stays. */
   setPath(path: 'gpu' | 'cpu'): void;
   /** Uploads what changed in `face` since the last draw (its fit table, or its mesh on the CPU path) without drawing: the CPU's share of an expression change. */
-  prepare(face: Face): void;
+  prepare(face: WidgetFace): void;
   orbit(yaw: number, pitch: number): void;
   zoom(factor: number): void;
   setCamera(yawDeg: number, pitchDeg: number, zoom: number): void;
   cameraState(): Float32Array;
   setBreath(lift: number): void;
   /** Draws the face; throws "context-lost: …" once the Gpu is lost, touching nothing. */
-  draw(face: Face): void;
+  draw(face: WidgetFace): void;
   free(): void;
 }
 
@@ -175,7 +204,7 @@ export declare function loadSolver(): Promise<{
 /** Loads a renderer's wasm ("auto": WebGPU where it has an adapter, else WebGL2). */
 export declare function loadBackend(
   preference?: 'auto' | 'webgpu' | 'webgl2',
-): Promise<{ backend: 'webgpu' | 'webgl2'; api: { Face: typeof Face; View: typeof View; Gpu: typeof Gpu }; memory: WebAssembly.Memory }>;
+): Promise<{ backend: 'webgpu' | 'webgl2'; api: { Face: typeof WidgetFace; View: typeof View; Gpu: typeof Gpu }; memory: WebAssembly.Memory }>;
 
 export type PdeFaceErrorType =
   | 'webgl-unsupported'

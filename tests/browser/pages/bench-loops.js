@@ -24,15 +24,21 @@ function time(f, n = 100, rounds = 15) {
   return median(per);
 }
 
+/**
+ * The loops on a `Face` class: a build without a CPU mesher (the WebGPU
+ * widget's) has no re-solve and no mesh to time, and gives the blend alone.
+ */
 export function measure(Face) {
   const face = new Face();
   face.setExpression(STATE);
+  // A change of weights alone: the rig checks the state (includes parsing
+  // the string). The fits are blended and the mesh made when something asks.
+  const blend_us = time(() => face.setExpression(STATE));
+  if (typeof face.positions !== 'function') return { blend_us };
   return {
     // Curves → Fourier coefficients → mesh (the solver route).
     resolve_us: time(() => face.solve()),
-    // A change of weights alone: the rig blends precomputed fits (includes
-    // parsing the string). The mesh is not made until something asks.
-    blend_us: time(() => face.setExpression(STATE)),
+    blend_us,
     // The same, then the mesh (copied out to JS, as a user reading it would).
     blend_mesh_us: time(() => {
       face.setExpression(STATE);

@@ -16,15 +16,29 @@ async function changeCosts(api) {
   const view = await api.View.create(canvas);
   const face = new api.Face();
   const states = [STATE, 'frown:0.6, au1:0.4, mouth-open:0.3'];
+  // A build with no CPU mesher (WebGPU) draws the CPU path from the solver
+  // build's mesh, handed over as the element does it: counted in the change.
+  let copy = null;
+  if (typeof face.adoptMesh === 'function') {
+    const { loadSolver } = await import('../../../pkg/solver.js');
+    copy = new (await loadSolver()).Face();
+  }
+  const adopt = (path) => {
+    if (path !== 'cpu' || !copy) return;
+    copy.setExpression(face.shownExpression);
+    face.adoptMesh(copy.positions(), copy.normals());
+  };
   const out = {};
   for (const path of ['gpu', 'cpu']) {
     view.setPath(path);
+    adopt(path);
     view.draw(face);
     let k = 0;
     const batch = () => {
       const t0 = performance.now();
       for (let i = 0; i < 20; i++) {
         face.setExpression(states[k++ & 1]);
+        adopt(path);
         view.prepare(face);
       }
       const us = ((performance.now() - t0) * 1000) / 20;
