@@ -13,7 +13,7 @@ const chrome = await browser(UNTHROTTLED);
 try {
   const page = await chrome.page();
   await page.goto(`${server.url}/bench/?backend=${backend}&path=${path}`);
-  await page.waitForSelector('body[data-done]', { timeout: 300_000 });
+  await page.waitForSelector('body[data-done]', { timeout: 1_200_000 });
   for (const line of await page.evaluate(() => window.benchLines)) console.log(line);
   if (page.problems.length) console.error(`bench-demo: console problems: ${page.problems.join('; ')}`);
 } finally {

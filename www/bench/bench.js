@@ -56,7 +56,7 @@ async function perFrame(work) {
   return { work: median(times), frame: median(gaps) };
 }
 
-/** The face's mesh as three.js geometry, with one relative morph target per control in `controls`. */
+/** The mesh of `face` (a solver-build face) as three.js geometry, with one relative morph target per control in `controls`. */
 function morphGeometry(face, controls) {
   face.setExpression('');
   const { positions, normals, uvs, indices } = face.mesh();
@@ -93,6 +93,18 @@ async function run() {
   el.removeAttribute('animate');
   const { face, view } = el;
   const Face = face.constructor;
+  // The CPU mesh, for three.js's geometry (and for our CPU path where the
+  // build has no CPU mesher: WebGPU's), from the solver build.
+  const { loadSolver } = await import('../node_modules/pde-face/solver.js');
+  const copy = new (await loadSolver()).Face();
+  const adopt =
+    typeof face.adoptMesh === 'function'
+      ? () => {
+          if (view.path !== 'cpu') return;
+          copy.setExpression(face.shownExpression);
+          face.adoptMesh(copy.positions(), copy.normals());
+        }
+      : () => {};
   const names = new Map(Face.expressionNames().map((n) => [n.name, n]));
   const weights = STATES.map((s) => controlsOf(names, s));
   const controls = [...new Set(weights.flatMap((w) => [...w.keys()]))];
@@ -101,19 +113,28 @@ async function run() {
   renderer.setPixelRatio(1);
   const scene = new THREE.Scene();
   scene.add(new THREE.HemisphereLight(0xffffff, 0x444444, 1.5), new THREE.DirectionalLight(0xffffff, 1.5));
-  const material = new THREE.MeshStandardMaterial({ color: 0xd9a88c, roughness: 0.6 });
+  // Like with like: the face's own texture on both sides (ours samples it
+  // per fragment, mipmapped, in sRGB), at the same 320 × 320, pixel ratio 1
+  // and 4× multisampling.
+  const map = await new THREE.TextureLoader().loadAsync('../node_modules/pde-face/assets/james.jpg');
+  map.colorSpace = THREE.SRGBColorSpace;
+  map.flipY = false; // the (U, V) domain's rows run from the image's top
+  const material = new THREE.MeshStandardMaterial({ map, roughness: 0.6 });
 
   const lines = [
     `pde-face ${el.renderer} (the ${el.pathInUse} path) vs three.js r${THREE.REVISION} WebGL2 (${controls.length} morph targets); medians over ${FRAMES} frames, ms:`,
     'work = the update and draw calls; frame = the interval between frames; ratio = ours / three.js per frame;',
-    'finished = each frame read back (1 pixel through a 2D canvas), which waits for the GPU, for both',
+    'finished = each frame read back (1 pixel through a 2D canvas), which waits for the GPU, for both;',
+    `both 320 × 320 at pixel ratio 1, ${view.samples}× multisampled (three.js: antialias), textured with james.jpg`,
   ];
   for (const [label, modes, a, nu, nv] of GRIDS) {
     face.setParameters(modes, a, nu, nv);
+    copy.setParameters(modes, a, nu, nv);
     let update = [];
     const ours = await perFrame((k) => {
       const t0 = performance.now();
       face.setExpression(STATES[k % 2]);
+      adopt();
       update.push(performance.now() - t0);
       view.draw(face);
     });
@@ -122,10 +143,20 @@ async function run() {
     const ourCanvas = el.shadowRoot.querySelector('canvas');
     const oursFinished = await perFrame((k) => {
       face.setExpression(STATES[k % 2]);
+      adopt();
       view.draw(face);
       finish(ourCanvas);
     });
-    const geometry = morphGeometry(face, controls);
+    // The same with the state left as it is: the draw alone (on the GPU
+    // path no evaluation pass runs, on the CPU path no mesh goes up), so
+    // that the difference is what a change costs the GPU.
+    face.setExpression(STATES[0]);
+    adopt();
+    const oursStill = await perFrame(() => {
+      view.draw(face);
+      finish(ourCanvas);
+    });
+    const geometry = morphGeometry(copy, controls);
     const mesh = new THREE.Mesh(geometry, material);
     scene.add(mesh);
     const camera = new THREE.PerspectiveCamera(30, 1, 0.1, 1000);
@@ -152,9 +183,13 @@ async function run() {
         `   three.js work ${f(queued.work)} frame ${f(queued.frame)}   ratio ${(ours.frame / queued.frame).toFixed(2)}×`,
       `${''.padEnd(16)} finished: pde-face work ${f(oursFinished.work)}                  frame ${f(oursFinished.frame)}` +
         `   three.js work ${f(theirs.work)} frame ${f(theirs.frame)}   ratio ${(oursFinished.frame / theirs.frame).toFixed(2)}×`,
+      `${''.padEnd(16)} finished, the state unchanged (the draw alone): pde-face frame ${f(oursStill.frame)}` +
+        `   ratio ${(oursStill.frame / theirs.frame).toFixed(2)}×`,
     );
   }
   face.setParameters(3, 1, 31, 41);
+  map.dispose();
+  copy.free();
   renderer.dispose();
   return lines;
 }
