@@ -1,5 +1,6 @@
 // The declarations the package's entry points share: the API of its wasm
-// (the same `Face` in the browser, in `pde-face/solver` and in Node). Not an
+// (`Face` in `pde-face/solver` and in Node; in the widget's builds
+// `WidgetFace`, which `Face` extends with the CPU mesh). Not an
 // entry point: each of pde-face.d.ts (the browser's `pde-face`), solver.d.ts
 // (`pde-face/solver` in a browser) and node.d.ts (`pde-face` and
 // `pde-face/solver` in Node) exports as values exactly what its module
