@@ -670,6 +670,8 @@ impl Face {
             self.rig_now().mesher().curve_points(out);
             return Ok(());
         }
+        // Without the CPU mesher every curve comes from the table.
+        #[cfg(not(feature = "cpu-mesh"))]
         let _ = from_table;
         self.grid_now()?;
         let (tables, fit) = self.grid().expect("made just above");

@@ -393,9 +393,15 @@ export class PdeFaceElement extends ElementBase {
   /** The solver build's copy of the face, in the state shown now (the build loaded on first use). */
   async #meshed() {
     this.#requireFace();
-    this.#solver ??= await (await import('./solver.js')).loadSolver();
+    await this.#loadSolver();
     this.#requireFace();
     return this.#copyNow();
+  }
+
+  /** Loads the solver build once (solver.js shares the load) and keeps its API as `#solver`. */
+  async #loadSolver() {
+    this.#solver ??= await (await import('./solver.js')).loadSolver();
+    return this.#solver;
   }
 
   /**
@@ -728,15 +734,10 @@ export class PdeFaceElement extends ElementBase {
       // The WebGPU build has no CPU mesher: the solver build meshes for
       // it. Until that is loaded the path drawn stays.
       const token = this.#token;
-      import('./solver.js')
-        .then((m) => m.loadSolver())
-        .then(
-          (api) => {
-            this.#solver ??= api;
-            if (token === this.#token) this.#applyPath();
-          },
-          (e) => this.#report('attribute', new Error(`path "cpu": the solver build, which meshes for it, could not be loaded: ${e.message}`, { cause: e })),
-        );
+      this.#loadSolver().then(
+        () => token === this.#token && this.#applyPath(),
+        (e) => this.#report('attribute', new Error(`path "cpu": the solver build, which meshes for it, could not be loaded: ${e.message}`, { cause: e })),
+      );
       return;
     }
     try {
