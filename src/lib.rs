@@ -11,6 +11,8 @@
 //!   format, validation, and the closed curves the solver takes.
 //! - `import` (feature `import`, native): textured scans and landmarks in,
 //!   face models out.
+//! - `render` (feature `render`): the wgpu renderer, and `drawing`, what it
+//!   is handed of a face (the one place that knows both).
 //!
 //! ```
 //! use pde_face::face::{analytic_test_face, FaceMesher};
@@ -22,6 +24,8 @@
 //! assert_eq!(mesh.positions().len(), (9 * 30 + 1) * 41);
 //! ```
 
+#[cfg(feature = "render")]
+pub mod drawing;
 pub mod expr;
 pub mod face;
 #[cfg(feature = "import")]
@@ -31,25 +35,3 @@ pub mod pde;
 pub mod render;
 #[cfg(all(feature = "web", target_arch = "wasm32"))]
 pub mod web;
-
-/// The solver's grid tables as the renderer takes them: the one place that
-/// knows both (neither module may import the other), for the web layer and
-/// the CLI.
-#[cfg(feature = "render")]
-impl<'a> From<&'a pde::GridTables> for render::surface::SurfaceGrid<'a> {
-    fn from(t: &'a pde::GridTables) -> Self {
-        render::surface::SurfaceGrid {
-            patches: t.patches,
-            nu: t.nu,
-            nv: t.nv,
-            modes: t.modes,
-            conditions: t.conditions,
-            samples: t.samples,
-            u: &t.u,
-            v: &t.v,
-            stencil_samples: &t.stencil_samples,
-            stencil_weights: &t.stencil_weights,
-            vanishing: pde::VANISHING_TANGENT,
-        }
-    }
-}

@@ -202,10 +202,10 @@ fn an_expression_moves_the_curves_and_a_bad_one_is_named() {
     assert!(err.contains("did you mean paper-smile"), "{err}");
     let err = stderr(&pdeface(&["curves", "--expression", "paper-smile:2"]));
     assert!(err.contains("intensities run from 0 to 1"), "{err}");
-    // A tracker's name with no counterpart is accepted, and said.
-    let out = pdeface(&["curves", "--expression", "mouthSmileLeft:0.5, tongueOut"]);
+    // Every tracker name moves the face (issue 31): none is said to have no counterpart.
+    let out = pdeface(&["curves", "--expression", "mouthSmileLeft:0.5, tongueOut, eyeLookUpLeft, cheekPuff"]);
     assert!(out.status.success());
-    assert!(String::from_utf8(out.stderr).unwrap().contains("tongueOut has no counterpart"));
+    assert!(!String::from_utf8(out.stderr).unwrap().contains("no counterpart"));
 }
 
 #[test]
@@ -215,7 +215,10 @@ fn the_expression_list_gives_facs_numbers_sides_and_other_names() {
     let au12 = line("au12-left");
     assert!(au12.contains("AU12") && au12.contains("left") && au12.contains("mouthSmileLeft"), "{au12}");
     assert!(line("smile").contains("au6-right + au6-left + au12-right + au12-left"), "{}", line("smile"));
-    assert!(line("cheekPuff").contains("unsupported"));
+    // Issue 31: 52 of 52 ARKit names move the face; none is listed as unsupported.
+    assert!(line("cheekPuff").contains("au34-right + au34-left"), "{}", line("cheekPuff"));
+    assert!(line("au19").contains("tongueOut") && line("au61-left").contains("eyeLookOutLeft"));
+    assert!(!out.contains("unsupported"), "{out}");
     let doc = json(&pdeface(&["expressions", "--json"]));
     let controls = doc["controls"].as_array().unwrap();
     assert!(controls.iter().any(|c| c["name"] == "au30-left" && c["facs"] == 30 && c["side"] == "left"));

@@ -19,12 +19,16 @@ const SIZE: u32 = 256;
 
 fn render(expression: &str, yaw: f32) -> image::RgbaImage {
     let neutral = face::builtin("james").unwrap();
-    let model = Expression::parse(expression).unwrap().apply(&neutral).unwrap();
+    let state = Expression::parse(expression).unwrap();
+    let model = state.apply(&neutral).unwrap();
     let mut mesher = FaceMesher::new(&SolverOptions::default(), &MeshOptions::default()).unwrap();
     let mesh = mesher.mesh(&model).unwrap();
     let mut offscreen = Offscreen::new().expect("an adapter: install mesa-vulkan-drivers (tools/test.sh does)");
     let texture = image::load_from_memory(face::builtin_texture("james").unwrap()).unwrap().to_rgba8();
     offscreen.renderer().set_texture(texture.width(), texture.height(), texture.as_raw()).unwrap();
+    // The eyes and the mouth's interior, as the CLI and the widget draw them.
+    let anatomy = pde_face::drawing::anatomy(&neutral, &state.pose(&neutral), &SolverOptions::default().u_knots);
+    offscreen.renderer().set_anatomy(Some(&anatomy)).unwrap();
     let data =
         MeshData { positions: mesh.positions(), normals: mesh.normals(), uvs: mesh.uvs(), indices: mesh.indices() };
     let mut camera = Camera::framing(Bounds::of(mesh.positions()).unwrap());

@@ -391,12 +391,27 @@ fn import_scan(args: &ImportArgs) -> Result<()> {
         },
         meta,
     };
-    let face = import::import_face(&scan, &landmarks, &options)?;
+    let mut face = import::import_face(&scan, &landmarks, &options)?;
     let index = import::ScanIndex::new(&face.scan);
-    let baked = match &texture {
-        Some(texture) => import::bake(&face.model, &index, texture, args.texture_size)?,
-        None => import::paint(&face.model, &face.landmarks, &import::DEFAULT_PALETTE, args.texture_size)?,
+    let (baked, irises) = match &texture {
+        Some(texture) => {
+            let baked = import::bake(&face.model, &index, texture, args.texture_size)?;
+            let irises = import::iris_colours(&baked);
+            (baked, irises)
+        }
+        None => {
+            let palette = import::DEFAULT_PALETTE;
+            let painted = import::paint(&face.model, &face.landmarks, &palette, args.texture_size)?;
+            (painted, [palette.iris.map(|c| c / 255.0); 2])
+        }
     };
+    // The irises the colour of the photograph's (or the palette's).
+    let mut anatomy = *face.model.anatomy();
+    for (eye, colour) in anatomy.eyes.iter_mut().zip(irises) {
+        eye.iris_colour = colour;
+    }
+    import::round_anatomy(&mut anatomy);
+    face.model = face.model.with_anatomy(anatomy).context("the imported anatomy")?;
     write_file(&args.output, |out| Ok(out.write_all(face.model.to_json().as_bytes())?))
         .with_context(|| format!("cannot write the model {}", args.output.display()))?;
     save_image(&baked, &texture_out)?;
@@ -564,6 +579,10 @@ fn render_png(args: &RenderArgs) -> Result<()> {
     if let Some(tex) = &texture {
         offscreen.renderer().set_texture(tex.width(), tex.height(), tex.as_raw()).context("the texture")?;
     }
+    // The eyes and the mouth's interior behind the openings, in the state's pose.
+    let knots = args.grid.options().0.u_knots;
+    let anatomy = pde_face::drawing::anatomy(&neutral, &expression.pose(&neutral), &knots);
+    offscreen.renderer().set_anatomy(Some(&anatomy)).context("the anatomy")?;
     let data =
         MeshData { positions: mesh.positions(), normals: mesh.normals(), uvs: mesh.uvs(), indices: mesh.indices() };
     let bounds = Bounds::of(mesh.positions()).context("the mesh has no finite points")?;

@@ -4,9 +4,12 @@
 
 use std::sync::OnceLock;
 
-use crate::expr::designed::{eye_close, lip_shift, Bump};
-use crate::expr::facs::{Design, Sides, ACTION_UNITS};
+use crate::expr::designed::{eye_close, jaw, lip_shift, Bump, Jaw};
+use crate::expr::facs::{
+    Design, Sides, ACTION_UNITS, JAW_POINT, LIP_ROLL_LOWER, LIP_ROLL_UPPER, LIP_SHRUG_UPPER, MOUTH_CLOSE_UNDOES,
+};
 use crate::expr::paper::{brow_raise, mouth_open, smile_or_frown, zero, Displacement};
+use crate::expr::pose::Pose;
 use crate::face::FaceModel;
 
 /// Which half of the face a control moves.
@@ -44,6 +47,16 @@ enum Shape {
     EyeClose,
     LipShift,
     Bumps(&'static [Bump]),
+    Jaw(Jaw, &'static [Bump]),
+    JawShift(&'static [Bump]),
+    Gaze {
+        yaw: f64,
+        pitch: f64,
+        lids: &'static [Bump],
+    },
+    /// The lips held together over the jaw `Jaw` opens: its lower lip's
+    /// parting undone.
+    MouthClose(Jaw),
 }
 
 #[derive(Debug)]
@@ -53,6 +66,9 @@ struct ControlDef {
     facs: Option<u8>,
     side: Side,
     shape: Shape,
+    /// The control whose weight caps this one's (ARKit's mouthClose, a
+    /// corrective of jawOpen, is at most the jaw's opening).
+    cap: Option<&'static str>,
 }
 
 fn table() -> &'static [ControlDef] {
@@ -64,6 +80,7 @@ fn table() -> &'static [ControlDef] {
             facs,
             side,
             shape,
+            cap: None,
         };
         let mut t = vec![
             def("paper-smile", "the paper's smile (eq. 7), as printed", None, Side::Middle, Shape::PaperSmile),
@@ -94,7 +111,10 @@ fn table() -> &'static [ControlDef] {
             let shape = match unit.design {
                 Design::Bumps(bumps) => Shape::Bumps(bumps),
                 Design::EyeClose => Shape::EyeClose,
-                Design::Same(_) | Design::Paper(_) => continue,
+                Design::Jaw(j, lips) => Shape::Jaw(j, lips),
+                Design::JawShift(bumps) => Shape::JawShift(bumps),
+                Design::Gaze { yaw, pitch, lids } => Shape::Gaze { yaw, pitch, lids },
+                Design::Same(_) => continue,
             };
             let n = unit.number;
             match unit.sides {
@@ -114,6 +134,21 @@ fn table() -> &'static [ControlDef] {
             let title = format!("the lower lip slides towards the face's {}", side.name());
             t.push(def(&format!("lip-shift-{}", side.name()), &title, None, side, Shape::LipShift));
         }
+        let middle = Side::Middle;
+        let rolls = [
+            ("lip-roll-upper", "AU28 (lip suck), the upper lip rolled in", LIP_ROLL_UPPER),
+            ("lip-roll-lower", "AU28 (lip suck), the lower lip rolled in", LIP_ROLL_LOWER),
+        ];
+        for (name, title, bumps) in rolls {
+            t.push(def(name, title, Some(28), middle, Shape::Bumps(bumps)));
+        }
+        let shrug = "the upper lip pushed up, the lower following (ARKit's mouthShrugUpper)";
+        t.push(def("lip-shrug-upper", shrug, None, middle, Shape::Bumps(LIP_SHRUG_UPPER)));
+        let close = "the lips held together over an open jaw (ARKit's mouthClose), at most as far as au26 opens it";
+        t.push(ControlDef {
+            cap: Some("au26"),
+            ..def("mouth-close", close, None, middle, Shape::MouthClose(MOUTH_CLOSE_UNDOES))
+        });
         t
     })
 }
@@ -158,23 +193,71 @@ impl Control {
         self.def().side
     }
 
+    /// The control whose weight caps this one's in a state, if any.
+    pub fn cap(self) -> Option<Control> {
+        self.def().cap.map(|name| Control::by_name(name).expect("a cap is a control"))
+    }
+
     /// Its displacement of `neutral`'s face points at intensity 1.
     pub fn displacement(self, neutral: &FaceModel) -> Displacement {
+        self.movement(neutral).0
+    }
+
+    /// Its pose at intensity 1 (see [`Pose`]): the neutral pose for a
+    /// control that moves only the curves.
+    pub fn pose(self, neutral: &FaceModel) -> Pose {
+        self.movement(neutral).1
+    }
+
+    /// Its displacement and pose at intensity 1 (the pose's `lips_apart`
+    /// read off the displacement: curve 8's rise less curve 7's on the
+    /// midline).
+    pub fn movement(self, neutral: &FaceModel) -> (Displacement, Pose) {
+        let (d, mut pose) = self.shaped(neutral);
+        let m = crate::face::MIDLINE_POINT - 1;
+        pose.lips_apart = d[7][m].y - d[6][m].y;
+        (d, pose)
+    }
+
+    fn shaped(self, neutral: &FaceModel) -> (Displacement, Pose) {
         let left = self.side() == Side::Left;
-        match self.def().shape {
-            Shape::PaperSmile => smile_or_frown(neutral, true),
-            Shape::PaperFrown => smile_or_frown(neutral, false),
-            Shape::PaperMouthOpen => mouth_open(neutral),
-            Shape::PaperBrowRaise => brow_raise(neutral, left),
-            Shape::EyeClose => eye_close(neutral, left),
-            Shape::LipShift => lip_shift(neutral, left),
-            Shape::Bumps(bumps) => {
-                let mut d = zero();
-                for b in bumps {
-                    b.add_to(neutral, left, &mut d);
-                }
-                d
+        let eye = usize::from(left);
+        let bumps = |bumps: &[Bump]| {
+            let mut d = zero();
+            for b in bumps {
+                b.add_to(neutral, left, &mut d);
             }
+            d
+        };
+        let still = Pose::default();
+        match self.def().shape {
+            Shape::PaperSmile => (smile_or_frown(neutral, true), still),
+            Shape::PaperFrown => (smile_or_frown(neutral, false), still),
+            Shape::PaperMouthOpen => (mouth_open(neutral), still),
+            Shape::PaperBrowRaise => (brow_raise(neutral, left), still),
+            Shape::EyeClose => {
+                let mut pose = still;
+                pose.lids_shut[eye] = 1.0;
+                (eye_close(neutral, left), pose)
+            }
+            Shape::LipShift => (lip_shift(neutral, left), still),
+            Shape::Bumps(b) => (bumps(b), still),
+            Shape::Jaw(j, lips) => {
+                let (mut d, pose) = jaw(neutral, &j);
+                crate::expr::add_scaled(&mut d, 1.0, &bumps(lips));
+                (d, pose)
+            }
+            Shape::JawShift(b) => {
+                let d = bumps(b);
+                let (j, i) = JAW_POINT;
+                (d.clone(), Pose { jaw_move: d[j - 1][i - 1], ..still })
+            }
+            Shape::Gaze { yaw, pitch, lids } => {
+                let mut pose = still;
+                pose.gaze[eye] = [yaw.to_radians(), pitch.to_radians()];
+                (bumps(lids), pose)
+            }
+            Shape::MouthClose(opening) => (crate::expr::designed::mouth_close(neutral, &opening), still),
         }
     }
 }

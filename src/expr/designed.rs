@@ -7,7 +7,8 @@ use std::f64::consts::PI;
 use glam::DVec3;
 
 use crate::expr::paper::{zero, Displacement};
-use crate::face::{FaceModel, POINTS};
+use crate::expr::pose::Pose;
+use crate::face::{FaceModel, CURVES, MIDLINE_POINT, POINTS};
 
 /// A length of the neutral face that a designed transform is measured in,
 /// read at the transform's own side (a left transform reads the mirrored
@@ -134,6 +135,183 @@ pub fn eye_close(neutral: &FaceModel, left: bool) -> Displacement {
         for (j, f) in EYE_CLOSE {
             let height = if j <= 20 { c(j, p).y - c(18, p).y } else { lid_fall };
             d[j - 1][p - 1] = DVec3::new(0.0, -s * f * height, 0.0);
+        }
+    }
+    d
+}
+
+/// A turn of the jaw about its hinge (ours, issue 31): the jaw drop
+/// (AU26), the mouth stretch (AU27) and the tongue's show (AU19) are
+/// each one, at intensity 1.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Jaw {
+    /// The turn, radians (opening positive).
+    pub turn: f64,
+    /// The slide down and forward with it, each per mouth width: as the
+    /// jaw opens wide its condyles glide down and forward onto their
+    /// eminences, so that the chin drops more than it swings back (pure
+    /// rotation about the joints took the lower lip back as far as down).
+    pub slide: [f64; 2],
+    /// How far it puts the tongue out ([`Pose::tongue_out`]).
+    pub tongue: f64,
+}
+
+/// The share of the jaw's movement that the mouth's corners, and the
+/// cheeks beside and above them, take (the rest of the lower face takes
+/// all of it, the upper lip's middle none).
+pub const JAW_CORNER: f64 = 0.4;
+/// Over what height above the lip line the cheeks' share falls to
+/// nothing, per lip-to-nose height ([`facs::MOUTH`](crate::expr::facs::MOUTH)):
+/// gently enough that at AU27 no curve meets the one above (the curves
+/// beside the corners are 1 to 2 mm apart).
+pub const JAW_ABOVE: f64 = 1.4;
+/// Over what height below the lip line the lower face's share beside the
+/// mouth rises from the corners' to all of it, per lip-to-nose height.
+pub const JAW_BELOW: f64 = 1.0;
+
+/// How far across the mouth a point lies, `q = |x| / (half the mouth's
+/// width)`, as the jaw's weights take it: 1 up to `q = 0.4`, falling as
+/// `cos²` to 0 at the corners (`q = 1`), 0 beyond.
+fn inside_mouth(q: f64) -> f64 {
+    if q <= 0.4 {
+        1.0
+    } else if q >= 1.0 {
+        0.0
+    } else {
+        (0.5 * PI * (q - 0.4) / 0.6).cos().powi(2)
+    }
+}
+
+/// `smoothstep(0, 1, x)`: 0 below 0, 1 above 1, `3x² − 2x³` between.
+fn smoothstep(x: f64) -> f64 {
+    let x = x.clamp(0.0, 1.0);
+    x * x * (3.0 - 2.0 * x)
+}
+
+/// The share `w` of the jaw's movement that face point `(j, i)` takes
+/// (ours): with `m` [`inside_mouth`] of the point's neutral x, `k`
+/// [`JAW_CORNER`], `h` its height above the lip line (the midline's mean
+/// of curves 7 and 8) and H the lip-to-nose height,
+/// - on curves 1–7 (the jaw's side of the lips):
+///   `w = m + (1 − m) (k + (1 − k) smoothstep(−h / (JAW_BELOW H)))`;
+/// - on curves 8 and up: `w = (1 − m) k (1 − smoothstep(h / (JAW_ABOVE H)))`.
+///
+/// So the lower lip's middle and the chin move wholly with the jaw and the
+/// upper lip's middle stays, which parts the lips as a lens between the
+/// corners, and the corners and the cheeks take a share that fades with
+/// height, so that each curve there keeps above the one below.
+pub fn jaw_weight(neutral: &FaceModel, j: usize, i: usize) -> f64 {
+    let m = MIDLINE_POINT;
+    let lip = 0.5 * (neutral.point(7, m).y + neutral.point(8, m).y);
+    let height = crate::expr::facs::MOUTH.length(neutral, false);
+    let half_width = 0.5 * (neutral.point(7, 18).x - neutral.point(7, 6).x).abs();
+    let p = neutral.point(j, i);
+    let inside = inside_mouth(p.x.abs() / half_width);
+    let h = p.y - lip;
+    if j <= 7 {
+        inside + (1.0 - inside) * (JAW_CORNER + (1.0 - JAW_CORNER) * smoothstep(-h / (JAW_BELOW * height)))
+    } else {
+        (1.0 - inside) * JAW_CORNER * (1.0 - smoothstep(h / (JAW_ABOVE * height)))
+    }
+}
+
+/// The jaw's rigid movement at intensity 1 (ours), which the lower teeth
+/// take: a point p goes to `h + R(θ) (p − h) + W (0, −s_down, s_forward)`,
+/// with h the model's `jaw_hinge`, R the turn by θ about the x axis
+/// (`y' = y cos θ − z sin θ`, `z' = y sin θ + z cos θ`, so θ > 0 drops the
+/// chin and takes it back), s the slide and W the mouth's width (the
+/// anatomy's). Returned as the movement, `p' − p`.
+pub fn jaw_motion(neutral: &FaceModel, jaw: &Jaw, p: DVec3) -> DVec3 {
+    let mouth = &neutral.anatomy().mouth;
+    let r = p - mouth.jaw_hinge;
+    let (sin, cos) = jaw.turn.sin_cos();
+    let turned = DVec3::new(r.x, r.y * cos - r.z * sin, r.y * sin + r.z * cos);
+    turned - r + mouth.width() * DVec3::new(0.0, -jaw.slide[0], jaw.slide[1])
+}
+
+/// How much of the jaw's movement the points i of every curve take, by
+/// the depth z of point i of the lip line (curve 7):
+/// `clamp((z − z_h) / (z_e − z_h), 0, 1)`, with `z_h` the hinge's depth and
+/// `z_e` the lower incisal edge's. The face's sides, near the hinge, are a
+/// mask's edge, which the jaw's turn barely moves. (Taken per point across
+/// the face, not per face point: the chin's underside lies behind the
+/// curve above it, and took less of the drop than it, and crossed it.)
+fn depth_share(neutral: &FaceModel, i: usize) -> f64 {
+    let mouth = &neutral.anatomy().mouth;
+    let (hinge, edge) = (mouth.jaw_hinge.z, mouth.lower_teeth.edge.z);
+    ((neutral.point(7, i).z - hinge) / (edge - hinge)).clamp(0.0, 1.0)
+}
+
+/// How much of the jaw's drop the face's sides take, where its depth share
+/// is 0 (they take none of its swing back): dropping by the depth share
+/// too, the sides sheared so steeply across points 19 to 23 that seen
+/// from the front their strips turned over at AU26 + AU27.
+pub const JAW_SIDE_DROP: f64 = 0.4;
+
+/// How much further than the lower teeth a point below them goes as the
+/// jaw opens, at the chin's bottom (curve 1), per the teeth's movement: the
+/// chin lies about half as far again from the hinge as the incisors.
+pub const JAW_REACH: f64 = 0.5;
+
+/// The jaw's movement of face point p at intensity 1 (ours): the lower
+/// incisal edge's rigid movement M ([`jaw_motion`] at the edge), scaled by
+/// the point's [`jaw_weight`] w, its depth share g ([`depth_share`]) and its
+/// reach below the teeth,
+/// `Δ = w g (1 + JAW_REACH · clamp((y_e − y) / (y_e − y_chin), 0, 1)) M`.
+/// So the lower face drops and swings back with the teeth, the chin
+/// furthest, and every curve there keeps above the one below (a rigid turn
+/// of each point about the hinge turned the chin's underside up past the
+/// curve above it at AU26 + AU27, and swung the jaw's angle back through
+/// the mirror plane).
+fn jaw_share(neutral: &FaceModel, j: usize, i: usize, motion: DVec3) -> DVec3 {
+    let p = neutral.point(j, i);
+    let edge = neutral.anatomy().mouth.lower_teeth.edge;
+    let chin = neutral.point(1, MIDLINE_POINT).y;
+    let reach = ((edge.y - p.y) / (edge.y - chin)).clamp(0.0, 1.0);
+    let g = depth_share(neutral, i);
+    let share = jaw_weight(neutral, j, i) * (1.0 + JAW_REACH * reach);
+    share * DVec3::new(motion.x, (JAW_SIDE_DROP + (1.0 - JAW_SIDE_DROP) * g) * motion.y, g * motion.z)
+}
+
+/// A turn of the jaw (ours, issue 31): each face point moves by its
+/// [`jaw_share`] of the lower incisal edge's rigid movement. The pose
+/// carries the turn and that movement, which the lower teeth follow
+/// rigidly (turned about the hinge), and the tongue.
+pub fn jaw(neutral: &FaceModel, jaw: &Jaw) -> (Displacement, Pose) {
+    let edge = neutral.anatomy().mouth.lower_teeth.edge;
+    let motion = jaw_motion(neutral, jaw, edge);
+    let mut d = zero();
+    for (j, row) in d.iter_mut().enumerate().take(CURVES) {
+        for (i, point) in row.iter_mut().enumerate() {
+            *point = jaw_share(neutral, j + 1, i + 1, motion);
+        }
+    }
+    let pose = Pose { jaw_turn: jaw.turn, jaw_move: motion, tongue_out: jaw.tongue, ..Pose::default() };
+    (d, pose)
+}
+
+/// How much of the lower lip's parting under an open jaw each curve of it
+/// takes back in [`mouth_close`], for curves 4..7: the lip's top all of
+/// it, fading towards the chin.
+pub const MOUTH_CLOSE: [f64; 4] = [0.25, 0.55, 0.85, 1.0];
+
+/// The lips held together over an open jaw (ours, after ARKit's
+/// mouthClose): for curves j = 4..7, every point moves by `−c_j m(q) Δ`,
+/// with Δ the jaw `opening`'s movement of the point ([`jaw_share`]), m
+/// [`inside_mouth`] of its neutral x, and `c_j` of [`MOUTH_CLOSE`]: so with the jaw open by
+/// `opening` at the same weight, the lower lip's middle is back at the
+/// upper, the chin still down. Its weight in a state is at most the jaw's
+/// (alone it moves nothing).
+pub fn mouth_close(neutral: &FaceModel, opening: &Jaw) -> Displacement {
+    let half_width = 0.5 * (neutral.point(7, 18).x - neutral.point(7, 6).x).abs();
+    let motion = jaw_motion(neutral, opening, neutral.anatomy().mouth.lower_teeth.edge);
+    let mut d = zero();
+    for (k, c) in MOUTH_CLOSE.iter().enumerate() {
+        let j = k + 4;
+        for i in 1..=POINTS {
+            let p = neutral.point(j, i);
+            let inside = inside_mouth(p.x.abs() / half_width);
+            d[j - 1][i - 1] = -c * inside * jaw_share(neutral, j, i, motion);
         }
     }
     d

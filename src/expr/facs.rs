@@ -11,7 +11,7 @@
 //! built-in face (tested): where a bump lifts a curve, the curve above lifts
 //! at least nearly as much, by less than their gap.
 
-use crate::expr::designed::{Bump, Span};
+use crate::expr::designed::{Bump, Jaw, Span};
 
 /// Lip line to the base of the nose on the midline (james: 2.1 cm).
 pub const MOUTH: Span = Span::Height { low: 7, high: 11, point: 12 };
@@ -43,9 +43,24 @@ pub enum Design {
     EyeClose,
     /// Another unit's movement (for example AU45, a blink, is AU43 briefly).
     Same(u8),
-    /// A paper transform by its control name.
-    Paper(&'static str),
+    /// A turn of the jaw ([`jaw`](crate::expr::jaw)), with bumps beside it.
+    Jaw(Jaw, &'static [Bump]),
+    /// The jaw moved by bumps: the lower teeth go as the chin does (curve
+    /// 3, point 12, where [`JAW_POINT`] says).
+    JawShift(&'static [Bump]),
+    /// The eye turned, `yaw` degrees towards the face's left and `pitch`
+    /// up, the lids following by bumps.
+    Gaze {
+        yaw: f64,
+        pitch: f64,
+        lids: &'static [Bump],
+    },
 }
+
+/// The face point whose movement a [`Design::JawShift`] gives the lower
+/// teeth: curve 3 on the midline, the chin's front just below the lower
+/// teeth's roots, which every jaw bump moves wholly.
+pub const JAW_POINT: (usize, usize) = (3, 12);
 
 /// A FACS action unit: number, name, sides and design.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -125,14 +140,17 @@ const AU4: &[Bump] = &[Bump {
     unit: BROW,
 }];
 
-/// AU5, upper lid raiser: the upper lid (20) up by 0.45 of the open eye,
+/// AU5, upper lid raiser: the upper lid (20) up by 0.6 of the open eye,
 /// the skin above it following, the line across the eye (19) by 0.4.
+/// FACS at E: the upper lid pulled up so that the white shows above the
+/// iris (an 11.7 mm iris on a 6.4 mm fissure: 0.45, 2.9 mm, left the lid on
+/// the iris).
 const AU5: &[Bump] = &[Bump {
     curves: &[(19, 0.4), (20, 1.0), (21, 0.6), (22, 0.3)],
     centre: 7.5,
     inward: 3.5,
     outward: 3.5,
-    motion: [0.0, 0.45, 0.0],
+    motion: [0.0, 0.6, 0.0],
     unit: EYE,
 }];
 
@@ -259,12 +277,94 @@ const AU25: &[Bump] = &[
     lips(&[(8, 1.0), (9, 0.8), (10, 0.4), (11, 0.1)], 6.0, [0.0, 0.06, 0.0]),
 ];
 
-/// AU27, mouth stretch: the jaw and lower lip well down and back, the upper
-/// lip a little up.
-const AU27: &[Bump] = &[
-    lips(&[(1, 1.0), (2, 1.0), (3, 1.0), (4, 1.0), (5, 1.0), (6, 1.0), (7, 1.0)], 8.0, [0.0, -0.45, -0.1]),
-    lips(&[(8, 1.0), (9, 0.7), (10, 0.3)], 6.0, [0.0, 0.05, 0.0]),
+/// AU26, jaw drop: the jaw turned 11.5° about its hinge and slid down and
+/// forward with it, so that on james the lower lip drops about 1.5 cm and
+/// the lower teeth part from the upper by about a centimetre. FACS at E:
+/// the jaw lowered, the lips parted and the teeth apart. (The paper's
+/// mouth opening, which AU26 was, parts the lips by under a millimetre.)
+const AU26: Jaw = Jaw { turn: 0.2, slide: [0.065, 0.137], tongue: 0.0 };
+
+/// AU27, mouth stretch: the jaw turned 29° and slid well down and forward
+/// (the condyles onto their eminences), the lips stretched open, the
+/// upper a little up: on james the lower teeth drop about 3 cm.
+const AU27: Jaw = Jaw { turn: 0.5, slide: [0.163, 0.34], tongue: 0.0 };
+const AU27_LIPS: &[Bump] = &[lips(&[(8, 1.0), (9, 0.7), (10, 0.3)], 6.0, [0.0, 0.08, 0.0])];
+
+/// AU19, tongue show: the tongue out past the lips, over the lower lip,
+/// the jaw a little open (7°) to let it through.
+const AU19: Jaw = Jaw { turn: 0.1, slide: [0.033, 0.07], tongue: 1.0 };
+
+/// AU18, lip pucker: the corners drawn towards the midline by 0.15 of the
+/// mouth's width and the lips pushed forward, most in the middle (half of
+/// that per side: both sides' bumps meet there).
+const AU18: &[Bump] = &[
+    corner(&[(4, 0.4), (5, 0.7), (6, 0.9), (7, 1.0), (8, 1.0), (9, 0.9), (10, 0.7), (11, 0.4)], [-0.36, 0.0, 0.1]),
+    lips(&[(4, 0.3), (5, 0.6), (6, 0.9), (7, 1.0), (8, 1.0), (9, 0.9), (10, 0.6), (11, 0.3)], 6.0, [0.0, 0.0, 0.12]),
 ];
+
+/// AU22, lip funneler: the lips turned out and pushed forward in a round
+/// opening, the corners a little in: the lower lip down and the upper up
+/// in the middle (half per side).
+const AU22: &[Bump] = &[
+    corner(&[(5, 0.5), (6, 0.8), (7, 1.0), (8, 1.0), (9, 0.8), (10, 0.5)], [-0.2, 0.0, 0.08]),
+    lips(&[(4, 0.4), (5, 0.7), (6, 0.9), (7, 1.0)], 5.0, [0.0, -0.07, 0.1]),
+    lips(&[(8, 1.0), (9, 0.9), (10, 0.6), (11, 0.3)], 5.0, [0.0, 0.04, 0.1]),
+];
+
+/// AU29, jaw thrust: the jaw, chin to lower lip, forward by 0.1 of the
+/// mouth's width (5 mm on james), the lower lip a little less.
+const AU29: &[Bump] = &[Bump {
+    curves: &[(1, 1.0), (2, 1.0), (3, 1.0), (4, 0.95), (5, 0.9), (6, 0.8), (7, 0.7)],
+    centre: 12.0,
+    inward: 14.0,
+    outward: 14.0,
+    motion: [0.0, 0.0, 0.1],
+    unit: MOUTH_WIDTH,
+}];
+
+/// AU34, cheek puff: the cheek beside the mouth out and forward, the lips
+/// pressed a little forward with it.
+const AU34: &[Bump] = &[
+    Bump {
+        curves: &[(4, 0.3), (5, 0.6), (6, 0.85), (7, 1.0), (8, 1.0), (9, 1.0), (10, 0.85), (11, 0.6), (12, 0.3)],
+        centre: 4.0,
+        inward: 4.0,
+        outward: 3.0,
+        motion: [0.03, 0.0, 0.1],
+        unit: MOUTH_WIDTH,
+    },
+    lips(&[(6, 0.5), (7, 1.0), (8, 1.0), (9, 0.5)], 6.0, [0.0, 0.0, 0.02]),
+];
+
+/// The eye's band, lids and the skin about them, for a gaze's lids.
+const EYE_BAND: &[(usize, f64)] = &[(16, 0.3), (17, 0.6), (18, 1.0), (19, 1.0), (20, 1.0), (21, 0.6), (22, 0.3)];
+
+/// AU63, eyes up: the lids go up with the gaze, by 0.2 of the open eye
+/// (the whole band, so that the lids keep their gap: a blink over it still
+/// shuts the eye).
+const GAZE_UP: &[Bump] =
+    &[Bump { curves: EYE_BAND, centre: 7.5, inward: 4.0, outward: 4.0, motion: [0.0, 0.2, 0.0], unit: EYE }];
+
+/// AU64, eyes down: the lids go down with the gaze, as AU63's go up.
+const GAZE_DOWN: &[Bump] =
+    &[Bump { curves: EYE_BAND, centre: 7.5, inward: 4.0, outward: 4.0, motion: [0.0, -0.2, 0.0], unit: EYE }];
+
+/// The lip rolls of AU28 (lip suck), each lip on its own (ARKit's
+/// mouthRollUpper and mouthRollLower): the lip's red rolled in over the
+/// teeth, back and narrowed towards the lip line.
+/// The lip line itself (curve 7 or 8) moves by 0.2 of it, so that both
+/// rolled at once keep the lips apart.
+pub const LIP_ROLL_UPPER: &[Bump] = &[lips(&[(8, 0.2), (9, 1.0), (10, 0.8), (11, 0.3)], 6.5, [0.0, -0.05, -0.18])];
+pub const LIP_ROLL_LOWER: &[Bump] = &[lips(&[(4, 0.3), (5, 0.8), (6, 1.0), (7, 0.2)], 6.5, [0.0, 0.05, -0.18])];
+
+/// The jaw whose lip parting ARKit's mouthClose undoes: AU26's, which
+/// jawOpen is.
+pub const MOUTH_CLOSE_UNDOES: Jaw = AU26;
+
+/// ARKit's mouthShrugUpper: the upper lip pushed up and a little forward,
+/// the lower lip following (as the chin raiser pushes both).
+pub const LIP_SHRUG_UPPER: &[Bump] =
+    &[lips(&[(6, 0.4), (7, 0.9), (8, 1.0), (9, 1.0), (10, 0.7), (11, 0.3)], 7.0, [0.0, 0.08, 0.03])];
 
 /// AU30, jaw sideways: the jaw, chin to lower lip, towards one side by a
 /// tenth of the mouth's width, the lower lip a little less. The bump reaches
@@ -278,6 +378,10 @@ const AU30: &[Bump] = &[Bump {
     motion: [0.1, 0.0, 0.0],
     unit: MOUTH_WIDTH,
 }];
+
+/// AU61–64, eye movements: 30° sideways, 25° up or down.
+const GAZE_SIDEWAYS: f64 = 30.0;
+const GAZE_VERTICAL: f64 = 25.0;
 
 /// The action units, by number.
 pub const ACTION_UNITS: &[ActionUnit] = &[
@@ -294,20 +398,29 @@ pub const ACTION_UNITS: &[ActionUnit] = &[
     au(15, "lip corner depressor", Sides::Each, Design::Bumps(AU15)),
     au(16, "lower lip depressor", Sides::Middle, Design::Bumps(AU16)),
     au(17, "chin raiser", Sides::Middle, Design::Bumps(AU17)),
+    au(18, "lip pucker", Sides::Each, Design::Bumps(AU18)),
+    au(19, "tongue show", Sides::Middle, Design::Jaw(AU19, &[])),
     au(20, "lip stretcher", Sides::Each, Design::Bumps(AU20)),
+    au(22, "lip funneler", Sides::Each, Design::Bumps(AU22)),
     au(23, "lip tightener", Sides::Middle, Design::Bumps(AU23)),
     au(24, "lip pressor", Sides::Middle, Design::Bumps(AU24)),
     au(25, "lips part", Sides::Middle, Design::Bumps(AU25)),
-    // The paper's mouth opening moves chin to lower lip down, fading towards
-    // the lip: a jaw drop. It parts the lips only a little; AU25 parts them.
-    au(26, "jaw drop", Sides::Middle, Design::Paper("paper-mouth-open")),
-    au(27, "mouth stretch", Sides::Middle, Design::Bumps(AU27)),
-    au(30, "jaw sideways", Sides::Towards, Design::Bumps(AU30)),
+    au(26, "jaw drop", Sides::Middle, Design::Jaw(AU26, &[])),
+    au(27, "mouth stretch", Sides::Middle, Design::Jaw(AU27, AU27_LIPS)),
+    au(29, "jaw thrust", Sides::Middle, Design::JawShift(AU29)),
+    au(30, "jaw sideways", Sides::Towards, Design::JawShift(AU30)),
+    au(34, "cheek puff", Sides::Each, Design::Bumps(AU34)),
     au(43, "eyes closed", Sides::Each, Design::EyeClose),
     // A blink is AU43 held briefly; FACS scores it apart by its timing.
     au(45, "blink", Sides::Middle, Design::Same(43)),
     // A wink is AU43 on one side.
     au(46, "wink", Sides::Each, Design::Same(43)),
+    // Each eye on its own side: `au61-right` turns the face's right eye
+    // towards the face's left.
+    au(61, "eyes turn left", Sides::Each, Design::Gaze { yaw: GAZE_SIDEWAYS, pitch: 0.0, lids: &[] }),
+    au(62, "eyes turn right", Sides::Each, Design::Gaze { yaw: -GAZE_SIDEWAYS, pitch: 0.0, lids: &[] }),
+    au(63, "eyes up", Sides::Each, Design::Gaze { yaw: 0.0, pitch: GAZE_VERTICAL, lids: GAZE_UP }),
+    au(64, "eyes down", Sides::Each, Design::Gaze { yaw: 0.0, pitch: -GAZE_VERTICAL, lids: GAZE_DOWN }),
 ];
 
 const fn au(number: u8, name: &'static str, sides: Sides, design: Design) -> ActionUnit {

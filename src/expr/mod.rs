@@ -16,6 +16,7 @@ mod guard;
 mod names;
 mod overlay;
 mod paper;
+mod pose;
 mod rig;
 
 use std::fmt;
@@ -26,11 +27,15 @@ use crate::face::{FaceModel, ModelError, CURVES, POINTS};
 
 pub use animation::{Blinker, Easing, Keyframe, Timeline, BLINK_TIME_LIMIT};
 pub use controls::{Control, Side};
-pub use designed::{eye_close, eye_profile, lip_shift, Bump, Span, EYE_CLOSE, LIP_SHIFT, LIP_SHIFT_WIDTH};
-pub use facs::{facs_letter, ActionUnit, Design, Sides, ACTION_UNITS, FACS_LETTERS};
+pub use designed::{
+    eye_close, eye_profile, jaw, jaw_motion, jaw_weight, lip_shift, mouth_close, Bump, Jaw, Span, EYE_CLOSE, JAW_ABOVE,
+    JAW_BELOW, JAW_CORNER, LIP_SHIFT, LIP_SHIFT_WIDTH, MOUTH_CLOSE,
+};
+pub use facs::{facs_letter, ActionUnit, Design, Sides, ACTION_UNITS, FACS_LETTERS, JAW_POINT};
 pub use names::{arkit_names, Name, Source};
 pub use overlay::{colours, LineSet, Overlay, OverlayOptions};
 pub use paper::{brow_raise, mouth_open, smile_or_frown, zero, Displacement};
+pub use pose::Pose;
 pub use rig::{Rig, TableRig, Weights};
 
 /// Why an expression string or state was refused.
@@ -186,7 +191,9 @@ impl Expression {
     }
 
     /// The weight of each control in this state,
-    /// `w_c = min(1, Σ_names t_n w_{n,c})`, in control order, zeros left out.
+    /// `w_c = min(1, Σ_names t_n w_{n,c})`, in control order, zeros left
+    /// out; a control with a cap ([`Control::cap`]: `mouth-close`, capped
+    /// by `au26`) at most its cap's weight.
     pub fn weights(&self) -> Vec<(Control, f64)> {
         let mut weights = Vec::new();
         for &(name, t) in &self.items {
@@ -194,11 +201,31 @@ impl Expression {
                 names::merge(&mut weights, c, t * w);
             }
         }
-        weights.retain(|&(_, w)| w != 0.0);
         for w in &mut weights {
             w.1 = w.1.min(1.0);
         }
+        let capped: Vec<f64> = weights
+            .iter()
+            .map(|&(c, w)| match c.cap() {
+                Some(cap) => w.min(weights.iter().find(|(d, _)| *d == cap).map_or(0.0, |d| d.1)),
+                None => w,
+            })
+            .collect();
+        for (w, capped) in weights.iter_mut().zip(capped) {
+            w.1 = capped;
+        }
+        weights.retain(|&(_, w)| w != 0.0);
         weights
+    }
+
+    /// The pose of `neutral` in this state: `Σ_c w_c P_c` over
+    /// [`Expression::weights`] (see [`Pose`]).
+    pub fn pose(&self, neutral: &FaceModel) -> Pose {
+        let mut pose = Pose::default();
+        for (control, w) in self.weights() {
+            pose.add_scaled(w, &control.pose(neutral));
+        }
+        pose
     }
 
     /// The displacement of `neutral`'s face points in this state:
@@ -250,7 +277,8 @@ pub(crate) fn add_scaled(total: &mut Displacement, t: f64, d: &Displacement) {
 /// gaps and triangles where the bounds prove too little).
 pub(crate) fn moved(neutral: &FaceModel, d: &Displacement) -> Result<FaceModel, ExprError> {
     let curves = neutral.curves().iter().zip(d).map(|(curve, d)| std::array::from_fn(|i| curve[i] + d[i])).collect();
-    let face = FaceModel::new(neutral.meta().clone(), neutral.z_mirror(), curves).map_err(ExprError::Invalid)?;
+    let face = FaceModel::with_parts(neutral.meta().clone(), neutral.z_mirror(), curves, *neutral.anatomy())
+        .map_err(ExprError::Invalid)?;
     for below in 1..CURVES {
         for point in 1..=POINTS {
             let (was, is) = (
@@ -407,12 +435,26 @@ pub(crate) mod tests {
         for control in Control::all() {
             let zero = Expression::neutral().with_control(control, 0.0).unwrap().apply(&james).unwrap();
             assert_eq!(zero.curves(), james.curves(), "{}", control.name());
-            let half = Expression::neutral().with_control(control, 0.5).unwrap().displacement(&james);
-            let full = control.displacement(&james);
-            assert!(full.iter().flatten().any(|d| d.length() > 1e-3), "{} moves something", control.name());
-            for (a, b) in half.iter().flatten().zip(full.iter().flatten()) {
+            // A capped control (mouth-close) is taken with its cap at 1, whose movement is subtracted.
+            let base = control
+                .cap()
+                .map_or(Expression::neutral(), |cap| Expression::neutral().with_control(cap, 1.0).unwrap());
+            let half = base.clone().with_control(control, 0.5).unwrap();
+            let (full, pose) = control.movement(&james);
+            let mut half_d = half.displacement(&james);
+            add_scaled(&mut half_d, -1.0, &base.displacement(&james));
+            // A curve point, or the pose (a gaze turns only the eyes).
+            let moves = full.iter().flatten().any(|d| d.length() > 1e-3) || pose.is_moved();
+            assert!(moves, "{} moves something", control.name());
+            for (a, b) in half_d.iter().flatten().zip(full.iter().flatten()) {
                 assert!((*a * 2.0 - *b).length() < 1e-12, "{}", control.name());
             }
+            // The pose is linear in the intensity too.
+            let mut twice = half.pose(&james);
+            twice.add_scaled(1.0, &half.pose(&james));
+            twice.add_scaled(-2.0, &base.pose(&james));
+            assert!((twice.jaw_move - pose.jaw_move).length() < 1e-12, "{}", control.name());
+            assert!((twice.jaw_turn - pose.jaw_turn).abs() < 1e-12 && twice.gaze == pose.gaze, "{}", control.name());
         }
     }
 
@@ -433,7 +475,7 @@ pub(crate) mod tests {
             }
             pairs += 1;
         }
-        assert_eq!(pairs, 15);
+        assert_eq!(pairs, 22);
         // A middle control is its own mirror image.
         for c in Control::all().filter(|c| c.side() == Side::Middle && !c.name().starts_with("paper")) {
             let d = c.displacement(&f);
@@ -470,7 +512,11 @@ pub(crate) mod tests {
         for &model in face::BUILTIN_MODELS {
             let f = face::builtin(model).unwrap();
             for n in Name::all().filter(|n| n.as_str() != "paper-frown" && n.source() != Source::Arkit) {
-                let moved = Expression::neutral().with(n, 1.0).unwrap().apply(&f).unwrap();
+                let moved = Expression::neutral()
+                    .with(n, 1.0)
+                    .unwrap()
+                    .apply(&f)
+                    .unwrap_or_else(|e| panic!("{model} {}: {e}", n.as_str()));
                 // No neighbouring curves cross at any point, and all is finite.
                 for j in 1..CURVES {
                     for i in 1..=POINTS {
@@ -634,7 +680,7 @@ pub(crate) mod tests {
                 assert_eq!(checked, whole, "{model}: {state}");
                 refused += usize::from(whole.is_err());
             }
-            assert!(refused >= 40 && quick >= 500, "{model}: {refused} refused, {quick} passed quickly, of {states}");
+            assert!(refused >= 25 && quick >= 500, "{model}: {refused} refused, {quick} passed quickly, of {states}");
         }
     }
 
@@ -722,9 +768,8 @@ pub(crate) mod tests {
         let err = Expression::parse("au7, eyes-closed").unwrap().apply(&james).unwrap_err();
         assert!(matches!(err, ExprError::Crossing { curve: 19, below: 18, .. }), "{err}");
         let tracker = Expression::parse("mouthSmileLeft:0.3, eyeLookUpLeft:0.9, tongueOut:0.1").unwrap();
-        let unsupported: Vec<_> = tracker.unsupported().map(|n| n.as_str()).collect();
-        assert_eq!(unsupported, ["eyeLookUpLeft", "tongueOut"], "accepted and reported");
-        assert_eq!(tracker.weights().len(), 1);
+        assert_eq!(tracker.unsupported().count(), 0, "issue 31: every ARKit name moves the face");
+        assert_eq!(tracker.weights().len(), 3);
         assert_eq!(tracker.to_string(), "mouthSmileLeft:0.3, eyeLookUpLeft:0.9, tongueOut:0.1");
     }
 

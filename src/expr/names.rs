@@ -53,7 +53,8 @@ pub struct Name(u16);
 struct NameDef {
     name: String,
     source: Source,
-    /// Empty for an accepted name with no counterpart on the face.
+    /// Empty for an accepted name with no counterpart on the face (or
+    /// for [`NEUTRAL`]).
     meaning: Vec<(Control, f64)>,
     note: &'static str,
 }
@@ -103,44 +104,46 @@ const NAMED: &[Entry] = &[
     ("browInnerUp", Arkit, &[("au1", 1.0)], ""),
     ("browOuterUpLeft", Arkit, &[("au2-left", 1.0)], ""),
     ("browOuterUpRight", Arkit, &[("au2-right", 1.0)], ""),
-    ("cheekPuff", Arkit, &[], "no cheek inflation"),
+    ("cheekPuff", Arkit, &[("au34", 1.0)], ""),
     ("cheekSquintLeft", Arkit, &[("au6-left", 1.0)], ""),
     ("cheekSquintRight", Arkit, &[("au6-right", 1.0)], ""),
     ("eyeBlinkLeft", Arkit, &[("au43-left", 1.0)], ""),
     ("eyeBlinkRight", Arkit, &[("au43-right", 1.0)], ""),
-    ("eyeLookDownLeft", Arkit, &[], "no eyeballs: gaze is not modelled"),
-    ("eyeLookDownRight", Arkit, &[], "no eyeballs: gaze is not modelled"),
-    ("eyeLookInLeft", Arkit, &[], "no eyeballs: gaze is not modelled"),
-    ("eyeLookInRight", Arkit, &[], "no eyeballs: gaze is not modelled"),
-    ("eyeLookOutLeft", Arkit, &[], "no eyeballs: gaze is not modelled"),
-    ("eyeLookOutRight", Arkit, &[], "no eyeballs: gaze is not modelled"),
-    ("eyeLookUpLeft", Arkit, &[], "no eyeballs: gaze is not modelled"),
-    ("eyeLookUpRight", Arkit, &[], "no eyeballs: gaze is not modelled"),
+    // In is towards the nose, out towards the ear: the left eye looks out
+    // towards the face's left (AU61), the right eye in towards it.
+    ("eyeLookDownLeft", Arkit, &[("au64-left", 1.0)], ""),
+    ("eyeLookDownRight", Arkit, &[("au64-right", 1.0)], ""),
+    ("eyeLookInLeft", Arkit, &[("au62-left", 1.0)], "the left eye towards the nose"),
+    ("eyeLookInRight", Arkit, &[("au61-right", 1.0)], "the right eye towards the nose"),
+    ("eyeLookOutLeft", Arkit, &[("au61-left", 1.0)], "the left eye towards its ear"),
+    ("eyeLookOutRight", Arkit, &[("au62-right", 1.0)], "the right eye towards its ear"),
+    ("eyeLookUpLeft", Arkit, &[("au63-left", 1.0)], ""),
+    ("eyeLookUpRight", Arkit, &[("au63-right", 1.0)], ""),
     ("eyeSquintLeft", Arkit, &[("au7-left", 1.0)], ""),
     ("eyeSquintRight", Arkit, &[("au7-right", 1.0)], ""),
     ("eyeWideLeft", Arkit, &[("au5-left", 1.0)], ""),
     ("eyeWideRight", Arkit, &[("au5-right", 1.0)], ""),
-    ("jawForward", Arkit, &[], "no jaw thrust"),
+    ("jawForward", Arkit, &[("au29", 1.0)], ""),
     ("jawLeft", Arkit, &[("au30-left", 1.0)], ""),
     ("jawOpen", Arkit, &[("au26", 1.0)], ""),
     ("jawRight", Arkit, &[("au30-right", 1.0)], ""),
-    ("mouthClose", Arkit, &[], "no lips held closed over an open jaw"),
+    ("mouthClose", Arkit, &[("mouth-close", 1.0)], "at most as far as jawOpen opens the jaw"),
     ("mouthDimpleLeft", Arkit, &[("au14-left", 1.0)], ""),
     ("mouthDimpleRight", Arkit, &[("au14-right", 1.0)], ""),
     ("mouthFrownLeft", Arkit, &[("au15-left", 1.0)], ""),
     ("mouthFrownRight", Arkit, &[("au15-right", 1.0)], ""),
-    ("mouthFunnel", Arkit, &[], "no lip funneler (AU22)"),
+    ("mouthFunnel", Arkit, &[("au22", 1.0)], ""),
     ("mouthLeft", Arkit, &[("lip-shift-left", 1.0)], "the lower lip only"),
     ("mouthLowerDownLeft", Arkit, &[("au16", 0.5)], "half of AU16, which is not sided"),
     ("mouthLowerDownRight", Arkit, &[("au16", 0.5)], "half of AU16, which is not sided"),
     ("mouthPressLeft", Arkit, &[("au24", 0.5)], "half of AU24, which is not sided"),
     ("mouthPressRight", Arkit, &[("au24", 0.5)], "half of AU24, which is not sided"),
-    ("mouthPucker", Arkit, &[], "no lip pucker (AU18)"),
+    ("mouthPucker", Arkit, &[("au18", 1.0)], ""),
     ("mouthRight", Arkit, &[("lip-shift-right", 1.0)], "the lower lip only"),
-    ("mouthRollLower", Arkit, &[], "no lip suck (AU28)"),
-    ("mouthRollUpper", Arkit, &[], "no lip suck (AU28)"),
+    ("mouthRollLower", Arkit, &[("lip-roll-lower", 1.0)], "AU28 on the lower lip"),
+    ("mouthRollUpper", Arkit, &[("lip-roll-upper", 1.0)], "AU28 on the upper lip"),
     ("mouthShrugLower", Arkit, &[("au17", 1.0)], ""),
-    ("mouthShrugUpper", Arkit, &[], "no upper-lip shrug"),
+    ("mouthShrugUpper", Arkit, &[("lip-shrug-upper", 1.0)], ""),
     ("mouthSmileLeft", Arkit, &[("au12-left", 1.0)], ""),
     ("mouthSmileRight", Arkit, &[("au12-right", 1.0)], ""),
     ("mouthStretchLeft", Arkit, &[("au20-left", 1.0)], ""),
@@ -149,7 +152,7 @@ const NAMED: &[Entry] = &[
     ("mouthUpperUpRight", Arkit, &[("au10-right", 1.0)], ""),
     ("noseSneerLeft", Arkit, &[("au9", 0.5)], "half of AU9, which is not sided"),
     ("noseSneerRight", Arkit, &[("au9", 0.5)], "half of AU9, which is not sided"),
-    ("tongueOut", Arkit, &[], "no tongue"),
+    ("tongueOut", Arkit, &[("au19", 1.0)], ""),
     // VRM's expression presets ("blink" is AU45's own name).
     ("happy", Vrm, &[("smile", 1.0)], ""),
     ("angry", Vrm, &[("anger", 1.0)], ""),
@@ -163,7 +166,19 @@ const NAMED: &[Entry] = &[
     ("oh", Vrm, &[("au25", 0.7), ("au26", 0.7), ("au23", 0.4)], "mouth open, lips narrowed"),
     ("blinkLeft", Vrm, &[("au43-left", 1.0)], ""),
     ("blinkRight", Vrm, &[("au43-right", 1.0)], ""),
+    ("lookUp", Vrm, &[("au63", 1.0)], ""),
+    ("lookDown", Vrm, &[("au64", 1.0)], ""),
+    ("lookLeft", Vrm, &[("au61", 1.0)], "towards the face's own left"),
+    ("lookRight", Vrm, &[("au62", 1.0)], "towards the face's own right"),
+    // The face at rest: a name that moves nothing, and is no gap.
+    ("neutral", Vrm, &[], "the face at rest"),
+    // AU28 on both lips (each lip is a control of its own).
+    ("au28", Source::Facs, &[("lip-roll-upper", 1.0), ("lip-roll-lower", 1.0)], "both lips"),
+    ("lip-suck", Source::Facs, &[("au28", 1.0)], ""),
 ];
+
+/// The one name with no controls that is not a gap: VRM's neutral.
+const NEUTRAL: &str = "neutral";
 
 /// The ARKit / MediaPipe blendshape names, all 52 of them, accepted.
 pub fn arkit_names() -> impl Iterator<Item = &'static str> {
@@ -203,16 +218,15 @@ fn table() -> &'static Table {
             let both = || vec![(sided(Side::Right), 1.0), (sided(Side::Left), 1.0)];
             // Both sides' (or the middle's) meaning, added as `au<n>` where it
             // is not a control's own name; a wink has one side only.
-            let own = match (unit.sides, unit.design) {
-                (Sides::Middle, Design::Paper(p)) => vec![(control(p), 1.0)],
-                (Sides::Middle, Design::Bumps(_) | Design::EyeClose) => vec![(control(&format!("au{n}")), 1.0)],
-                (Sides::Middle, Design::Same(_)) | (Sides::Each, _) => both(),
-                (Sides::Towards, _) => Vec::new(),
+            let own_design = !matches!(unit.design, Design::Same(_));
+            let own = match unit.sides {
+                Sides::Middle if own_design => vec![(control(&format!("au{n}")), 1.0)],
+                Sides::Middle | Sides::Each => both(),
+                Sides::Towards => Vec::new(),
             };
-            let one_sided_only = matches!(unit.design, Design::Same(_)) && unit.sides == Sides::Each;
+            let one_sided_only = !own_design && unit.sides == Sides::Each;
             // A middle unit with its own control already has `au<n>` as the control's name.
-            let named_by_control =
-                unit.sides == Sides::Middle && matches!(unit.design, Design::Bumps(_) | Design::EyeClose);
+            let named_by_control = unit.sides == Sides::Middle && own_design;
             if one_sided_only {
                 for side in [Side::Right, Side::Left] {
                     t.add(format!("au{n}-{}", side.name()), Source::Facs, vec![(sided(side), 1.0)], "");
@@ -287,10 +301,12 @@ impl Name {
         &self.def().meaning
     }
 
-    /// Whether the name moves anything (some ARKit names have no
-    /// counterpart on this face: they are accepted and reported).
+    /// Whether the name has a counterpart on this face: it moves something,
+    /// or it is VRM's `neutral`, the face at rest. (A name with none would
+    /// be accepted and reported; since issue 31 every ARKit and VRM name
+    /// has one.)
     pub fn supported(self) -> bool {
-        !self.def().meaning.is_empty()
+        !self.def().meaning.is_empty() || self.def().name == NEUTRAL
     }
 
     /// A line on the name: why it is unsupported, or what it is made of.
@@ -317,7 +333,11 @@ mod tests {
         assert_eq!(meaning("smile-left"), [("au6-left", 1.0), ("au12-left", 1.0)]);
         assert_eq!(meaning("wink-right"), [("au43-right", 1.0)]);
         assert_eq!(meaning("blink"), [("au43-right", 1.0), ("au43-left", 1.0)]);
-        assert_eq!(meaning("au26"), [("paper-mouth-open", 1.0)]);
+        assert_eq!(meaning("au26"), [("au26", 1.0)]);
+        assert_eq!(meaning("eyeLookInRight"), [("au61-right", 1.0)], "the right eye towards the nose");
+        assert_eq!(meaning("lookLeft"), [("au61-right", 1.0), ("au61-left", 1.0)]);
+        assert_eq!(meaning("au28"), [("lip-roll-upper", 1.0), ("lip-roll-lower", 1.0)]);
+        assert!(meaning("neutral").is_empty() && Name::by_name("neutral").unwrap().supported());
         assert_eq!(meaning("jaw-sideways-left"), [("au30-left", 1.0)]);
         assert_eq!(Name::by_name("au30"), None, "the jaw goes one way");
         assert_eq!(Name::by_name("au46"), None, "a wink has one side");
@@ -329,9 +349,10 @@ mod tests {
     #[test]
     fn every_arkit_and_vrm_name_is_known() {
         assert_eq!(arkit_names().count(), 52);
-        let unsupported: Vec<_> = arkit_names().filter(|n| !Name::by_name(n).unwrap().supported()).collect();
-        assert_eq!(unsupported.len(), 17, "{unsupported:?}");
-        for n in ["happy", "angry", "sad", "relaxed", "surprised", "aa", "ih", "ou", "ee", "oh", "blink"] {
+        let unsupported: Vec<_> = Name::all().filter(|n| !n.supported()).map(|n| n.as_str()).collect();
+        assert_eq!(unsupported, Vec::<&str>::new(), "issue 31: every name has a counterpart");
+        let vrm = ["happy", "angry", "sad", "relaxed", "surprised", "aa", "ih", "ou", "ee", "oh", "blink", "neutral"];
+        for n in vrm.into_iter().chain(["lookUp", "lookDown", "lookLeft", "lookRight"]) {
             assert!(Name::by_name(n).unwrap().supported(), "{n}");
         }
         assert_eq!(meaning("blinkLeft"), [("au43-left", 1.0)]);

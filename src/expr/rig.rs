@@ -2,7 +2,7 @@
 //! delta, solved once, so that an expression costs a blend, not a solve.
 
 use crate::expr::guard::Guard;
-use crate::expr::{add_scaled, moved, zero, Control, Displacement, ExprError, Expression};
+use crate::expr::{add_scaled, moved, zero, Control, Displacement, ExprError, Expression, Pose};
 use crate::face::{FaceModel, CURVES, SAMPLES};
 use crate::pde::{CurveFit, GridPlan, Mesh, MeshOptions, Mesher, SolveError, SolverOptions, SparseFit, SparseTable};
 
@@ -22,6 +22,8 @@ pub struct Rig {
     mesher: Mesher,
     neutral_fit: CurveFit,
     displacements: Vec<Displacement>,
+    /// Each control's pose (the eyes' and the jaw's turns).
+    poses: Vec<Pose>,
     /// Each control's fit, without the curves it leaves at rest.
     deltas: Vec<SparseFit>,
     blend: CurveFit,
@@ -35,16 +37,35 @@ impl Rig {
     pub fn new(neutral: &FaceModel, options: &SolverOptions, mesh_options: &MeshOptions) -> Result<Self, SolveError> {
         let mesher = Mesher::new(CURVES, SAMPLES, options, mesh_options)?;
         let neutral_fit = mesher.fit(&neutral.boundary_curves())?;
-        let (mut displacements, mut deltas) = (Vec::new(), Vec::new());
+        let (mut displacements, mut poses, mut deltas) = (Vec::new(), Vec::new(), Vec::new());
         for control in Control::all() {
-            let d = control.displacement(neutral);
-            // By linearity, F(neutral + D) − F(neutral) = F(D's own curves).
-            deltas.push(mesher.fit(&FaceModel::displacement_curves(&d))?.sparse());
+            let (d, pose) = control.movement(neutral);
+            // By linearity, F(neutral + D) − F(neutral) = F(D's own curves);
+            // a control that moves no curve (a gaze) has a zero fit.
+            let fit = if d.iter().flatten().all(|p| *p == glam::DVec3::ZERO) {
+                let mut zero = neutral_fit.clone();
+                zero.add_scaled(-1.0, &neutral_fit);
+                zero
+            } else {
+                mesher.fit(&FaceModel::displacement_curves(&d))?
+            };
+            deltas.push(fit.sparse());
             displacements.push(d);
+            poses.push(pose);
         }
         let blend = neutral_fit.clone();
         let guard = Guard::default();
-        Ok(Self { neutral: neutral.clone(), mesher, neutral_fit, displacements, deltas, blend, guard })
+        Ok(Self { neutral: neutral.clone(), mesher, neutral_fit, displacements, poses, deltas, blend, guard })
+    }
+
+    /// The pose of a checked state: `Σ_c w_c P_c` (as [`Expression::pose`],
+    /// from the stored poses).
+    pub fn pose(&self, weights: &Weights) -> Pose {
+        let mut pose = Pose::default();
+        for &(control, w) in &weights.0 {
+            pose.add_scaled(w, &self.poses[control.index()]);
+        }
+        pose
     }
 
     pub fn neutral(&self) -> &FaceModel {

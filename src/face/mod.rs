@@ -3,9 +3,14 @@
 //!
 //! This module knows the solver, but nothing of GPUs or JavaScript.
 
+mod anatomy;
 mod model;
 mod test_face;
 
+pub use anatomy::{
+    curve_u, point_v, Anatomy, AnatomyError, Arch, Eye, Mouth, Opening, DEFAULT_IRIS_COLOUR, EYE_LENS, MAX_ARCH_ANGLE,
+    MOUTH_LENS,
+};
 pub use model::{
     FaceCurve, FaceModel, ModelError, ModelMeta, COINCIDENT_TOLERANCE, CURVES, FLAT_TOLERANCE, FORMAT, FORMAT_VERSION,
     MAX_COORDINATE, MAX_MODEL_BYTES, MIDLINE_POINT, POINTS, SAMPLES,

@@ -3,6 +3,7 @@
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
+use crate::face::anatomy::{Anatomy, AnatomyError, Arch, Eye, Mouth};
 use crate::pde::{BoundaryCurve, MIN_EXTENT, MIN_EXTENT_TO_REACH};
 
 /// Generating curves of a face model.
@@ -15,8 +16,10 @@ pub const MIDLINE_POINT: usize = 12;
 pub const SAMPLES: usize = 2 * POINTS;
 /// The `format` field of a model document.
 pub const FORMAT: &str = "pde-face-model";
-/// The version of the model document that this library reads and writes.
-pub const FORMAT_VERSION: u32 = 1;
+/// The version of the model document that this library writes (version 2:
+/// the curves with the eyes and the mouth). It reads it and version 1 (the
+/// curves alone; the anatomy is then placed from them).
+pub const FORMAT_VERSION: u32 = 2;
 
 /// One generating curve: its 23 face points, right edge to left edge.
 pub type FaceCurve = [DVec3; POINTS];
@@ -46,8 +49,14 @@ pub enum ModelError {
     Json { line: usize, column: usize, message: String },
     #[error("the model's \"format\" is {found:?}; a face model says \"{FORMAT}\"")]
     Format { found: String },
-    #[error("the model is format version {found}; this library reads version {FORMAT_VERSION}")]
+    #[error("the model is format version {found}; this library reads versions 1 and {FORMAT_VERSION}")]
     Version { found: u32 },
+    #[error("the model is format version 1, which has no \"{field}\" (version 2 has)")]
+    FieldOfLaterVersion { field: &'static str },
+    #[error("the model has {found} eyes; a face has 2 (its right, then its left)")]
+    EyeCount { found: usize },
+    #[error("the model's anatomy: {0}")]
+    Anatomy(AnatomyError),
     #[error("the model has {found} curves; a face has {CURVES}")]
     CurveCount { found: usize },
     #[error("curve {curve} has {found} points; each curve has {POINTS}")]
@@ -101,13 +110,51 @@ pub const FLAT_TOLERANCE: f64 = 0.01;
 /// points, as closed lids and lips do; not at every point.)
 pub const COINCIDENT_TOLERANCE: f64 = 1e-4;
 
-/// A face: 28 generating curves, a mirror plane, and metadata. Always valid:
-/// every constructor checks it (see the format's "Validation").
+/// A face: 28 generating curves, a mirror plane, its anatomy (the eyes and
+/// the mouth behind the surface) and metadata. Always valid: every
+/// constructor checks it (see the format's "Validation").
 #[derive(Clone, Debug, PartialEq)]
 pub struct FaceModel {
     meta: ModelMeta,
     z_mirror: f64,
     curves: Vec<FaceCurve>,
+    anatomy: Anatomy,
+}
+
+/// An eye as the document writes it.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EyeDocument {
+    centre: [f64; 3],
+    radius: f64,
+    gaze: [f64; 3],
+    iris_radius: f64,
+    iris_colour: [f64; 3],
+}
+
+/// A row of teeth as the document writes it.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ArchDocument {
+    edge: [f64; 3],
+    half_width: f64,
+    depth: f64,
+    height: f64,
+}
+
+/// The mouth as the document writes it.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MouthDocument {
+    upper_teeth: ArchDocument,
+    lower_teeth: ArchDocument,
+    jaw_hinge: [f64; 3],
+}
+
+impl From<&ArchDocument> for Arch {
+    fn from(a: &ArchDocument) -> Arch {
+        Arch { edge: DVec3::from_array(a.edge), half_width: a.half_width, depth: a.depth, height: a.height }
+    }
 }
 
 /// The document as read, before validation.
@@ -126,14 +173,61 @@ struct Document {
     texture: Option<String>,
     z_mirror: f64,
     curves: Vec<Vec<Vec<f64>>>,
+    #[serde(default)]
+    eyes: Option<Vec<EyeDocument>>,
+    #[serde(default)]
+    mouth: Option<MouthDocument>,
 }
 
 impl FaceModel {
-    /// A model from its parts, validated.
+    /// A model from its parts, validated, with its anatomy placed from its
+    /// curves ([`Anatomy::placed`]).
     pub fn new(meta: ModelMeta, z_mirror: f64, curves: Vec<FaceCurve>) -> Result<Self, ModelError> {
-        let model = Self { meta, z_mirror, curves };
+        let mut model = Self::unplaced(meta, z_mirror, curves)?;
+        model.anatomy = Anatomy::placed(&model);
+        Ok(model)
+    }
+
+    /// A model from its parts, validated, with `anatomy` as it is (a
+    /// moved face keeps its neutral face's: the eyes and teeth are fixed
+    /// to the skull and jaw, which expressions turn by a pose).
+    pub(crate) fn with_parts(
+        meta: ModelMeta,
+        z_mirror: f64,
+        curves: Vec<FaceCurve>,
+        anatomy: Anatomy,
+    ) -> Result<Self, ModelError> {
+        let mut model = Self::unplaced(meta, z_mirror, curves)?;
+        model.anatomy = anatomy;
+        Ok(model)
+    }
+
+    /// The curves validated, the anatomy still to be set.
+    fn unplaced(meta: ModelMeta, z_mirror: f64, curves: Vec<FaceCurve>) -> Result<Self, ModelError> {
+        let placeholder = Anatomy {
+            eyes: [Eye { centre: DVec3::ZERO, radius: 0.0, gaze: DVec3::Z, iris_radius: 0.0, iris_colour: [0.0; 3] };
+                2],
+            mouth: Mouth {
+                upper_teeth: Arch { edge: DVec3::ZERO, half_width: 0.0, depth: 0.0, height: 0.0 },
+                lower_teeth: Arch { edge: DVec3::ZERO, half_width: 0.0, depth: 0.0, height: 0.0 },
+                jaw_hinge: DVec3::ZERO,
+            },
+        };
+        let model = Self { meta, z_mirror, curves, anatomy: placeholder };
         model.validate()?;
         Ok(model)
+    }
+
+    /// This model with `anatomy`, checked against it ([`Anatomy::check`]).
+    pub fn with_anatomy(mut self, anatomy: Anatomy) -> Result<Self, ModelError> {
+        anatomy.check(&self).map_err(ModelError::Anatomy)?;
+        self.anatomy = anatomy;
+        Ok(self)
+    }
+
+    /// The eyes and the mouth behind the surface.
+    pub fn anatomy(&self) -> &Anatomy {
+        &self.anatomy
     }
 
     /// Reads a model document (see the format above). With the feature
@@ -154,8 +248,21 @@ impl FaceModel {
         if doc.format != FORMAT {
             return Err(ModelError::Format { found: doc.format });
         }
-        if doc.version != FORMAT_VERSION {
+        if doc.version != 1 && doc.version != FORMAT_VERSION {
             return Err(ModelError::Version { found: doc.version });
+        }
+        if doc.version == 1 {
+            if doc.eyes.is_some() {
+                return Err(ModelError::FieldOfLaterVersion { field: "eyes" });
+            }
+            if doc.mouth.is_some() {
+                return Err(ModelError::FieldOfLaterVersion { field: "mouth" });
+            }
+        }
+        if let Some(eyes) = &doc.eyes {
+            if eyes.len() != 2 {
+                return Err(ModelError::EyeCount { found: eyes.len() });
+            }
         }
         if doc.curves.len() != CURVES {
             return Err(ModelError::CurveCount { found: doc.curves.len() });
@@ -176,10 +283,36 @@ impl FaceModel {
         }
         let meta =
             ModelMeta { name: doc.name, attribution: doc.attribution, license: doc.license, texture: doc.texture };
-        Self::new(meta, doc.z_mirror, curves)
+        let model = Self::new(meta, doc.z_mirror, curves)?;
+        if doc.eyes.is_none() && doc.mouth.is_none() {
+            return Ok(model);
+        }
+        let mut anatomy = *model.anatomy();
+        if let Some(eyes) = &doc.eyes {
+            for (eye, e) in anatomy.eyes.iter_mut().zip(eyes) {
+                // A gaze is a direction: any length but zero is taken.
+                let gaze = DVec3::from_array(e.gaze);
+                *eye = Eye {
+                    centre: DVec3::from_array(e.centre),
+                    radius: e.radius,
+                    gaze: gaze / gaze.length(),
+                    iris_radius: e.iris_radius,
+                    iris_colour: e.iris_colour,
+                };
+            }
+        }
+        if let Some(m) = &doc.mouth {
+            anatomy.mouth = Mouth {
+                upper_teeth: (&m.upper_teeth).into(),
+                lower_teeth: (&m.lower_teeth).into(),
+                jaw_hinge: DVec3::from_array(m.jaw_hinge),
+            };
+        }
+        model.with_anatomy(anatomy)
     }
 
-    /// Writes the model document, one curve per line.
+    /// Writes the model document (the latest version, with its anatomy),
+    /// one curve per line.
     pub fn to_json(&self) -> String {
         let s = |x: &str| serde_json::to_string(x).expect("a string serialises");
         let texture = self.meta.texture.as_deref().map_or("null".to_string(), s);
@@ -191,12 +324,42 @@ impl FaceModel {
                 format!("    [{}]", points.join(", "))
             })
             .collect();
+        let v = |p: DVec3| format!("[{}, {}, {}]", p.x, p.y, p.z);
+        let eyes: Vec<String> = self
+            .anatomy
+            .eyes
+            .iter()
+            .map(|e| {
+                let [r, g, b] = e.iris_colour;
+                format!(
+                    "    {{\"centre\": {}, \"radius\": {}, \"gaze\": {}, \"iris_radius\": {}, \"iris_colour\": [{r}, {g}, {b}]}}",
+                    v(e.centre),
+                    e.radius,
+                    v(e.gaze),
+                    e.iris_radius
+                )
+            })
+            .collect();
+        let arch = |a: &Arch| {
+            format!(
+                "{{\"edge\": {}, \"half_width\": {}, \"depth\": {}, \"height\": {}}}",
+                v(a.edge),
+                a.half_width,
+                a.depth,
+                a.height
+            )
+        };
+        let m = &self.anatomy.mouth;
         format!(
-            "{{\n  \"format\": \"{FORMAT}\",\n  \"version\": {FORMAT_VERSION},\n  \"name\": {},\n  \"attribution\": {},\n  \"license\": {},\n  \"texture\": {texture},\n  \"z_mirror\": {},\n  \"curves\": [\n{}\n  ]\n}}\n",
+            "{{\n  \"format\": \"{FORMAT}\",\n  \"version\": {FORMAT_VERSION},\n  \"name\": {},\n  \"attribution\": {},\n  \"license\": {},\n  \"texture\": {texture},\n  \"z_mirror\": {},\n  \"eyes\": [\n{}\n  ],\n  \"mouth\": {{\n    \"upper_teeth\": {},\n    \"lower_teeth\": {},\n    \"jaw_hinge\": {}\n  }},\n  \"curves\": [\n{}\n  ]\n}}\n",
             s(&self.meta.name),
             s(&self.meta.attribution),
             s(&self.meta.license),
             self.z_mirror,
+            eyes.join(",\n"),
+            arch(&m.upper_teeth),
+            arch(&m.lower_teeth),
+            v(m.jaw_hinge),
             curves.join(",\n")
         )
     }
@@ -317,7 +480,7 @@ impl FaceModel {
     }
 
     /// The corners of the face points' bounding box, lowest and highest.
-    fn bounds(&self) -> (DVec3, DVec3) {
+    pub(crate) fn bounds(&self) -> (DVec3, DVec3) {
         let points = self.curves.iter().flatten();
         points.fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), &p| (lo.min(p), hi.max(p)))
     }
@@ -337,7 +500,7 @@ mod tests {
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     use super::*;
-    use crate::face::analytic_test_face;
+    use crate::face::{analytic_test_face, AnatomyError};
 
     fn edit(f: impl FnOnce(&mut serde_json::Value)) -> Result<FaceModel, ModelError> {
         let mut doc: serde_json::Value = serde_json::from_str(&analytic_test_face().to_json()).unwrap();
@@ -389,6 +552,43 @@ mod tests {
         assert!(as_promised(worst), "{worst} ULP");
     }
 
+    /// Issue 31: version 2 carries the eyes and the mouth, and reads back
+    /// as written; a version 1 file (the curves alone) still reads, with
+    /// its anatomy placed from its curves; a version 2 file may leave
+    /// either out, which is placed then.
+    #[test]
+    fn the_anatomy_round_trips_and_older_files_place_it() {
+        let face = analytic_test_face();
+        let mut anatomy = *face.anatomy();
+        anatomy.eyes[0].iris_colour = [0.2, 0.4, 0.6];
+        anatomy.eyes[1].gaze = DVec3::new(0.1, 0.0, 1.0).normalize();
+        anatomy.mouth.jaw_hinge.y -= 0.5;
+        let face = face.with_anatomy(anatomy).unwrap();
+        let text = face.to_json();
+        assert!(text.contains("\"version\": 2") && text.contains("\"iris_colour\": [0.2, 0.4, 0.6]"), "{text}");
+        let back = FaceModel::from_json(&text).unwrap();
+        if cfg!(feature = "exact-json") {
+            assert_eq!(back, face);
+        }
+        assert!((back.anatomy().mouth.jaw_hinge - anatomy.mouth.jaw_hinge).length() < 1e-12);
+
+        let mut doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let object = doc.as_object_mut().unwrap();
+        object.remove("eyes");
+        object.remove("mouth");
+        let placed = *analytic_test_face().anatomy();
+        let without = FaceModel::from_json(&doc.to_string()).unwrap();
+        assert_eq!(*without.anatomy(), placed, "version 2 without an anatomy places it");
+        doc["version"] = serde_json::json!(1);
+        let old = FaceModel::from_json(&doc.to_string()).unwrap();
+        assert_eq!(*old.anatomy(), placed, "version 1 places it");
+        assert_eq!(old.curves(), without.curves());
+        // A gaze of any length is a direction.
+        let mut doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+        doc["eyes"][0]["gaze"] = serde_json::json!([0.0, 0.0, 3.0]);
+        assert_eq!(FaceModel::from_json(&doc.to_string()).unwrap().anatomy().eyes[0].gaze, DVec3::Z);
+    }
+
     #[test]
     fn closed_curves_mirror_the_face_half() {
         let face = analytic_test_face();
@@ -409,7 +609,19 @@ mod tests {
         type Case = (Box<dyn FnOnce(&mut serde_json::Value)>, fn(&ModelError) -> bool);
         let cases: Vec<Case> = vec![
             (Box::new(|d| d["format"] = json!("obj")), |e| matches!(e, ModelError::Format { .. })),
-            (Box::new(|d| d["version"] = json!(2)), |e| matches!(e, ModelError::Version { found: 2 })),
+            (Box::new(|d| d["version"] = json!(3)), |e| matches!(e, ModelError::Version { found: 3 })),
+            (Box::new(|d| d["eyes"].as_array_mut().unwrap().truncate(1)), |e| {
+                matches!(e, ModelError::EyeCount { found: 1 })
+            }),
+            (Box::new(|d| d["eyes"][1]["radius"] = json!(0.0)), |e| {
+                matches!(e, ModelError::Anatomy(AnatomyError::Length { what: "eyes[1].radius", .. }))
+            }),
+            (Box::new(|d| d["eyes"][0]["gaze"] = json!([0.0, 0.0, 0.0])), |e| {
+                matches!(e, ModelError::Anatomy(AnatomyError::Gaze { .. }))
+            }),
+            (Box::new(|d| d["mouth"]["jaw_hinge"] = json!([0.0, 1.0])), |e| matches!(e, ModelError::Json { .. })),
+            (Box::new(|d| d["mouth"]["upper_teeth"]["colour"] = json!(1)), |e| matches!(e, ModelError::Json { .. })),
+            (Box::new(|d| d["version"] = json!(1)), |e| matches!(e, ModelError::FieldOfLaterVersion { field: "eyes" })),
             (Box::new(|d| d["curves"].as_array_mut().unwrap().truncate(27)), |e| {
                 matches!(e, ModelError::CurveCount { found: 27 })
             }),

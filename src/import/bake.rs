@@ -7,9 +7,9 @@ use std::f64::consts::PI;
 use glam::DVec3;
 use image::{Rgb, RgbImage};
 
-use crate::face::{self, FaceModel, SAMPLES};
+use crate::face::{self, FaceModel, Opening, DEFAULT_IRIS_COLOUR, SAMPLES};
 use crate::import::{ImportError, ScanIndex};
-use crate::pde::SolverOptions;
+use crate::pde::{SolverOptions, DEFAULT_U_KNOTS};
 
 /// Default side of a baked texture, in texels.
 pub const DEFAULT_TEXTURE_SIZE: u32 = 1024;
@@ -36,6 +36,64 @@ pub fn patch_at(big_u: f64, big_v: f64) -> (usize, f64, f64) {
 pub fn mouth_strip() -> (f64, f64, f64, f64) {
     let v_of_point = |i: usize| (i as f64 - 0.5) / (SAMPLES / 2) as f64;
     (2.0 / 9.0, (2.0 + 1.0 / 3.0) / 9.0, v_of_point(6), v_of_point(18))
+}
+
+/// The luminance (linear) an iris sampled by [`iris_colours`] is given: a
+/// mid iris's. The photograph's eye lies in its lids' shadow (james's
+/// texels there are 10 to 40 of 255), so its brightness is not the iris's;
+/// its hue is.
+pub const IRIS_LUMINANCE: f64 = 0.06;
+
+/// The irises' colours (the face's right eye, then its left), sRGB in
+/// [0, 1], sampled from a baked texture (issue 31): the texels of the eye's
+/// opening ([`Opening::eye`] at the default knots) within a sixth of its
+/// width and height of its centre, the photograph's iris there, less the
+/// darkest two fifths (the pupil, the lashes) and the brightest tenth
+/// (highlights), averaged in linear light and brought to
+/// [`IRIS_LUMINANCE`].
+pub fn iris_colours(baked: &RgbImage) -> [[f64; 3]; 2] {
+    let (w, h) = baked.dimensions();
+    std::array::from_fn(|k| {
+        let opening = Opening::eye(k == 1, &DEFAULT_U_KNOTS);
+        let mut texels: Vec<[f64; 3]> = Vec::new();
+        for y in 0..h {
+            for x in 0..w {
+                let (big_u, big_v) = texel_uv(x, y, w.max(h));
+                let (s, t) = opening.band(big_u, big_v);
+                if (s - 0.5).abs() < 1.0 / 6.0 && (t - 0.5).abs() < 1.0 / 6.0 {
+                    texels.push(baked.get_pixel(x, y).0.map(|c| srgb_to_linear(c as f64 / 255.0)));
+                }
+            }
+        }
+        if texels.is_empty() {
+            return DEFAULT_IRIS_COLOUR;
+        }
+        let luminance = |c: &[f64; 3]| 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+        texels.sort_by(|a, b| luminance(a).total_cmp(&luminance(b)));
+        let n = texels.len();
+        let kept = &texels[2 * n / 5..(9 * n / 10).max(2 * n / 5 + 1)];
+        let mean: [f64; 3] = std::array::from_fn(|c| kept.iter().map(|t| t[c]).sum::<f64>() / kept.len() as f64);
+        let scale = IRIS_LUMINANCE / luminance(&mean).max(1e-6);
+        mean.map(|c| linear_to_srgb((c * scale).min(1.0)))
+    })
+}
+
+/// The sRGB transfer function's inverse (IEC 61966-2-1).
+fn srgb_to_linear(c: f64) -> f64 {
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// The sRGB transfer function (IEC 61966-2-1).
+fn linear_to_srgb(c: f64) -> f64 {
+    if c <= 0.0031308 {
+        c * 12.92
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
 }
 
 /// Bakes `texture` (the scan's, addressed by the scan's texture coordinates,

@@ -22,10 +22,10 @@ use std::path::PathBuf;
 
 use glam::DVec3;
 
-use crate::face::{self, FaceMesher, FaceModel, ModelMeta};
+use crate::face::{self, Anatomy, Eye, FaceMesher, FaceModel, ModelMeta};
 use crate::pde::{MeshOptions, SolveError, SolverOptions};
 
-pub use bake::{bake, mouth_strip, patch_at, texel_uv, DEFAULT_TEXTURE_SIZE, MOUTH_INTERIOR};
+pub use bake::{bake, iris_colours, mouth_strip, patch_at, texel_uv, DEFAULT_TEXTURE_SIZE, MOUTH_INTERIOR};
 pub use index::{ScanIndex, ScanPoint};
 pub use landmarks::{
     FaceLandmarks, Frame, IbugGroups, LandmarkSet, Units, MAX_LANDMARK_BYTES, OPTIONAL_NAMES, REQUIRED_NAMES,
@@ -80,6 +80,59 @@ pub const MAX_SCAN_SMOOTHING: usize = 1000;
 pub const MAX_SIDE_SMOOTHING: f64 = 5.0;
 /// How far behind the rearmost face point the mirror plane is put (cm).
 pub const MIRROR_GAP: f64 = 0.5;
+/// Steps per centimetre that every number of an imported model is rounded
+/// to: 0.1 µm, far below any scan's precision, so that a model file writes
+/// each coordinate in a few digits (james's file: 39 KB at 17 digits,
+/// 19 KB).
+pub const MODEL_STEPS_PER_CM: f64 = 1e5;
+
+/// `x` rounded to a whole number of [`MODEL_STEPS_PER_CM`]: the f64
+/// nearest `n / 10⁵` (a division by an exact 10⁵, so that it writes as
+/// its short decimal).
+pub fn rounded(x: f64) -> f64 {
+    (x * MODEL_STEPS_PER_CM).round() / MODEL_STEPS_PER_CM
+}
+
+/// `p` rounded to [`MODEL_STEPS_PER_CM`].
+fn rounded_point(p: DVec3) -> DVec3 {
+    DVec3::new(rounded(p.x), rounded(p.y), rounded(p.z))
+}
+
+/// The anatomy of an imported face (issue 31): placed from its curves,
+/// which follow the landmark layout ([`Anatomy::placed`]), then each eye
+/// placed from its own landmarks: its corners, and its front where the scan
+/// lies nearest the centre of its corners and lids. Every number rounded
+/// to [`MODEL_STEPS_PER_CM`]; the irises keep the placed colour until
+/// [`iris_colours`] samples the photograph.
+pub fn anatomy_of(model: &FaceModel, lm: &FaceLandmarks, index: &ScanIndex) -> Anatomy {
+    let mut anatomy = Anatomy::placed(model);
+    let radius = Eye::radius_for(lm.eye_outer[0].distance(lm.eye_inner[0]), lm.eye_outer[1].distance(lm.eye_inner[1]));
+    for (k, eye) in anatomy.eyes.iter_mut().enumerate() {
+        let centre = (lm.eye_outer[k] + lm.eye_inner[k] + lm.upper_lid[k] + lm.lower_lid[k]) / 4.0;
+        let front = index.nearest(centre).position;
+        *eye = Eye::placed(lm.eye_outer[k], lm.eye_inner[k], front, radius, eye.iris_colour);
+    }
+    round_anatomy(&mut anatomy);
+    anatomy
+}
+
+/// Every length and place of `anatomy` rounded to [`MODEL_STEPS_PER_CM`] (a
+/// gaze kept a unit vector; colours to 0.001).
+pub fn round_anatomy(anatomy: &mut Anatomy) {
+    for eye in &mut anatomy.eyes {
+        eye.centre = rounded_point(eye.centre);
+        eye.radius = rounded(eye.radius);
+        eye.iris_radius = rounded(eye.iris_radius);
+        eye.iris_colour = eye.iris_colour.map(|c| (c * 1000.0).round() / 1000.0);
+    }
+    let m = &mut anatomy.mouth;
+    for arch in [&mut m.upper_teeth, &mut m.lower_teeth] {
+        arch.edge = rounded_point(arch.edge);
+        (arch.half_width, arch.depth, arch.height) =
+            (rounded(arch.half_width), rounded(arch.depth), rounded(arch.height));
+    }
+    m.jaw_hinge = rounded_point(m.jaw_hinge);
+}
 
 /// Options of an import, with their defaults.
 #[derive(Clone, Debug, PartialEq)]
@@ -202,10 +255,13 @@ pub fn import_face(scan: &Scan, landmarks: &LandmarkSet, options: &ImportOptions
         let fronts: Vec<_> =
             fronts.iter().map(|f| f.smoothed(|a| layout::side_sigma(a, corners, options.side_smoothing))).collect();
         let layouts = layout::layouts(&fronts, &lm, options.brow_layout)?;
-        let curves: Vec<_> = fronts.iter().zip(layouts).map(|(front, l)| layout::place_points(front, l)).collect();
+        let curves: Vec<face::FaceCurve> =
+            fronts.iter().zip(layouts).map(|(front, l)| layout::place_points(front, l).map(rounded_point)).collect();
         let rearmost = curves.iter().flatten().map(|p| p.z).fold(f64::INFINITY, f64::min);
-        let model = FaceModel::new(options.meta.clone(), rearmost - MIRROR_GAP, curves)
-            .map_err(|e| ImportError::Options { message: format!("the cut curves do not make a valid model: {e}") })?;
+        let invalid = |e| ImportError::Options { message: format!("the cut curves do not make a valid model: {e}") };
+        let model = FaceModel::new(options.meta.clone(), rounded(rearmost - MIRROR_GAP), curves).map_err(invalid)?;
+        let anatomy = anatomy_of(&model, &lm, &index);
+        let model = model.with_anatomy(anatomy).map_err(invalid)?;
         let fit = fit_report(&model, &index, &SolverOptions::default()).expect("the default options are valid");
         (model, fit)
     };
@@ -214,7 +270,8 @@ pub fn import_face(scan: &Scan, landmarks: &LandmarkSet, options: &ImportOptions
 
 /// Where `model` departs from the landmark layout (conventions §2) of `lm`
 /// (both in the model's frame): one message per feature that is not on its
-/// curve (heights to 1e-6 cm; the lip line strictly between curves 7 and 8)
+/// curve (heights to half a step of [`MODEL_STEPS_PER_CM`], to which an
+/// import rounds; the lip line strictly between curves 7 and 8)
 /// or not on its point (within half the spacing of the points beside it,
 /// the ±½ index of the conventions), the brows' points as `brows` lays them
 /// out (with [`BrowLayout::Eyes`], points 5 and 10 of curve 23 at the eyes'
@@ -230,7 +287,7 @@ pub fn layout_check(model: &FaceModel, lm: &FaceLandmarks, brows: BrowLayout) ->
         (18, mean_y(lm.lower_lid), "the lower lids"),
         (20, mean_y(lm.upper_lid), "the upper lids"),
     ] {
-        if (y(j) - want).abs() > 1e-6 {
+        if (y(j) - want).abs() > 0.5 / MODEL_STEPS_PER_CM + 1e-9 {
             found.push(format!("{what} (y = {want:.3}) is not on curve {j} (y = {:.3})", y(j)));
         }
     }

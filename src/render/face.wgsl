@@ -84,7 +84,14 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     let sheen = pow(n_dot_h, 24.0) * max(dot(n, key_l), 0.0) * u.key.w;
     let specular = vec3<f32>(u.shading.y * fresnel * (6.0 * sheen + 0.05));
 
-    let color = albedo * (diffuse + ambient) + specular;
+    var color = albedo * (diffuse + ambient) + specular;
+    // The openings (anatomy.wgsl), with the screen derivatives of (U, V)
+    // taken here, where control flow is uniform.
+    let big = vec2<f32>(1.0 - in.uv.y, in.uv.x);
+    let step = fwidth(big);
+    if (anatomy.flags.x > 0.5) {
+        color = with_anatomy(color, in.world, big, step);
+    }
     return vec4<f32>(color, 1.0);
 }
 

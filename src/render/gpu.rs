@@ -10,6 +10,7 @@ use std::cell::OnceCell;
 use std::num::NonZeroU64;
 use std::rc::Rc;
 
+use super::anatomy::AnatomyUniforms;
 use super::{mip_levels, surface, RenderError, Uniforms, DEPTH_FORMAT};
 
 /// A device and queue with the face's two pipelines (the mesh, the lines
@@ -28,8 +29,9 @@ pub struct Gpu {
     surface: OnceCell<SurfacePipelines>,
 }
 
-/// The face's shader: `face.wgsl`.
-const FACE_WGSL: &str = include_str!("face.wgsl");
+/// The face's shader: `face.wgsl`, and what lies behind its openings,
+/// `anatomy.wgsl`.
+const FACE_WGSL: &str = super::wgsl::wgsl!("face.wgsl", "anatomy.wgsl");
 
 /// The pipelines of a surface evaluated on the GPU, and the layouts of its
 /// tables and of the evaluated surface (each bind group 1: group 0 is the
@@ -203,6 +205,16 @@ impl Gpu {
                     ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
                     count: None,
                 },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 3,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: NonZeroU64::new(std::mem::size_of::<AnatomyUniforms>() as u64),
+                    },
+                    count: None,
+                },
             ],
         });
         let position = attribute(0, wgpu::VertexFormat::Float32x3);
@@ -251,7 +263,7 @@ impl Gpu {
             let evaluation =
                 module("pde-face surface evaluation", format!("{}\n{}", surface::SURFACE_WGSL, surface::EVALUATE_WGSL));
             let shader =
-                module("pde-face surface shader", format!("{FACE_WGSL}\n{}", include_str!("face_surface.wgsl")));
+                module("pde-face surface shader", format!("{FACE_WGSL}\n{}", super::wgsl::wgsl!("face_surface.wgsl")));
             let tables = surface::tables_layout(&self.device, wgpu::ShaderStages::FRAGMENT);
             let evaluated = surface::evaluated_layout(&self.device);
             let layout = self.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -336,8 +348,9 @@ impl Gpu {
         Ok(Rc::new(upload_texture(&self.device, &self.queue, width, height, rgba)))
     }
 
-    /// A renderer's bind group: its uniforms, `texture`, the sampler.
-    pub(super) fn bind(&self, uniforms: &wgpu::Buffer, texture: &Texture) -> wgpu::BindGroup {
+    /// A renderer's bind group: its uniforms, `texture`, the sampler, its
+    /// anatomy's uniforms.
+    pub(super) fn bind(&self, uniforms: &wgpu::Buffer, anatomy: &wgpu::Buffer, texture: &Texture) -> wgpu::BindGroup {
         self.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("pde-face bind group"),
             layout: &self.layout,
@@ -345,6 +358,7 @@ impl Gpu {
                 wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&texture.view) },
                 wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::Sampler(&self.sampler) },
+                wgpu::BindGroupEntry { binding: 3, resource: anatomy.as_entire_binding() },
             ],
         })
     }

@@ -16,6 +16,7 @@
 //! sRGB view format), so writing encodes again. Both backends thus give the
 //! same pixels.
 
+mod anatomy;
 pub mod camera;
 mod gpu;
 mod lines;
@@ -23,6 +24,7 @@ mod lines;
 pub mod offscreen;
 mod readback;
 pub mod surface;
+mod wgsl;
 
 use std::rc::Rc;
 
@@ -30,11 +32,13 @@ use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 use wgpu::util::DeviceExt;
 
+pub use anatomy::{Anatomy, Eyeball, Opening, Teeth, PUPIL};
 pub use camera::{Bounds, Camera};
 pub use gpu::{Gpu, Texture};
 pub use lines::{Lines, LIFT};
 pub use readback::Readback;
 
+use anatomy::AnatomyUniforms;
 use lines::GpuLines;
 use surface::{EvaluatedSurface, SurfaceGrid, SurfaceTextures};
 
@@ -77,6 +81,8 @@ pub enum RenderError {
     Tables(String),
     #[error("the renderer is drawing {drawing}, so {call} does not apply")]
     Drawing { drawing: &'static str, call: &'static str },
+    #[error("the anatomy: {0}")]
+    Anatomy(String),
 }
 
 /// A mesh as the renderer takes it: parallel vertex arrays and a triangle list.
@@ -357,6 +363,9 @@ impl Drop for Targets {
 pub struct Renderer {
     gpu: Rc<Gpu>,
     uniforms: wgpu::Buffer,
+    /// The anatomy's uniforms (`anatomy.wgsl`), and what they were written from.
+    anatomy: wgpu::Buffer,
+    anatomy_shown: Option<Anatomy>,
     bind_group: wgpu::BindGroup,
     texture: Option<Rc<Texture>>,
     mesh: Option<GpuMesh>,
@@ -367,6 +376,7 @@ pub struct Renderer {
 impl Drop for Renderer {
     fn drop(&mut self) {
         self.uniforms.destroy();
+        self.anatomy.destroy();
     }
 }
 
@@ -387,8 +397,44 @@ impl Renderer {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let bind_group = gpu.bind(&uniforms, &gpu.placeholder);
-        Renderer { gpu, uniforms, bind_group, texture: None, mesh: None, lines: Vec::new(), targets: None }
+        let anatomy = buffer(
+            &gpu.device,
+            "pde-face anatomy",
+            bytemuck::bytes_of(&AnatomyUniforms::new(None)),
+            wgpu::BufferUsages::UNIFORM,
+        );
+        let bind_group = gpu.bind(&uniforms, &anatomy, &gpu.placeholder);
+        Renderer {
+            gpu,
+            uniforms,
+            anatomy,
+            anatomy_shown: None,
+            bind_group,
+            texture: None,
+            mesh: None,
+            lines: Vec::new(),
+            targets: None,
+        }
+    }
+
+    /// What lies behind the surface's openings ([`Anatomy`]), or none (the
+    /// surface alone, its texture showing there). Written only when it
+    /// changes: a state's few uniforms. On an error the anatomy drawn so
+    /// far stays.
+    pub fn set_anatomy(&mut self, anatomy: Option<&Anatomy>) -> Result<(), RenderError> {
+        if let Some(a) = anatomy {
+            a.validate()?;
+        }
+        if self.anatomy_shown.as_ref() != anatomy {
+            self.gpu.queue.write_buffer(&self.anatomy, 0, bytemuck::bytes_of(&AnatomyUniforms::new(anatomy)));
+            self.anatomy_shown = anatomy.copied();
+        }
+        Ok(())
+    }
+
+    /// The anatomy drawn, if any.
+    pub fn anatomy(&self) -> Option<&Anatomy> {
+        self.anatomy_shown.as_ref()
     }
 
     /// The device and pipelines this renderer draws with.
@@ -570,7 +616,7 @@ impl Renderer {
     /// Shows `texture`, uploaded on this renderer's [`Gpu`] (perhaps shown
     /// by other renderers too).
     pub fn use_texture(&mut self, texture: Rc<Texture>) {
-        self.bind_group = self.gpu.bind(&self.uniforms, &texture);
+        self.bind_group = self.gpu.bind(&self.uniforms, &self.anatomy, &texture);
         self.texture = Some(texture);
     }
 

@@ -359,10 +359,10 @@ impl Drop for EvaluatedSurface {
 
 /// `surface.wgsl`, for a module that reads the surface (its own entry
 /// points appended).
-pub const SURFACE_WGSL: &str = include_str!("surface.wgsl");
+pub const SURFACE_WGSL: &str = super::wgsl::wgsl!("surface.wgsl");
 
 /// `surface_evaluate.wgsl`: the pass that fills an [`EvaluatedSurface`].
-pub(super) const EVALUATE_WGSL: &str = include_str!("surface_evaluate.wgsl");
+pub(super) const EVALUATE_WGSL: &str = super::wgsl::wgsl!("surface_evaluate.wgsl");
 
 /// An `Rgba32Float` texture of `size` texels (`texels` row by row, or none
 /// to fill later), for `textureLoad`.
@@ -439,7 +439,7 @@ pub fn evaluate(
         Evaluated::GridPoints => ("cs_evaluate", grid.patches * grid.nu * grid.nv),
         Evaluated::Vertices => ("cs_welded", grid.rows() * grid.nv),
     };
-    let source = format!("{SURFACE_WGSL}\n{}", include_str!("surface_compute.wgsl"));
+    let source = format!("{SURFACE_WGSL}\n{}", super::wgsl::wgsl!("surface_compute.wgsl"));
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("pde-face surface evaluation"),
         source: wgpu::ShaderSource::Wgsl(source.into()),

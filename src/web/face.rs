@@ -8,7 +8,7 @@ use js_sys::{Object, Reflect};
 use wasm_bindgen::prelude::*;
 
 use crate::expr::{
-    quoted, Blinker, Easing, ExprError, Expression, Rig, TableRig, Timeline, Weights, BLINK_TIME_LIMIT,
+    quoted, Blinker, Easing, ExprError, Expression, Pose, Rig, TableRig, Timeline, Weights, BLINK_TIME_LIMIT,
     MAX_EXPRESSION_LENGTH, QUOTED_CHARS,
 };
 #[cfg(feature = "cpu-mesh")]
@@ -692,6 +692,11 @@ impl Face {
     /// The expression on the mesh now.
     pub fn shown(&self) -> &Expression {
         &self.shown
+    }
+
+    /// The pose of the state on the mesh now: the eyes' and the jaw's turns.
+    pub fn pose(&self) -> Pose {
+        self.rig.pose(&self.weights)
     }
 
     /// (face, shape, positions) versions: a view re-uploads what changed.

@@ -438,6 +438,10 @@ impl View {
                 self.renderer.set_mesh(data).map_err(|e| err("the mesh", e))?;
             }
         }
+        // The eyes and the mouth's interior in the state's pose: a few uniforms.
+        let knots = face.rig().mesher().options().u_knots;
+        let anatomy = crate::drawing::anatomy(face.rig().neutral(), &face.pose(), &knots);
+        self.renderer.set_anatomy(Some(&anatomy)).map_err(|e| err("the anatomy", e))?;
         if !same_shape && (self.camera.is_none() || self.uploaded.is_some_and(|u| u.0 != versions.0)) {
             // Framed by the curves the path draws, so that both paths frame
             // a face alike, and the GPU path's first frame needs no CPU mesh.

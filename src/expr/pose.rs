@@ -1,0 +1,53 @@
+//! What an expression moves beside the curves (ours, issue 31): the eyes
+//! turning in their sockets, the jaw turning about its hinge (carrying the
+//! lower teeth and the tongue), the tongue put out, and how far the lids
+//! are shut. A few numbers, linear in the controls' weights as the curves'
+//! displacement is: a state's pose is `Σ_c w_c P_c`.
+
+use glam::DVec3;
+
+/// A pose; [`Pose::default`] is the neutral face's (everything at rest).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Pose {
+    /// Each eye's turn from its rest gaze, the face's right eye first, in
+    /// radians: `[towards the face's left (+x), up (+y)]`.
+    pub gaze: [[f64; 2]; 2],
+    /// The jaw's turn about its hinge (the x axis through the model's
+    /// `jaw_hinge`), radians, opening positive: the chin goes down and back.
+    pub jaw_turn: f64,
+    /// How far the lower incisal edge's midpoint moves (cm): the jaw's
+    /// turn, its slide and its shift, as the curves' displacement moves the
+    /// chin. The lower teeth go with it, turned by `jaw_turn`.
+    pub jaw_move: DVec3,
+    /// How far the tongue is put out: 0 in the mouth, 1 out past the lips.
+    pub tongue_out: f64,
+    /// How far each eye's lids are shut (the face's right first): 0 open,
+    /// 1 shut. The lids' curves close the eye; a renderer closes the last
+    /// sliver of the opening by this.
+    pub lids_shut: [f64; 2],
+    /// How much further apart the lips are on the midline than at rest
+    /// (cm): curve 8's rise there less curve 7's. A renderer lets light
+    /// into the mouth by it (a slit shows dark, parted lips the teeth).
+    pub lips_apart: f64,
+}
+
+impl Pose {
+    /// `self += w · other`.
+    pub fn add_scaled(&mut self, w: f64, other: &Pose) {
+        for (a, b) in self.gaze.iter_mut().flatten().zip(other.gaze.iter().flatten()) {
+            *a += w * b;
+        }
+        self.jaw_turn += w * other.jaw_turn;
+        self.jaw_move += w * other.jaw_move;
+        self.tongue_out += w * other.tongue_out;
+        for (a, b) in self.lids_shut.iter_mut().zip(other.lids_shut) {
+            *a += w * b;
+        }
+        self.lips_apart += w * other.lips_apart;
+    }
+
+    /// Whether it differs from the neutral pose.
+    pub fn is_moved(&self) -> bool {
+        *self != Pose::default()
+    }
+}
