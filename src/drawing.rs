@@ -62,6 +62,36 @@ pub fn mouth_light(model: &FaceModel, pose: &Pose) -> f64 {
     x * x * (3.0 - 2.0 * x)
 }
 
+/// Where `model`'s creases lie, by its layout (conventions §2), and how
+/// deep `pose` shows them (ours): the forehead's lines between curve 26
+/// (the brow's top) and the hair, points 5 to 19; between the brows,
+/// curves 21 to 25, 2.2 mm each side of the midline; the nose's bridge,
+/// curves 15 to 18, points 11 to 13; the nasolabial fold from beside the
+/// nose's wing (curve 11.3, point 8.7) by curve 9, point 6 to below the
+/// mouth's corner (curve 5, point 5); the crow's feet from the eye's outer
+/// corner (curve 19, point 4.6). The scale is the face's height per U (its
+/// midline, curve 1 to 28) and curve 19's length per V.
+pub fn creases(model: &FaceModel, pose: &Pose, u_knots: &[f64; 4]) -> render::Creases {
+    let u = |j: f64| {
+        let (lo, hi) = (curve_u(j.floor() as usize, u_knots), curve_u(j.ceil() as usize, u_knots));
+        (lo + (hi - lo) * j.fract()) as f32
+    };
+    let v = |i: f64| ((2.0 * i - 1.0) / crate::face::SAMPLES as f64) as f32;
+    let m = crate::face::MIDLINE_POINT;
+    let height = model.point(crate::face::CURVES, m).y - model.point(1, m).y;
+    let along: f64 = (1..crate::face::POINTS).map(|i| model.point(19, i).distance(model.point(19, i + 1))).sum();
+    let per_v = along / f64::from(v(crate::face::POINTS as f64) - v(1.0));
+    render::Creases {
+        weights: pose.creases.map(|w| w.clamp(0.0, 1.0) as f32),
+        forehead: [u(26.3), u(27.8), v(5.0), v(19.0)],
+        brows: [u(21.0), u(25.0), (0.22 / per_v) as f32],
+        nose: [u(15.0), u(18.0), v(11.0), v(13.0)],
+        fold: [[u(11.3), v(8.7)], [u(9.0), v(6.0)], [u(5.0), v(5.0)]],
+        corner: [u(19.0), v(4.6)],
+        scale: [height as f32, per_v as f32],
+    }
+}
+
 /// `model`'s anatomy in `pose`, with the openings where the solver's knots
 /// `u_knots` put the curves, as the renderer takes it.
 pub fn anatomy(model: &FaceModel, pose: &Pose, u_knots: &[f64; 4]) -> render::Anatomy {
@@ -97,6 +127,7 @@ pub fn anatomy(model: &FaceModel, pose: &Pose, u_knots: &[f64; 4]) -> render::An
         jaw: jaw_transform(a.mouth.lower_teeth.edge, pose),
         tongue_out: pose.tongue_out.clamp(0.0, 1.0) as f32,
         mouth_light: mouth_light(model, pose) as f32,
+        creases: creases(model, pose, u_knots),
         tongue_floor: curve_u(3, u_knots) as f32,
     }
 }

@@ -285,10 +285,11 @@ fn the_mesh_is_the_same_on_every_target() {
 /// level all the way round; since, curves 5 to 10 part beyond the mouth's
 /// corners). Re-blessed once since, when AU2 of the state was redesigned
 /// for the brow band's new layout (issue 16): the old AU2 still gave the old
-/// copy exactly, so the solver's part of it had not changed. Its jaw drop
-/// was the paper's mouth opening until issue 31 gave AU26 a design of its
-/// own; the state names the paper's transform now, which moves the curves
-/// as the jaw drop did, so both copies stand as they were.
+/// copy exactly, so the solver's part of it had not changed. Re-blessed
+/// again for issue 31, which redesigned the smile and AU2 and gave AU26 a
+/// jaw of its own (no file of `src/pde/` changed): the state is the
+/// paper's transforms alone since, as printed, so that designing the
+/// action units never moves these copies again.
 #[test]
 fn the_papers_configuration_gives_the_mesh_it_always_gave() {
     let james = face::FaceModel::from_json(include_str!("fixtures/james-planar-layout.json")).unwrap();
@@ -298,7 +299,7 @@ fn the_papers_configuration_gives_the_mesh_it_always_gave() {
 
 fn check_fixture(neutral: &face::FaceModel, name: &str, text: &str, options: &SolverOptions, every: usize) {
     use pde_face::expr::{Expression, Rig};
-    const STATE: &str = "smile:0.7, au2-left:0.5, paper-mouth-open:0.3";
+    const STATE: &str = "paper-smile:0.7, paper-brow-raise-left:0.5, paper-mouth-open:0.3";
     let mut rig = Rig::new(neutral, options, &MeshOptions::default()).unwrap();
     let mesh = rig.mesh(&Expression::parse(STATE).unwrap()).unwrap();
     let picked: Vec<usize> = (0..mesh.positions().len()).step_by(every).collect();

@@ -18,6 +18,12 @@ use pde_face::render::{Bounds, Camera, MeshData, Style};
 const SIZE: u32 = 256;
 
 fn render(expression: &str, yaw: f32) -> image::RgbaImage {
+    render_at(expression, yaw, SIZE, true).0
+}
+
+/// james in `expression`, `size` pixels square, with or without its eyes
+/// and mouth's interior, and the camera it was drawn with.
+fn render_at(expression: &str, yaw: f32, size: u32, anatomy: bool) -> (image::RgbaImage, Camera) {
     let neutral = face::builtin("james").unwrap();
     let state = Expression::parse(expression).unwrap();
     let model = state.apply(&neutral).unwrap();
@@ -27,15 +33,109 @@ fn render(expression: &str, yaw: f32) -> image::RgbaImage {
     let texture = image::load_from_memory(face::builtin_texture("james").unwrap()).unwrap().to_rgba8();
     offscreen.renderer().set_texture(texture.width(), texture.height(), texture.as_raw()).unwrap();
     // The eyes and the mouth's interior, as the CLI and the widget draw them.
-    let anatomy = pde_face::drawing::anatomy(&neutral, &state.pose(&neutral), &SolverOptions::default().u_knots);
-    offscreen.renderer().set_anatomy(Some(&anatomy)).unwrap();
+    let inside = pde_face::drawing::anatomy(&neutral, &state.pose(&neutral), &SolverOptions::default().u_knots);
+    offscreen.renderer().set_anatomy(anatomy.then_some(&inside)).unwrap();
     let data =
         MeshData { positions: mesh.positions(), normals: mesh.normals(), uvs: mesh.uvs(), indices: mesh.indices() };
     let mut camera = Camera::framing(Bounds::of(mesh.positions()).unwrap());
     camera.set_angles_deg(yaw, 0.0);
     let style = Style { background: [1.0, 1.0, 1.0, 1.0], ..Style::default() };
-    let pixels = offscreen.render(data, &[], SIZE, SIZE, &camera, &style).unwrap();
-    image::RgbaImage::from_raw(SIZE, SIZE, pixels).unwrap()
+    let pixels = offscreen.render(data, &[], size, size, &camera, &style).unwrap();
+    (image::RgbaImage::from_raw(size, size, pixels).unwrap(), camera)
+}
+
+/// Where `p` (the face's frame) lands in a `size`-pixel picture drawn with `camera`.
+fn pixel_of(camera: &Camera, size: u32, p: glam::DVec3) -> (u32, u32) {
+    let clip = camera.view_proj(1.0) * p.as_vec3().extend(1.0);
+    let (x, y) = (clip.x / clip.w, clip.y / clip.w);
+    (((x + 1.0) * 0.5 * size as f32) as u32, ((1.0 - y) * 0.5 * size as f32) as u32)
+}
+
+/// A pixel's mean of r, g, b and its spread (max − min).
+fn tone(img: &image::RgbaImage, (x, y): (u32, u32)) -> (f32, f32) {
+    let p = img.get_pixel(x, y).0;
+    let (lo, hi) = (p[..3].iter().min().unwrap(), p[..3].iter().max().unwrap());
+    (p[..3].iter().map(|&c| c as f32).sum::<f32>() / 3.0, (hi - lo) as f32)
+}
+
+/// Issue 31: the eyes and the mouth's interior draw inside their openings
+/// only: with and without them, the forehead's and the cheeks' rows (away
+/// from the eyes and the mouth) are the same pixels, in states that show
+/// no crease. (A NaN at the lens's corner once drew the eye's socket down
+/// a whole column of the face.)
+#[test]
+fn the_anatomy_draws_in_its_openings_only() {
+    for text in ["", "mouth-open, au5, au61"] {
+        let (with, camera) = render_at(text, 0.0, 512, true);
+        let (without, _) = render_at(text, 0.0, 512, false);
+        let james = face::builtin("james").unwrap();
+        let row = |j: usize| pixel_of(&camera, 512, james.point(j, 12)).1;
+        // Above the brows, and between the lower lids and the mouth.
+        for (top, bottom) in [(row(28), row(23)), (row(16), row(11))] {
+            for y in top.min(bottom)..top.max(bottom) {
+                for x in 0..512 {
+                    let (a, b) = (with.get_pixel(x, y).0, without.get_pixel(x, y).0);
+                    let d = (0..3).map(|c| a[c].abs_diff(b[c])).max().unwrap();
+                    assert!(d <= 2, "{text:?}: pixel ({x}, {y}) differs by {d} with the anatomy drawn");
+                }
+            }
+        }
+    }
+}
+
+/// Issue 31: the eye is an eyeball behind the lids: open, the pupil is
+/// dark at the iris's centre and the white shows beside it; AU5 bares the
+/// white above the iris, where the neutral lid covers it; a blink shuts
+/// it, the iris's place then skin.
+#[test]
+fn the_eye_shows_its_iris_and_white_au5_bares_the_white_and_a_blink_shuts_it() {
+    let james = face::builtin("james").unwrap();
+    let eye = james.anatomy().eyes[0];
+    let (r, iris) = (eye.radius, eye.iris_radius);
+    // On the ball: the pupil's centre, the white beside the iris, and just above the iris.
+    let at = |yaw: f64, pitch: f64| {
+        eye.centre + r * glam::DVec3::new(yaw.sin() * pitch.cos(), pitch.sin(), yaw.cos() * pitch.cos())
+    };
+    let rim = (iris / r).asin();
+    let (pupil, beside, above) = (at(0.0, 0.0), at(-(rim + 0.35), 0.0), at(0.0, rim + 0.1));
+    let (open, camera) = render_at("", 0.0, 512, true);
+    let (wide, _) = render_at("au5", 0.0, 512, true);
+    let (shut, _) = render_at("blink", 0.0, 512, true);
+    let px = |p| pixel_of(&camera, 512, p);
+    let (pupil_tone, _) = tone(&open, px(pupil));
+    let (white, white_spread) = tone(&open, px(beside));
+    assert!(pupil_tone < 40.0, "the pupil is dark: {pupil_tone}");
+    assert!(white > 150.0 && white_spread < 40.0, "the white beside the iris: {white}, spread {white_spread}");
+    let (wide_above, wide_spread) = tone(&wide, px(above));
+    let (open_above, _) = tone(&open, px(above));
+    assert!(wide_above > 130.0 && wide_spread < 45.0, "AU5: white above the iris: {wide_above}, {wide_spread}");
+    assert!(open_above + 20.0 < wide_above, "at rest the lid covers it: {open_above} against {wide_above}");
+    let (shut_tone, shut_spread) = tone(&shut, px(pupil));
+    assert!(shut_tone > 70.0 && shut_spread > 30.0, "a blink shows skin there: {shut_tone}, spread {shut_spread}");
+}
+
+/// Issue 31: parted lips show the teeth and a dark mouth behind them; at
+/// rest the lips meet in a dark line, with no tooth showing.
+#[test]
+fn parted_lips_show_teeth_and_a_dark_mouth() {
+    let james = face::builtin("james").unwrap();
+    let teeth = james.anatomy().mouth.upper_teeth;
+    let (open, camera) = render_at("mouth-open", 0.0, 512, true);
+    let (rest, _) = render_at("", 0.0, 512, true);
+    let px = |p| pixel_of(&camera, 512, p);
+    // The upper incisors' front just above their edge; the lip line at rest.
+    let tooth = teeth.edge + glam::DVec3::new(0.05, 0.25 * teeth.height, 0.0);
+    let (tooth_tone, _) = tone(&open, px(tooth));
+    assert!(tooth_tone > 90.0, "the upper teeth show: {tooth_tone}");
+    // Deep in the mouth, halfway between the lips, at the teeth's depth.
+    let lips = 0.5
+        * (Expression::parse("mouth-open").unwrap().apply(&james).unwrap().point(7, 12)
+            + Expression::parse("mouth-open").unwrap().apply(&james).unwrap().point(8, 12));
+    let (deep, _) = tone(&open, px(glam::DVec3::new(0.0, lips.y, teeth.edge.z - teeth.depth)));
+    assert!(deep < 60.0, "the mouth is dark inside: {deep}");
+    let line = 0.5 * (james.point(7, 12) + james.point(8, 12));
+    let (slit, _) = tone(&rest, px(line));
+    assert!(slit < 110.0, "closed, the lips meet in a dark line: {slit}");
 }
 
 fn reference(name: &str) -> PathBuf {

@@ -9,7 +9,7 @@ use crate::expr::facs::{
     Design, Sides, ACTION_UNITS, JAW_POINT, LIP_ROLL_LOWER, LIP_ROLL_UPPER, LIP_SHRUG_UPPER, MOUTH_CLOSE_UNDOES,
 };
 use crate::expr::paper::{brow_raise, mouth_open, smile_or_frown, zero, Displacement};
-use crate::expr::pose::Pose;
+use crate::expr::pose::{Crease, Pose};
 use crate::face::FaceModel;
 
 /// Which half of the face a control moves.
@@ -69,6 +69,8 @@ struct ControlDef {
     /// The control whose weight caps this one's (ARKit's mouthClose, a
     /// corrective of jawOpen, is at most the jaw's opening).
     cap: Option<&'static str>,
+    /// The creases it shows (its action unit's).
+    creases: &'static [(Crease, f64)],
 }
 
 fn table() -> &'static [ControlDef] {
@@ -81,6 +83,7 @@ fn table() -> &'static [ControlDef] {
             side,
             shape,
             cap: None,
+            creases: &[],
         };
         let mut t = vec![
             def("paper-smile", "the paper's smile (eq. 7), as printed", None, Side::Middle, Shape::PaperSmile),
@@ -117,15 +120,19 @@ fn table() -> &'static [ControlDef] {
                 Design::Same(_) => continue,
             };
             let n = unit.number;
+            let creases = unit.creases;
             match unit.sides {
-                Sides::Middle => t.push(def(&format!("au{n}"), unit.name, Some(n), Side::Middle, shape)),
+                Sides::Middle => {
+                    t.push(ControlDef { creases, ..def(&format!("au{n}"), unit.name, Some(n), Side::Middle, shape) })
+                }
                 Sides::Each | Sides::Towards => {
                     for side in [Side::Right, Side::Left] {
                         let title = match unit.sides {
                             Sides::Towards => format!("{}, towards the face's {}", unit.name, side.name()),
                             _ => format!("{}, the face's {}", unit.name, side.name()),
                         };
-                        t.push(def(&format!("au{n}-{}", side.name()), &title, Some(n), side, shape));
+                        let name = format!("au{n}-{}", side.name());
+                        t.push(ControlDef { creases, ..def(&name, &title, Some(n), side, shape) });
                     }
                 }
             }
@@ -216,6 +223,16 @@ impl Control {
         let (d, mut pose) = self.shaped(neutral);
         let m = crate::face::MIDLINE_POINT - 1;
         pose.lips_apart = d[7][m].y - d[6][m].y;
+        for &(crease, amount) in self.def().creases {
+            let k = crease.index();
+            match (crease.sided(), self.side()) {
+                (true, Side::Middle) => (pose.creases[k], pose.creases[k + 1]) = (amount, amount),
+                (true, Side::Right) => pose.creases[k] = amount,
+                (true, Side::Left) => pose.creases[k + 1] = amount,
+                (false, Side::Middle) => pose.creases[k] = amount,
+                (false, _) => pose.creases[k] = 0.5 * amount,
+            }
+        }
         (d, pose)
     }
 

@@ -269,8 +269,14 @@ fn jaw_share(neutral: &FaceModel, j: usize, i: usize, motion: DVec3) -> DVec3 {
     let chin = neutral.point(1, MIDLINE_POINT).y;
     let reach = ((edge.y - p.y) / (edge.y - chin)).clamp(0.0, 1.0);
     let g = depth_share(neutral, i);
+    // Back no further than the point's depth allows: its share of the
+    // swing back falls as the square of its depth in front of the mirror
+    // plane, per the lower teeth's (the chin's underside curves back
+    // towards the plane, and every jaw unit at once took it through).
+    let z_mirror = neutral.z_mirror();
+    let front = ((p.z - z_mirror) / (edge.z - z_mirror)).clamp(0.0, 1.0);
     let share = jaw_weight(neutral, j, i) * (1.0 + JAW_REACH * reach);
-    share * DVec3::new(motion.x, (JAW_SIDE_DROP + (1.0 - JAW_SIDE_DROP) * g) * motion.y, g * motion.z)
+    share * DVec3::new(motion.x, (JAW_SIDE_DROP + (1.0 - JAW_SIDE_DROP) * g) * motion.y, g * front * front * motion.z)
 }
 
 /// A turn of the jaw (ours, issue 31): each face point moves by its

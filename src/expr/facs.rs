@@ -12,6 +12,7 @@
 //! at least nearly as much, by less than their gap.
 
 use crate::expr::designed::{Bump, Jaw, Span};
+use crate::expr::pose::Crease;
 
 /// Lip line to the base of the nose on the midline (james: 2.1 cm).
 pub const MOUTH: Span = Span::Height { low: 7, high: 11, point: 12 };
@@ -69,12 +70,17 @@ pub struct ActionUnit {
     pub name: &'static str,
     pub sides: Sides,
     pub design: Design,
+    /// The creases it shows at intensity 1: on its own side for a sided
+    /// crease, half of a crease of the middle per side.
+    pub creases: &'static [(Crease, f64)],
 }
 
 /// The brow, from the skin above the lid (21) to the forehead (28): the
-/// brow curves 23–26 move whole, the skin around them follows by half.
+/// brow curves 23–26 move whole, the skin around them follows, the
+/// forehead most of the way (at AU1's 8 mm, curve 27 taking 0.6 met curve
+/// 26 on mediapipe-canonical, whose forehead starts close above the brow).
 const BROW_CURVES: &[(usize, f64)] =
-    &[(21, 0.25), (22, 0.6), (23, 1.0), (24, 1.0), (25, 1.0), (26, 1.0), (27, 0.6), (28, 0.2)];
+    &[(21, 0.25), (22, 0.6), (23, 1.0), (24, 1.0), (25, 1.0), (26, 1.0), (27, 0.85), (28, 0.45)];
 
 /// Lip corner region, chin to cheek: the lip curves 7–8 at full weight.
 const CORNER_CURVES: &[(usize, f64)] = &[
@@ -106,20 +112,22 @@ const fn lips(curves: &'static [(usize, f64)], reach: f64, motion: [f64; 3]) -> 
 /// AU1, inner brow raiser: the brow's inner end (point 10.5: the brow
 /// band keeps the eyes' corners on points 5 and 10, and the brow reaches
 /// past them, to about 10.7 inside and 3 to 3.8 outside on the built-in
-/// faces) up by 0.45 of the lid-to-brow height, reaching over the midline
-/// (to point 14), where both sides' bumps meet smoothly, and out to 6.5.
+/// faces) up by 0.7 of the lid-to-brow height (8.4 mm on james: FACS at E
+/// raises the brows' inner corners high and bows their middle up; 0.45
+/// read as a mild lift), reaching over the midline (to point 14), where
+/// both sides' bumps meet smoothly, and out to 6.5.
 const AU1: &[Bump] =
-    &[Bump { curves: BROW_CURVES, centre: 10.5, inward: 3.5, outward: 4.0, motion: [-0.05, 0.45, 0.02], unit: BROW }];
+    &[Bump { curves: BROW_CURVES, centre: 10.5, inward: 3.5, outward: 4.0, motion: [-0.05, 0.7, 0.03], unit: BROW }];
 
 /// AU2, outer brow raiser: the brow's outer part, points 2.5 to 6.5, up as
-/// much, falling to nothing at point 10.5 and at the edge (point 1). Bumps
+/// much as AU1 raises the inner end, falling to nothing at point 10.5 and at the edge (point 1). Bumps
 /// whose reach is their centres' distance sum to one between the centres
 /// (cos² + sin² = 1), so AU2's two make it flat across the brow's outer
 /// part, and with AU1 they raise the whole brow evenly from 2.5 to 10.5
 /// (eq. 8 raises the middle of the brow; its profile is zero at both ends).
 const AU2: &[Bump] = &[
-    Bump { curves: BROW_CURVES, centre: 6.5, inward: 4.0, outward: 4.0, motion: [0.0, 0.45, 0.0], unit: BROW },
-    Bump { curves: BROW_CURVES, centre: 2.5, inward: 4.0, outward: 1.5, motion: [0.0, 0.45, 0.0], unit: BROW },
+    Bump { curves: BROW_CURVES, centre: 6.5, inward: 4.0, outward: 4.0, motion: [0.0, 0.7, 0.0], unit: BROW },
+    Bump { curves: BROW_CURVES, centre: 2.5, inward: 4.0, outward: 1.5, motion: [0.0, 0.7, 0.0], unit: BROW },
 ];
 
 /// AU4, brow lowerer: the brow down and towards the midline, most at point
@@ -130,39 +138,42 @@ const AU2: &[Bump] = &[
 /// lid on mediapipe-canonical. The midline stays, so that one side lowers
 /// alone. FACS at E: the brows low and drawn together, the skin between
 /// them bunched; at 0.3 of the lid-to-brow height (3.6 mm on james) it read
-/// only faintly beside a smile, so 0.45 (5.4 mm) down and 0.15 in.
+/// only faintly beside a smile, and 0.45 (5.4 mm) as a frown, so 0.55
+/// (6.6 mm) down and 0.25 (3 mm) in, a little forward (the brows' bulge).
 const AU4: &[Bump] = &[Bump {
     curves: &[(21, 0.3), (22, 0.65), (23, 1.0), (24, 1.0), (25, 1.0), (26, 1.0), (27, 0.5), (28, 0.1)],
     centre: 9.0,
     inward: 3.0,
     outward: 4.0,
-    motion: [-0.15, -0.45, 0.0],
+    motion: [-0.25, -0.55, 0.05],
     unit: BROW,
 }];
 
-/// AU5, upper lid raiser: the upper lid (20) up by 0.6 of the open eye,
+/// AU5, upper lid raiser: the upper lid (20) up by 0.8 of the open eye,
 /// the skin above it following, the line across the eye (19) by 0.4.
 /// FACS at E: the upper lid pulled up so that the white shows above the
-/// iris (an 11.7 mm iris on a 6.4 mm fissure: 0.45, 2.9 mm, left the lid on
-/// the iris).
+/// iris (a 12.6 mm iris on a 6.4 mm fissure: 0.45, 2.9 mm, left the lid on
+/// the iris, and 0.6 a sliver under the lashes).
 const AU5: &[Bump] = &[Bump {
     curves: &[(19, 0.4), (20, 1.0), (21, 0.6), (22, 0.3)],
     centre: 7.5,
     inward: 3.5,
     outward: 3.5,
-    motion: [0.0, 0.6, 0.0],
+    motion: [0.0, 0.8, 0.0],
     unit: EYE,
 }];
 
 /// AU6, cheek raiser: the cheek under the eye (curves 12–17 about point 5)
-/// up and forward. It stops below the lower lid (18), so that it combines
-/// with a closed eye (AU43) without the lids crossing.
+/// up by 0.12 of the nose-to-lid height (6 mm on james) and forward. It
+/// stops below the lower lid (18), so that it combines with a closed eye
+/// (AU43) without the lids crossing. FACS at E: the cheeks lifted, the
+/// skin below the eye bagged, crow's feet (its creases).
 const AU6: &[Bump] = &[Bump {
     curves: &[(10, 0.2), (11, 0.4), (12, 0.7), (13, 0.9), (14, 1.0), (15, 1.0), (16, 0.8), (17, 0.4)],
     centre: 5.0,
     inward: 4.0,
     outward: 4.0,
-    motion: [0.0, 0.08, 0.04],
+    motion: [0.0, 0.12, 0.06],
     unit: CHEEK,
 }];
 
@@ -178,26 +189,59 @@ const AU7: &[Bump] = &[Bump {
     unit: EYE,
 }];
 
-/// AU9, nose wrinkler: the nose's sides and base (curves 11–14 about the
-/// midline) up, the upper lip with them by a little.
-const AU9: &[Bump] = &[Bump {
-    curves: &[(9, 0.2), (10, 0.5), (11, 0.8), (12, 1.0), (13, 1.0), (14, 0.8), (15, 0.5), (16, 0.2)],
-    centre: 12.0,
-    inward: 4.0,
-    outward: 4.0,
-    motion: [0.0, 0.12, 0.0],
-    unit: MOUTH,
-}];
+/// AU9, nose wrinkler (each side; FACS scores it on one side too, and
+/// ARKit's noseSneerLeft and noseSneerRight are its sides): the nose's
+/// wing and the skin beside it (curves 10–15 about point 10) up by 0.3 of
+/// the lip-to-nose height (6.3 mm on james), most at the wing, the upper
+/// lip with them by less; both sides' bumps meet over the midline. FACS at
+/// E: the nose wrinkled along its sides and root (its creases), the
+/// nostril wings raised, the upper lip drawn up, the infraorbital triangle
+/// pushed up and the brows' inner ends pulled down, which narrows the eye:
+/// here the cheek below the lower lid (curves 13–17; not the lid itself,
+/// so that a closed eye over it stays shut) up by 0.1 of the nose-to-lid
+/// height, and the brow's inner end down by 0.35 of the lid-to-brow
+/// height (short of the midline: both sides' reaching over it pinched the
+/// skin between the brows into a notch). At 0.12 of the lip-to-nose height, symmetric about the midline,
+/// no one read it as anything.
+const AU9: &[Bump] = &[
+    Bump {
+        curves: &[(8, 0.2), (9, 0.4), (10, 0.65), (11, 0.9), (12, 1.0), (13, 0.9), (14, 0.7), (15, 0.4), (16, 0.15)],
+        centre: 10.0,
+        inward: 3.0,
+        outward: 4.0,
+        motion: [0.02, 0.3, 0.03],
+        unit: MOUTH,
+    },
+    Bump {
+        curves: &[(21, 0.3), (22, 0.6), (23, 1.0), (24, 1.0), (25, 0.9), (26, 0.7), (27, 0.35), (28, 0.1)],
+        centre: 10.5,
+        inward: 1.5,
+        outward: 3.5,
+        motion: [-0.05, -0.35, 0.0],
+        unit: BROW,
+    },
+    Bump {
+        curves: &[(13, 0.3), (14, 0.6), (15, 0.9), (16, 1.0), (17, 0.5)],
+        centre: 8.5,
+        inward: 3.5,
+        outward: 4.5,
+        motion: [0.0, 0.1, 0.03],
+        unit: CHEEK,
+    },
+];
 
-/// AU10, upper lip raiser: the upper lip (8–10) up, most at point 9, a
-/// third of that at the midline, so that both sides make the snarl's
-/// squared upper lip.
+/// AU10, upper lip raiser: the upper lip (8–10) drawn up, most over its
+/// middle (each side's bump peaks at point 11 and reaches over the
+/// midline, so that both sum to about 1.6 times one there: 7 mm on james
+/// at E), less towards the corners, so that the lip bends up and bares
+/// the upper teeth, the nose's wing lifted a little with it (FACS at E;
+/// its creases deepen the nasolabial fold).
 const AU10: &[Bump] = &[Bump {
-    curves: &[(8, 1.0), (9, 1.0), (10, 0.7), (11, 0.35), (12, 0.1)],
-    centre: 9.0,
-    inward: 5.0,
-    outward: 4.0,
-    motion: [0.0, 0.15, 0.02],
+    curves: &[(8, 1.0), (9, 1.0), (10, 0.8), (11, 0.45), (12, 0.2), (13, 0.05)],
+    centre: 11.0,
+    inward: 3.5,
+    outward: 5.0,
+    motion: [0.0, 0.2, 0.03],
     unit: MOUTH,
 }];
 
@@ -206,7 +250,9 @@ const AU10: &[Bump] = &[Bump {
 /// peaks at the midline and is zero at the corners, so it lifts the middle
 /// of the mouth (a pout); here the bump is centred on the corner and falls to
 /// zero at the midline, so the lip line curves up into a smile.
-const AU12: &[Bump] = &[corner(CORNER_CURVES, [0.14, 0.36, -0.12])];
+/// At E the corner goes 0.45 of the lip-to-nose height up (9.5 mm on
+/// james), 0.2 out and 0.15 back.
+const AU12: &[Bump] = &[corner(CORNER_CURVES, [0.2, 0.45, -0.15])];
 
 /// AU14, dimpler: the corner pulled back and a little in, the lips
 /// tightened there.
@@ -224,7 +270,7 @@ const AU14: &[Bump] = &[Bump {
 /// than the gaps between our curves (and at full intensity crosses them);
 /// this moves the corners, which is what reads as sad. FACS at E: the
 /// corners well down, the lower lip stretched and the chin below them
-/// bulged: 0.3 of the lip-to-nose height (6.3 mm on james; 0.2 read faintly).
+/// bulged: 0.35 of the lip-to-nose height (7.4 mm on james; 0.2 read faintly).
 const AU15: &[Bump] = &[corner(
     &[
         (2, 0.2),
@@ -239,20 +285,22 @@ const AU15: &[Bump] = &[corner(
         (11, 0.25),
         (12, 0.05),
     ],
-    [0.03, -0.3, 0.0],
+    [0.03, -0.35, 0.0],
 )];
 
 /// AU16, lower lip depressor: the lower lip (4–7) down in the middle,
 /// parting the lips, and turned out a little.
 const AU16: &[Bump] = &[lips(&[(3, 0.3), (4, 0.6), (5, 0.85), (6, 1.0), (7, 1.0)], 6.0, [0.0, -0.15, 0.03])];
 
-/// AU17, chin raiser: the chin boss (curves 1–4) up and forward, pushing
-/// the lower lip up below the lip line.
-const AU17: &[Bump] = &[lips(&[(1, 0.3), (2, 0.7), (3, 1.0), (4, 0.8), (5, 0.5), (6, 0.15)], 7.0, [0.0, 0.12, 0.08])];
+/// AU17, chin raiser: the chin boss (curves 1–4) up by 0.17 of the
+/// lip-to-nose height and forward, pushing the lower lip up below the lip
+/// line (FACS at E: the chin boss wrinkled up, the lower lip pouted).
+const AU17: &[Bump] = &[lips(&[(1, 0.3), (2, 0.7), (3, 1.0), (4, 0.8), (5, 0.5), (6, 0.15)], 7.0, [0.0, 0.17, 0.1])];
 
-/// AU20, lip stretcher: the corners out towards the ears, a little down
-/// and back.
-const AU20: &[Bump] = &[corner(CORNER_CURVES, [0.22, -0.04, -0.05])];
+/// AU20, lip stretcher: the corners out towards the ears by 0.3 of the
+/// lip-to-nose height (6.3 mm on james), a little down and back (FACS at
+/// E: the mouth elongated, the lips flattened).
+const AU20: &[Bump] = &[corner(CORNER_CURVES, [0.3, -0.05, -0.06])];
 
 /// The lips' red, lower (4–6, up) and upper (9–11, down): a negative weight
 /// moves the other way, so one bump narrows both lips towards the lip line,
@@ -260,9 +308,9 @@ const AU20: &[Bump] = &[corner(CORNER_CURVES, [0.22, -0.04, -0.05])];
 const LIP_SQUEEZE: &[(usize, f64)] = &[(4, 0.3), (5, 0.8), (6, 0.4), (9, -0.4), (10, -0.8), (11, -0.3)];
 
 /// AU23, lip tightener: both lips narrowed towards the lip line (FACS at
-/// E: the red of the lips thin, the lips tight: 0.11 of the lip-to-nose
+/// E: the red of the lips thin, the lips tight: 0.14 of the lip-to-nose
 /// height; 0.08 read faintly).
-const AU23: &[Bump] = &[lips(LIP_SQUEEZE, 7.0, [0.0, 0.11, 0.0])];
+const AU23: &[Bump] = &[lips(LIP_SQUEEZE, 7.0, [0.0, 0.14, 0.0])];
 
 /// AU24, lip pressor: the lips narrowed less and pressed back.
 const AU24: &[Bump] = &[
@@ -385,16 +433,20 @@ const GAZE_VERTICAL: f64 = 25.0;
 
 /// The action units, by number.
 pub const ACTION_UNITS: &[ActionUnit] = &[
-    au(1, "inner brow raiser", Sides::Each, Design::Bumps(AU1)),
-    au(2, "outer brow raiser", Sides::Each, Design::Bumps(AU2)),
-    au(4, "brow lowerer", Sides::Each, Design::Bumps(AU4)),
+    // FACS: AU1+2 wrinkle the forehead across, AU4 between the brows,
+    // AU9 the nose; AU6 makes crow's feet; AU6, 9, 10 and 12 deepen the
+    // nasolabial fold.
+    au(1, "inner brow raiser", Sides::Each, Design::Bumps(AU1)).creasing(&[(Crease::Forehead, 0.6)]),
+    au(2, "outer brow raiser", Sides::Each, Design::Bumps(AU2)).creasing(&[(Crease::Forehead, 0.5)]),
+    au(4, "brow lowerer", Sides::Each, Design::Bumps(AU4)).creasing(&[(Crease::Brows, 1.0)]),
     au(5, "upper lid raiser", Sides::Each, Design::Bumps(AU5)),
-    au(6, "cheek raiser", Sides::Each, Design::Bumps(AU6)),
+    au(6, "cheek raiser", Sides::Each, Design::Bumps(AU6))
+        .creasing(&[(Crease::CrowsFeet, 1.0), (Crease::Nasolabial, 0.4)]),
     au(7, "lid tightener", Sides::Each, Design::Bumps(AU7)),
-    au(9, "nose wrinkler", Sides::Middle, Design::Bumps(AU9)),
-    au(10, "upper lip raiser", Sides::Each, Design::Bumps(AU10)),
-    au(12, "lip corner puller", Sides::Each, Design::Bumps(AU12)),
-    au(14, "dimpler", Sides::Each, Design::Bumps(AU14)),
+    au(9, "nose wrinkler", Sides::Each, Design::Bumps(AU9)).creasing(&[(Crease::Nose, 1.0), (Crease::Nasolabial, 0.5)]),
+    au(10, "upper lip raiser", Sides::Each, Design::Bumps(AU10)).creasing(&[(Crease::Nasolabial, 0.6)]),
+    au(12, "lip corner puller", Sides::Each, Design::Bumps(AU12)).creasing(&[(Crease::Nasolabial, 0.7)]),
+    au(14, "dimpler", Sides::Each, Design::Bumps(AU14)).creasing(&[(Crease::Nasolabial, 0.2)]),
     au(15, "lip corner depressor", Sides::Each, Design::Bumps(AU15)),
     au(16, "lower lip depressor", Sides::Middle, Design::Bumps(AU16)),
     au(17, "chin raiser", Sides::Middle, Design::Bumps(AU17)),
@@ -424,7 +476,14 @@ pub const ACTION_UNITS: &[ActionUnit] = &[
 ];
 
 const fn au(number: u8, name: &'static str, sides: Sides, design: Design) -> ActionUnit {
-    ActionUnit { number, name, sides, design }
+    ActionUnit { number, name, sides, design, creases: &[] }
+}
+
+impl ActionUnit {
+    /// This unit, showing `creases` (see [`ActionUnit::creases`]).
+    const fn creasing(self, creases: &'static [(Crease, f64)]) -> ActionUnit {
+        ActionUnit { creases, ..self }
+    }
 }
 
 /// The FACS intensity letters and the intensity each stands for: A trace

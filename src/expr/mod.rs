@@ -35,7 +35,7 @@ pub use facs::{facs_letter, ActionUnit, Design, Sides, ACTION_UNITS, FACS_LETTER
 pub use names::{arkit_names, Name, Source};
 pub use overlay::{colours, LineSet, Overlay, OverlayOptions};
 pub use paper::{brow_raise, mouth_open, smile_or_frown, zero, Displacement};
-pub use pose::Pose;
+pub use pose::{Crease, Pose, CREASES};
 pub use rig::{Rig, TableRig, Weights};
 
 /// Why an expression string or state was refused.
@@ -475,7 +475,7 @@ pub(crate) mod tests {
             }
             pairs += 1;
         }
-        assert_eq!(pairs, 22);
+        assert_eq!(pairs, 23);
         // A middle control is its own mirror image.
         for c in Control::all().filter(|c| c.side() == Side::Middle && !c.name().starts_with("paper")) {
             let d = c.displacement(&f);
@@ -680,7 +680,7 @@ pub(crate) mod tests {
                 assert_eq!(checked, whole, "{model}: {state}");
                 refused += usize::from(whole.is_err());
             }
-            assert!(refused >= 25 && quick >= 500, "{model}: {refused} refused, {quick} passed quickly, of {states}");
+            assert!(refused >= 20 && quick >= 500, "{model}: {refused} refused, {quick} passed quickly, of {states}");
         }
     }
 

@@ -85,17 +85,31 @@ const NAMED: &[Entry] = &[
     // together (the oblique, sad brow); our bumps sum, and AU4 at E cancelled
     // AU1's lift at the inner end and lowered the rest, which read as anger.
     ("sadness", Emfacs, &[("au1", 1.0), ("au4", 0.4), ("au15", 1.0)], "AU1+4B+15"),
-    ("surprise", Emfacs, &[("au1", 1.0), ("au2", 1.0), ("au5", 0.4), ("au26", 1.0)], "AU1+2+5B+26"),
+    // EMFACS's variant with the mouth stretched (1+2+5B+27), at D: with
+    // AU26, the designed jaw drop, the mouth read as talking, not agape.
+    ("surprise", Emfacs, &[("au1", 1.0), ("au2", 1.0), ("au5", 0.4), ("au27", 0.8)], "AU1+2+5B+27D"),
+    // EMFACS's 1+2+4+5+20+25,27: the inner brows raised more than the
+    // outer (AU2 at A-B) and drawn together (AU4 at B), the lids wide, the
+    // lips stretched back over a mouth opened wide. With AU2 and AU4 at E
+    // the brows went flat and high, which reads as surprise, or knotted,
+    // which reads as anger.
     (
         "fear",
         Emfacs,
-        &[("au1", 1.0), ("au2", 1.0), ("au4", 1.0), ("au5", 1.0), ("au7", 1.0), ("au20", 1.0), ("au26", 1.0)],
-        "AU1+2+4+5+7+20+26",
+        &[("au1", 1.0), ("au2", 0.3), ("au4", 0.4), ("au5", 1.0), ("au20", 1.0), ("au25", 1.0), ("au27", 0.7)],
+        "AU1+2A+4B+5+20+25+27C",
     ),
+    // EMFACS's 4+5+7+10+23+25: the brows down and knotted, the lids
+    // glaring, the lips pressed thin and drawn up off the teeth, parted.
     // The lid raised at C, not E: AU4 at E already folds the lid-to-brow
-    // skin to about half its height, and with AU5 at E too the brow sat on the
-    // lid (on mediapipe-canonical, curve 21 met curve 20).
-    ("anger", Emfacs, &[("au4", 1.0), ("au5", 0.6), ("au7", 1.0), ("au23", 1.0)], "AU4+5C+7+23"),
+    // skin to about half its height, and with AU5 at E too the brow sat on
+    // the lid (on mediapipe-canonical, curve 21 met curve 20).
+    (
+        "anger",
+        Emfacs,
+        &[("au4", 1.0), ("au5", 0.6), ("au7", 1.0), ("au10", 1.0), ("au23", 1.0), ("au25", 0.6)],
+        "AU4+5C+7+10+23+25C",
+    ),
     ("disgust", Emfacs, &[("au9", 1.0), ("au15", 1.0), ("au16", 1.0)], "AU9+15+16"),
     // ARKit's 52 blendshapes (also MediaPipe Face Landmarker's). Left and
     // right are the face's own, as in Apple's documentation.
@@ -150,8 +164,8 @@ const NAMED: &[Entry] = &[
     ("mouthStretchRight", Arkit, &[("au20-right", 1.0)], ""),
     ("mouthUpperUpLeft", Arkit, &[("au10-left", 1.0)], ""),
     ("mouthUpperUpRight", Arkit, &[("au10-right", 1.0)], ""),
-    ("noseSneerLeft", Arkit, &[("au9", 0.5)], "half of AU9, which is not sided"),
-    ("noseSneerRight", Arkit, &[("au9", 0.5)], "half of AU9, which is not sided"),
+    ("noseSneerLeft", Arkit, &[("au9-left", 1.0)], ""),
+    ("noseSneerRight", Arkit, &[("au9-right", 1.0)], ""),
     ("tongueOut", Arkit, &[("au19", 1.0)], ""),
     // VRM's expression presets ("blink" is AU45's own name).
     ("happy", Vrm, &[("smile", 1.0)], ""),
@@ -342,7 +356,7 @@ mod tests {
         assert_eq!(Name::by_name("au30"), None, "the jaw goes one way");
         assert_eq!(Name::by_name("au46"), None, "a wink has one side");
         assert_eq!(meaning("surprise").iter().find(|m| m.0 == "au5-left").unwrap().1, 0.4, "5B");
-        assert_eq!(meaning("noseSneerLeft"), [("au9", 0.5)]);
+        assert_eq!(meaning("noseSneerLeft"), [("au9-left", 1.0)]);
         assert_eq!(meaning("brow-raise-smile").len(), 8);
     }
 

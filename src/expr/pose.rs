@@ -6,6 +6,46 @@
 
 use glam::DVec3;
 
+/// A family of creases an expression shows (ours, issue 31): shading in
+/// the (U, V) domain, blended by the controls' weights. FACS describes
+/// each as part of its units' appearance changes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Crease {
+    /// The forehead's horizontal lines (AU1, AU2).
+    Forehead,
+    /// The vertical lines between the brows (AU4).
+    Brows,
+    /// The nose's wrinkles (AU9).
+    Nose,
+    /// The nasolabial fold, deepening (AU6, AU9, AU10, AU12): one per side.
+    Nasolabial,
+    /// Crow's feet at the eye's outer corner (AU6): one per side.
+    CrowsFeet,
+}
+
+/// The crease weights a pose carries: the forehead, the brows, the nose,
+/// the nasolabial folds (the face's right, then left), the crow's feet
+/// (right, left).
+pub const CREASES: usize = 7;
+
+impl Crease {
+    /// Whether each side of the face has its own.
+    pub fn sided(self) -> bool {
+        matches!(self, Crease::Nasolabial | Crease::CrowsFeet)
+    }
+
+    /// Where it sits in [`Pose::creases`]: its right side's, for a sided one.
+    pub fn index(self) -> usize {
+        match self {
+            Crease::Forehead => 0,
+            Crease::Brows => 1,
+            Crease::Nose => 2,
+            Crease::Nasolabial => 3,
+            Crease::CrowsFeet => 5,
+        }
+    }
+}
+
 /// A pose; [`Pose::default`] is the neutral face's (everything at rest).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Pose {
@@ -29,6 +69,9 @@ pub struct Pose {
     /// (cm): curve 8's rise there less curve 7's. A renderer lets light
     /// into the mouth by it (a slit shows dark, parted lips the teeth).
     pub lips_apart: f64,
+    /// How deep each family of creases shows (see [`CREASES`]), 0 none,
+    /// 1 full (a sum past 1 is drawn as 1).
+    pub creases: [f64; CREASES],
 }
 
 impl Pose {
@@ -44,6 +87,9 @@ impl Pose {
             *a += w * b;
         }
         self.lips_apart += w * other.lips_apart;
+        for (a, b) in self.creases.iter_mut().zip(other.creases) {
+            *a += w * b;
+        }
     }
 
     /// Whether it differs from the neutral pose.

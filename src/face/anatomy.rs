@@ -350,7 +350,7 @@ impl Opening {
     /// `½ + ½ sin(π s)^k_upper`, times `open` (1 open, 0 shut to the
     /// middle row). Ours: the corners sit on the middle row.
     pub fn margins(&self, s: f64, open: f64) -> (f64, f64) {
-        let sine = (PI * s.clamp(0.0, 1.0)).sin();
+        let sine = (PI * s.clamp(0.0, 1.0)).sin().max(0.0);
         (0.5 - 0.5 * open * sine.powf(self.lens[1]), 0.5 + 0.5 * open * sine.powf(self.lens[0]))
     }
 

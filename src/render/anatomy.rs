@@ -14,6 +14,7 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
 
+use super::creases::{CreaseUniforms, Creases};
 use super::{srgb_to_linear, RenderError};
 
 /// An opening in the (U, V) domain: the band between three rows
@@ -78,6 +79,8 @@ pub struct Anatomy {
     pub mouth_light: f32,
     /// U of the lowest row a tongue put out may show over (below the lips).
     pub tongue_floor: f32,
+    /// The creases the expression shows on the skin.
+    pub creases: Creases,
 }
 
 impl Anatomy {
@@ -128,6 +131,7 @@ pub(super) struct AnatomyUniforms {
     lower: ArchUniforms,
     jaw: [[f32; 4]; 4],
     jaw_inverse: [[f32; 4]; 4],
+    creases: CreaseUniforms,
 }
 
 #[repr(C)]
@@ -188,6 +192,7 @@ impl AnatomyUniforms {
             lower: arch(&a.lower_teeth, -1.0),
             jaw: a.jaw.to_cols_array_2d(),
             jaw_inverse: a.jaw.inverse().to_cols_array_2d(),
+            creases: CreaseUniforms::new(&a.creases),
         }
     }
 }

@@ -38,6 +38,7 @@ struct Anatomy {
     // The jaw's rest frame to the face's, and back.
     jaw: mat4x4<f32>,
     jaw_inverse: mat4x4<f32>,
+    creases: Creases,
 };
 
 @group(0) @binding(3) var<uniform> anatomy: Anatomy;
@@ -46,7 +47,9 @@ const PI: f32 = 3.14159265;
 // The arch's half-angle that carries teeth (anatomy.rs: 75°).
 const MAX_ARCH: f32 = 1.309;
 // The light that reaches into the mouth falls off over this depth past the lips.
-const MOUTH_DEPTH: f32 = 1.4;
+const MOUTH_DEPTH: f32 = 1.0;
+// The lips' thickness in front of the teeth, which light passes freely.
+const MOUTH_LIPS: f32 = 0.5;
 
 // Where (U, V) lies in an opening's band and how much of the pixel its lens
 // covers: x the coverage (its edge softened over about a pixel, from the
@@ -60,7 +63,8 @@ fn opening_cover(o: Opening, big: vec2<f32>, step: vec2<f32>) -> vec4<f32> {
     let ds = max(step.y / abs(o.v.y - o.v.x), 1e-7);
     let dt = max(0.5 * step.x / span, 1e-7);
     let open = 1.0 - smoothstep(0.85, 1.0, o.u.w);
-    let sine = sin(PI * clamp(s, 0.0, 1.0));
+    // sin(π) is a little below 0 in f32, whose power is NaN.
+    let sine = max(sin(PI * clamp(s, 0.0, 1.0)), 0.0);
     let lower = 0.5 - 0.5 * open * pow(sine, o.v.w);
     let upper = 0.5 + 0.5 * open * pow(sine, o.v.z);
     let inside = min(min(t - lower, upper - t) / dt, min(s, 1.0 - s) / ds);
@@ -144,9 +148,13 @@ fn shade_eye(e: Eyeball, origin: vec3<f32>, ray: vec3<f32>, c: vec4<f32>) -> vec
     // The lids' shadow: deep under the upper lid, light over the lower;
     // and the ball turning away towards the corners.
     let shade = (1.0 - 0.65 * smoothstep(0.45, 1.0, c.w)) * (0.6 + 0.4 * smoothstep(0.0, 0.3, c.w))
-        * (1.0 - 0.55 * corner * corner);
+        * (1.0 - 0.55 * corner * corner)
+        // The upper lid's lashes and margin, and the lower lid's margin.
+        * (1.0 - 0.75 * smoothstep(0.86, 0.98, c.w)) * (0.65 + 0.35 * smoothstep(0.0, 0.08, c.w));
     let wet = glint(wet_n, -ray, wet_power) * select(0.6, 2.0, wet_power > 100.0);
-    return (albedo * lit(n) * 0.85 + vec3<f32>(wet)) * shade;
+    // Towards the ball's silhouette it turns into the socket's shadow.
+    let rim = smoothstep(0.0, 0.08 * e.ball.w * e.ball.w, disc);
+    return mix(socket, (albedo * lit(n) * 0.85 + vec3<f32>(wet)) * shade, rim);
 }
 
 // Where along the arch's front a point at angle phi lies (arc length from
@@ -217,17 +225,21 @@ fn arch_hit(arch: Arch, o: vec3<f32>, d: vec3<f32>) -> Hit {
             rise = scale * (0.06 + 0.03 * f32(tooth - 3) + 0.04 * abs(across));
         }
         let crown = arch.edge.w * select(1.0, 0.8, tooth > 2) - 0.18 * scale * across * across;
-        if (into < rise || into > arch.edge.w + 0.8 * scale) {
+        // The gums, a band above the crowns; past them the ray goes on.
+        if (into < rise || into > crown + 0.35 * scale) {
             continue;
         }
         let outward = normalize(vec3<f32>(x / a, 0.0, z / b));
         let normal = select(outward, -outward, k == 1);
         if (into > crown) {
-            return Hit(t, vec3<f32>(0.5, 0.13, 0.13), normal, 0.4);
+            return Hit(t, vec3<f32>(0.45, 0.1, 0.1), normal, 0.4);
         }
-        let enamel = mix(vec3<f32>(0.5, 0.53, 0.58), vec3<f32>(0.8, 0.73, 0.58), smoothstep(0.0, 0.15, into - rise));
+        // Enamel, greyer and clearer at the edge, warmer towards the gums.
+        let up = clamp((into - rise) / max(crown - rise, 1e-3), 0.0, 1.0);
+        let enamel = mix(vec3<f32>(0.56, 0.55, 0.53), vec3<f32>(0.8, 0.73, 0.58), smoothstep(0.0, 0.2, up))
+            * (1.0 - 0.15 * up * up);
         let gap = smoothstep(0.0, 0.05, min(f, 1.0 - f) * width * scale);
-        return Hit(t, enamel * mix(0.3, 1.0, gap) * select(1.0, 0.85, tooth > 2), normal, 1.0);
+        return Hit(t, enamel * mix(0.45, 1.0, gap) * select(1.0, 0.85, tooth > 2), normal, 1.0);
     }
     return no_hit();
 }
@@ -274,8 +286,11 @@ fn mouth_hit(origin: vec3<f32>, ray: vec3<f32>) -> Hit {
     var best = arch_hit(anatomy.upper, origin, ray);
     let o = (anatomy.jaw_inverse * vec4<f32>(origin, 1.0)).xyz;
     let d = (anatomy.jaw_inverse * vec4<f32>(ray, 0.0)).xyz;
-    let low = arch_hit(anatomy.lower, o, d);
+    var low = arch_hit(anatomy.lower, o, d);
     if (low.t < best.t) {
+        // In the upper teeth's shadow just below their edge.
+        let below = anatomy.upper.edge.y - (origin + ray * low.t).y;
+        low.albedo = low.albedo * (0.35 + 0.65 * smoothstep(0.0, 0.15, below));
         best = from_jaw(low);
     }
     let tongue = tongue_hit(o, d);
@@ -288,14 +303,15 @@ fn mouth_hit(origin: vec3<f32>, ray: vec3<f32>) -> Hit {
 // The mouth seen through its opening, `c` the fragment's opening_cover and
 // `skin` the distance to the fragment.
 fn shade_mouth(origin: vec3<f32>, ray: vec3<f32>, skin: f32, c: vec4<f32>) -> vec3<f32> {
-    let throat = vec3<f32>(0.045, 0.01, 0.012);
+    let throat = vec3<f32>(0.014, 0.004, 0.005);
     let h = mouth_hit(origin, ray);
     if (h.t > 1e8) {
         return throat;
     }
-    // Less light the deeper past the lips, under the upper lip, and the
-    // narrower they part.
-    let fade = exp(-max(h.t - skin, 0.0) / MOUTH_DEPTH) * (1.0 - 0.45 * smoothstep(0.55, 1.0, c.w)) * anatomy.flags.w;
+    // Less light the deeper past the lips (their thickness, MOUTH_LIPS,
+    // lets it in), under the upper lip, and the narrower they part.
+    let depth = max(h.t - skin - MOUTH_LIPS, 0.0);
+    let fade = exp(-depth / MOUTH_DEPTH) * (1.0 - 0.35 * smoothstep(0.6, 1.0, c.w)) * anatomy.flags.w;
     let colour = h.albedo * lit(h.normal) * fade + vec3<f32>(0.5 * h.wet * glint(h.normal, -ray, 60.0) * fade);
     return max(colour, throat);
 }

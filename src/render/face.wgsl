@@ -70,6 +70,13 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     if (u.shading.w > 0.5) {
         albedo = textureSample(albedo_map, albedo_sampler, in.uv).rgb;
     }
+    // The fragment's (U, V) and their screen derivatives, taken here, where
+    // control flow is uniform, for the creases and the openings.
+    let big = vec2<f32>(1.0 - in.uv.y, in.uv.x);
+    let step = fwidth(big);
+    if (anatomy.flags.x > 0.5) {
+        albedo = albedo * crease_shade(anatomy.creases, big, step);
+    }
     let wrap = u.shading.z;
     let key_l = normalize(u.key.xyz);
     let fill_l = normalize(u.fill.xyz);
@@ -85,10 +92,7 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     let specular = vec3<f32>(u.shading.y * fresnel * (6.0 * sheen + 0.05));
 
     var color = albedo * (diffuse + ambient) + specular;
-    // The openings (anatomy.wgsl), with the screen derivatives of (U, V)
-    // taken here, where control flow is uniform.
-    let big = vec2<f32>(1.0 - in.uv.y, in.uv.x);
-    let step = fwidth(big);
+    // The openings (anatomy.wgsl).
     if (anatomy.flags.x > 0.5) {
         color = with_anatomy(color, in.world, big, step);
     }

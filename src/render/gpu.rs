@@ -29,9 +29,9 @@ pub struct Gpu {
     surface: OnceCell<SurfacePipelines>,
 }
 
-/// The face's shader: `face.wgsl`, and what lies behind its openings,
-/// `anatomy.wgsl`.
-const FACE_WGSL: &str = super::wgsl::wgsl!("face.wgsl", "anatomy.wgsl");
+/// The face's shader: `face.wgsl`, the creases on it, `creases.wgsl`,
+/// and what lies behind its openings, `anatomy.wgsl`.
+const FACE_WGSL: &str = super::wgsl::wgsl!("face.wgsl", "creases.wgsl", "anatomy.wgsl");
 
 /// The pipelines of a surface evaluated on the GPU, and the layouts of its
 /// tables and of the evaluated surface (each bind group 1: group 0 is the

@@ -18,6 +18,7 @@
 
 mod anatomy;
 pub mod camera;
+mod creases;
 mod gpu;
 mod lines;
 #[cfg(not(target_arch = "wasm32"))]
@@ -34,6 +35,7 @@ use wgpu::util::DeviceExt;
 
 pub use anatomy::{Anatomy, Eyeball, Opening, Teeth, PUPIL};
 pub use camera::{Bounds, Camera};
+pub use creases::Creases;
 pub use gpu::{Gpu, Texture};
 pub use lines::{Lines, LIFT};
 pub use readback::Readback;
