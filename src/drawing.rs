@@ -96,16 +96,17 @@ pub fn creases(model: &FaceModel, pose: &Pose, u_knots: &[f64; 4]) -> render::Cr
 /// `u_knots` put the curves, as the renderer takes it.
 pub fn anatomy(model: &FaceModel, pose: &Pose, u_knots: &[f64; 4]) -> render::Anatomy {
     let a = model.anatomy();
-    let opening = |o: Opening, shut: f64| render::Opening {
+    let opening = |o: Opening, shut: f64, raise: f64| render::Opening {
         u: o.u.map(|x| x as f32),
         v: o.v.map(|x| x as f32),
         lens: o.lens.map(|x| x as f32),
         shut: shut as f32,
+        raise: raise.clamp(0.0, 1.0) as f32,
     };
     let eye = |k: usize| {
         let e = &a.eyes[k];
         render::Eyeball {
-            opening: opening(Opening::eye(k == 1, u_knots), pose.lids_shut[k]),
+            opening: opening(Opening::eye(k == 1, u_knots), pose.lids_shut[k], pose.lower_lids[k]),
             centre: vec3(e.centre),
             radius: e.radius as f32,
             gaze: vec3(turned_gaze(e.gaze, pose.gaze[k])).normalize(),
@@ -121,7 +122,7 @@ pub fn anatomy(model: &FaceModel, pose: &Pose, u_knots: &[f64; 4]) -> render::An
     };
     render::Anatomy {
         eyes: [eye(0), eye(1)],
-        mouth: opening(Opening::mouth(u_knots), 0.0),
+        mouth: opening(Opening::mouth(u_knots), 0.0, 0.0),
         upper_teeth: teeth(&a.mouth.upper_teeth),
         lower_teeth: teeth(&a.mouth.lower_teeth),
         jaw: jaw_transform(a.mouth.lower_teeth.edge, pose),

@@ -130,7 +130,14 @@ async function main() {
     for (const [label, expression, expected] of states) {
       for (const yaw of [0, args.yaw]) {
         const file = path.join(dir, `${label.replace(/[^\w.-]+/g, '_')}-yaw${yaw}.png`);
-        render(cli, args.model, expression, yaw, file);
+        try {
+          render(cli, args.model, expression, yaw, file);
+        } catch (e) {
+          // A state the face refuses is a row of its own, not the end of the table.
+          const why = String(e.stderr ?? e.message).trim().split('\n').pop();
+          rows.push({ state: label, yaw, detection: 0, top: `(refused: ${why})`, p_top: 0, expected, p_expected: 0, scores: null, file });
+          continue;
+        }
         const read = await classify(file);
         const [cls, p] = read ? top(read.expressions) : ['(no face)', 0];
         rows.push({

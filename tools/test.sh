@@ -38,5 +38,10 @@ cargo test --quiet
 # exact-json: model numbers read through serde_json's faster parse).
 cargo test --quiet --lib --no-default-features
 
+# Issue 31's bar (6 of 6 from the front at p >= 0.5, neutral, 4 of 6 at
+# 20 degrees) is not met yet: the table is printed, and not asserted.
+echo "== the expression judge: face-api's classifier reads james (a report: issue 31's bar is not met yet)"
+node tools/judge-expressions.mjs --cli target/debug/pdeface
+
 echo "== hostile input, fuzzed: 100 000 cases per target, optimised with overflow checks"
 PDE_FACE_FUZZ_CASES=100000 cargo test --profile fuzz --quiet --test hostile_input

@@ -393,7 +393,7 @@ fn import_scan(args: &ImportArgs) -> Result<()> {
     };
     let mut face = import::import_face(&scan, &landmarks, &options)?;
     let index = import::ScanIndex::new(&face.scan);
-    let (baked, irises) = match &texture {
+    let (mut baked, irises) = match &texture {
         Some(texture) => {
             let baked = import::bake(&face.model, &index, texture, args.texture_size)?;
             let irises = import::iris_colours(&baked);
@@ -405,6 +405,8 @@ fn import_scan(args: &ImportArgs) -> Result<()> {
             (painted, [palette.iris.map(|c| c / 255.0); 2])
         }
     };
+    // Lid skin over the texture's eyes (the renderer draws the eyeballs).
+    import::lids_over_eyes(&mut baked);
     // The irises the colour of the photograph's (or the palette's).
     let mut anatomy = *face.model.anatomy();
     for (eye, colour) in anatomy.eyes.iter_mut().zip(irises) {

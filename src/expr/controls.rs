@@ -71,6 +71,8 @@ struct ControlDef {
     cap: Option<&'static str>,
     /// The creases it shows (its action unit's).
     creases: &'static [(Crease, f64)],
+    /// How far it raises the lower lid (its action unit's).
+    lower_lid: f64,
 }
 
 fn table() -> &'static [ControlDef] {
@@ -84,6 +86,7 @@ fn table() -> &'static [ControlDef] {
             shape,
             cap: None,
             creases: &[],
+            lower_lid: 0.0,
         };
         let mut t = vec![
             def("paper-smile", "the paper's smile (eq. 7), as printed", None, Side::Middle, Shape::PaperSmile),
@@ -120,10 +123,11 @@ fn table() -> &'static [ControlDef] {
                 Design::Same(_) => continue,
             };
             let n = unit.number;
-            let creases = unit.creases;
+            let (creases, lower_lid) = (unit.creases, unit.lower_lid);
             match unit.sides {
                 Sides::Middle => {
-                    t.push(ControlDef { creases, ..def(&format!("au{n}"), unit.name, Some(n), Side::Middle, shape) })
+                    let name = format!("au{n}");
+                    t.push(ControlDef { creases, lower_lid, ..def(&name, unit.name, Some(n), Side::Middle, shape) })
                 }
                 Sides::Each | Sides::Towards => {
                     for side in [Side::Right, Side::Left] {
@@ -132,7 +136,7 @@ fn table() -> &'static [ControlDef] {
                             _ => format!("{}, the face's {}", unit.name, side.name()),
                         };
                         let name = format!("au{n}-{}", side.name());
-                        t.push(ControlDef { creases, ..def(&name, &title, Some(n), side, shape) });
+                        t.push(ControlDef { creases, lower_lid, ..def(&name, &title, Some(n), side, shape) });
                     }
                 }
             }
@@ -223,6 +227,12 @@ impl Control {
         let (d, mut pose) = self.shaped(neutral);
         let m = crate::face::MIDLINE_POINT - 1;
         pose.lips_apart = d[7][m].y - d[6][m].y;
+        let lid = self.def().lower_lid;
+        match self.side() {
+            Side::Middle => pose.lower_lids = [lid; 2],
+            Side::Right => pose.lower_lids[0] = lid,
+            Side::Left => pose.lower_lids[1] = lid,
+        }
         for &(crease, amount) in self.def().creases {
             let k = crease.index();
             match (crease.sided(), self.side()) {

@@ -73,6 +73,9 @@ pub struct ActionUnit {
     /// The creases it shows at intensity 1: on its own side for a sided
     /// crease, half of a crease of the middle per side.
     pub creases: &'static [(Crease, f64)],
+    /// How far it raises the lower lid over the eye (its side's, or both
+    /// for a unit of the middle): see `Pose::lower_lids`.
+    pub lower_lid: f64,
 }
 
 /// The brow, from the skin above the lid (21) to the forehead (28): the
@@ -138,28 +141,32 @@ const AU2: &[Bump] = &[
 /// lid on mediapipe-canonical. The midline stays, so that one side lowers
 /// alone. FACS at E: the brows low and drawn together, the skin between
 /// them bunched; at 0.3 of the lid-to-brow height (3.6 mm on james) it read
-/// only faintly beside a smile, and 0.45 (5.4 mm) as a frown, so 0.55
-/// (6.6 mm) down and 0.25 (3 mm) in, a little forward (the brows' bulge).
+/// only faintly beside a smile, and 0.45 (5.4 mm) as a frown, so 0.5
+/// (6 mm) down and 0.25 (3 mm) in, a little forward (the brows' bulge).
+/// With AU5 at E on the same side the lid-to-brow skin (9.6 mm on james)
+/// takes both, 6 + 4.2 mm: more of either crossed its curves.
 const AU4: &[Bump] = &[Bump {
-    curves: &[(21, 0.3), (22, 0.65), (23, 1.0), (24, 1.0), (25, 1.0), (26, 1.0), (27, 0.5), (28, 0.1)],
+    curves: &[(21, 0.35), (22, 0.7), (23, 1.0), (24, 1.0), (25, 1.0), (26, 1.0), (27, 0.5), (28, 0.1)],
     centre: 9.0,
     inward: 3.0,
     outward: 4.0,
-    motion: [-0.25, -0.55, 0.05],
+    motion: [-0.25, -0.5, 0.05],
     unit: BROW,
 }];
 
-/// AU5, upper lid raiser: the upper lid (20) up by 0.8 of the open eye,
-/// the skin above it following, the line across the eye (19) by 0.4.
+/// AU5, upper lid raiser: the upper lid (20) up by 0.65 of the open eye
+/// (4.2 mm on james), the skin above it following, the line across the
+/// eye (19) by 0.4.
 /// FACS at E: the upper lid pulled up so that the white shows above the
 /// iris (a 12.6 mm iris on a 6.4 mm fissure: 0.45, 2.9 mm, left the lid on
-/// the iris, and 0.6 a sliver under the lashes).
+/// the iris; 0.8 showed more white, but with AU4 at E crossed the curves
+/// of the skin between the lid and the brow).
 const AU5: &[Bump] = &[Bump {
-    curves: &[(19, 0.4), (20, 1.0), (21, 0.6), (22, 0.3)],
+    curves: &[(19, 0.4), (20, 1.0), (21, 0.75), (22, 0.4)],
     centre: 7.5,
     inward: 3.5,
     outward: 3.5,
-    motion: [0.0, 0.8, 0.0],
+    motion: [0.0, 0.65, 0.0],
     unit: EYE,
 }];
 
@@ -199,7 +206,7 @@ const AU7: &[Bump] = &[Bump {
 /// pushed up and the brows' inner ends pulled down, which narrows the eye:
 /// here the cheek below the lower lid (curves 13–17; not the lid itself,
 /// so that a closed eye over it stays shut) up by 0.1 of the nose-to-lid
-/// height, and the brow's inner end down by 0.35 of the lid-to-brow
+/// height, and the brow's inner end down by 0.3 of the lid-to-brow
 /// height (short of the midline: both sides' reaching over it pinched the
 /// skin between the brows into a notch). At 0.12 of the lip-to-nose height, symmetric about the midline,
 /// no one read it as anything.
@@ -213,11 +220,11 @@ const AU9: &[Bump] = &[
         unit: MOUTH,
     },
     Bump {
-        curves: &[(21, 0.3), (22, 0.6), (23, 1.0), (24, 1.0), (25, 0.9), (26, 0.7), (27, 0.35), (28, 0.1)],
+        curves: &[(21, 0.5), (22, 0.85), (23, 1.0), (24, 1.0), (25, 0.9), (26, 0.7), (27, 0.35), (28, 0.1)],
         centre: 10.5,
         inward: 1.5,
         outward: 3.5,
-        motion: [-0.05, -0.35, 0.0],
+        motion: [-0.05, -0.3, 0.0],
         unit: BROW,
     },
     Bump {
@@ -230,18 +237,21 @@ const AU9: &[Bump] = &[
     },
 ];
 
-/// AU10, upper lip raiser: the upper lip (8–10) drawn up, most over its
-/// middle (each side's bump peaks at point 11 and reaches over the
-/// midline, so that both sum to about 1.6 times one there: 7 mm on james
-/// at E), less towards the corners, so that the lip bends up and bares
-/// the upper teeth, the nose's wing lifted a little with it (FACS at E;
-/// its creases deepen the nasolabial fold).
+/// AU10, upper lip raiser: the upper lip (8–10) drawn up by 0.22 of the
+/// lip-to-nose height (4.6 mm on james at E; more folded the lip line
+/// over a lower lip slid sideways on mediapipe-canonical) over its middle (each side's
+/// bump peaks at point 10 and reaches two points past the midline, so
+/// that both sum to one flat lift from point 10 to 14), less towards the
+/// corners, so that the lip bends up and bares the upper teeth, the
+/// nose's wing lifted a little with it (FACS at E; its creases deepen the
+/// nasolabial fold). Peaking at 11, past the midline by 3.5, its one side
+/// folded the lip line over a lower lip slid the other way.
 const AU10: &[Bump] = &[Bump {
-    curves: &[(8, 1.0), (9, 1.0), (10, 0.8), (11, 0.45), (12, 0.2), (13, 0.05)],
-    centre: 11.0,
-    inward: 3.5,
+    curves: &[(8, 0.75), (9, 1.0), (10, 0.8), (11, 0.45), (12, 0.2), (13, 0.05)],
+    centre: 10.0,
+    inward: 4.0,
     outward: 5.0,
-    motion: [0.0, 0.2, 0.03],
+    motion: [0.0, 0.22, 0.03],
     unit: MOUTH,
 }];
 
@@ -440,10 +450,14 @@ pub const ACTION_UNITS: &[ActionUnit] = &[
     au(2, "outer brow raiser", Sides::Each, Design::Bumps(AU2)).creasing(&[(Crease::Forehead, 0.5)]),
     au(4, "brow lowerer", Sides::Each, Design::Bumps(AU4)).creasing(&[(Crease::Brows, 1.0)]),
     au(5, "upper lid raiser", Sides::Each, Design::Bumps(AU5)),
+    // FACS: AU6 and AU9 push the lower lid up and narrow the eye from below.
     au(6, "cheek raiser", Sides::Each, Design::Bumps(AU6))
-        .creasing(&[(Crease::CrowsFeet, 1.0), (Crease::Nasolabial, 0.4)]),
+        .creasing(&[(Crease::CrowsFeet, 1.0), (Crease::Nasolabial, 0.4)])
+        .narrowing(0.3),
     au(7, "lid tightener", Sides::Each, Design::Bumps(AU7)),
-    au(9, "nose wrinkler", Sides::Each, Design::Bumps(AU9)).creasing(&[(Crease::Nose, 1.0), (Crease::Nasolabial, 0.5)]),
+    au(9, "nose wrinkler", Sides::Each, Design::Bumps(AU9))
+        .creasing(&[(Crease::Nose, 1.0), (Crease::Nasolabial, 0.5)])
+        .narrowing(0.4),
     au(10, "upper lip raiser", Sides::Each, Design::Bumps(AU10)).creasing(&[(Crease::Nasolabial, 0.6)]),
     au(12, "lip corner puller", Sides::Each, Design::Bumps(AU12)).creasing(&[(Crease::Nasolabial, 0.7)]),
     au(14, "dimpler", Sides::Each, Design::Bumps(AU14)).creasing(&[(Crease::Nasolabial, 0.2)]),
@@ -476,13 +490,18 @@ pub const ACTION_UNITS: &[ActionUnit] = &[
 ];
 
 const fn au(number: u8, name: &'static str, sides: Sides, design: Design) -> ActionUnit {
-    ActionUnit { number, name, sides, design, creases: &[] }
+    ActionUnit { number, name, sides, design, creases: &[], lower_lid: 0.0 }
 }
 
 impl ActionUnit {
     /// This unit, showing `creases` (see [`ActionUnit::creases`]).
     const fn creasing(self, creases: &'static [(Crease, f64)]) -> ActionUnit {
         ActionUnit { creases, ..self }
+    }
+
+    /// This unit, raising the lower lid over the eye by `lower_lid`.
+    const fn narrowing(self, lower_lid: f64) -> ActionUnit {
+        ActionUnit { lower_lid, ..self }
     }
 }
 

@@ -65,6 +65,11 @@ pub struct Pose {
     /// 1 shut. The lids' curves close the eye; a renderer closes the last
     /// sliver of the opening by this.
     pub lids_shut: [f64; 2],
+    /// How far each lower lid rises over the eye past its curve (the
+    /// face's right first), 0 none to 1 shut from below: the cheek raiser
+    /// and the nose wrinkler push it up (AU6, AU9). The curves cannot: a
+    /// closed upper lid must come down onto the lower lid's curve.
+    pub lower_lids: [f64; 2],
     /// How much further apart the lips are on the midline than at rest
     /// (cm): curve 8's rise there less curve 7's. A renderer lets light
     /// into the mouth by it (a slit shows dark, parted lips the teeth).
@@ -87,6 +92,9 @@ impl Pose {
             *a += w * b;
         }
         self.lips_apart += w * other.lips_apart;
+        for (a, b) in self.lower_lids.iter_mut().zip(other.lower_lids) {
+            *a += w * b;
+        }
         for (a, b) in self.creases.iter_mut().zip(other.creases) {
             *a += w * b;
         }

@@ -78,6 +78,69 @@ pub fn iris_colours(baked: &RgbImage) -> [[f64; 3]; 2] {
     })
 }
 
+/// Paints lid skin over the eyes of a baked (or painted) texture (issue
+/// 31): the photograph's eye, half-shut in the scan, showed wherever a lid
+/// came down over the eyeball the renderer draws, or a raised lower lid
+/// narrowed the opening. Every texel inside an eye's lens ([`Opening::eye`]
+/// at the default knots; the lens's margins widened by 0.1 of the band)
+/// takes the colour between the skin a little above and below the lens
+/// (0.15 to 0.3 of the band past its margins, averaged over 0.12 of the
+/// eye across), blended by its height. Sample the irises
+/// ([`iris_colours`]) first.
+pub fn lids_over_eyes(texture: &mut RgbImage) {
+    let (w, h) = texture.dimensions();
+    let size = w.max(h);
+    for left in [false, true] {
+        let opening = Opening::eye(left, &DEFAULT_U_KNOTS);
+        // The texel at band coordinates (s, t).
+        let texel_at = |s: f64, t: f64| {
+            let big_v = opening.v[0] + s * (opening.v[1] - opening.v[0]);
+            let [lo, mid, hi] = opening.u;
+            let big_u = if t < 0.5 { lo + 2.0 * t * (mid - lo) } else { mid + (2.0 * t - 1.0) * (hi - mid) };
+            let x = ((big_v * size as f64).floor() as i64).clamp(0, w as i64 - 1) as u32;
+            let y = (((1.0 - big_u) * size as f64).floor() as i64).clamp(0, h as i64 - 1) as u32;
+            (x, y)
+        };
+        let source = texture.clone();
+        for y in 0..h {
+            for x in 0..w {
+                let (big_u, big_v) = texel_uv(x, y, size);
+                let (s, t) = opening.band(big_u, big_v);
+                if !(0.0..=1.0).contains(&s) {
+                    continue;
+                }
+                let (lower, upper) = opening.margins(s, 1.0);
+                let (lower, upper) = (lower - 0.1, upper + 0.1);
+                if t <= lower || t >= upper {
+                    continue;
+                }
+                // The skin a little way past each margin, averaged over a
+                // stretch across the eye (the lashes at the margins, and the
+                // scan's texels one by one, streaked it).
+                let mean = |t0: f64, t1: f64| {
+                    let mut sum = [0.0; 3];
+                    let mut n = 0.0;
+                    for k in 0..=8 {
+                        for q in 0..=4 {
+                            let (x, y) = texel_at(s + 0.12 * (k as f64 / 8.0 - 0.5), t0 + (t1 - t0) * q as f64 / 4.0);
+                            let p = source.get_pixel(x, y).0;
+                            for c in 0..3 {
+                                sum[c] += p[c] as f64;
+                            }
+                            n += 1.0;
+                        }
+                    }
+                    sum.map(|v| v / n)
+                };
+                let (below, above) = (mean(lower - 0.35, lower - 0.15), mean(upper + 0.15, upper + 0.3));
+                let f = (t - lower) / (upper - lower);
+                let colour = std::array::from_fn(|c| (below[c] * (1.0 - f) + above[c] * f).round() as u8);
+                texture.put_pixel(x, y, Rgb(colour));
+            }
+        }
+    }
+}
+
 /// The sRGB transfer function's inverse (IEC 61966-2-1).
 fn srgb_to_linear(c: f64) -> f64 {
     if c <= 0.04045 {

@@ -25,7 +25,9 @@ use glam::DVec3;
 use crate::face::{self, Anatomy, Eye, FaceMesher, FaceModel, ModelMeta};
 use crate::pde::{MeshOptions, SolveError, SolverOptions};
 
-pub use bake::{bake, iris_colours, mouth_strip, patch_at, texel_uv, DEFAULT_TEXTURE_SIZE, MOUTH_INTERIOR};
+pub use bake::{
+    bake, iris_colours, lids_over_eyes, mouth_strip, patch_at, texel_uv, DEFAULT_TEXTURE_SIZE, MOUTH_INTERIOR,
+};
 pub use index::{ScanIndex, ScanPoint};
 pub use landmarks::{
     FaceLandmarks, Frame, IbugGroups, LandmarkSet, Units, MAX_LANDMARK_BYTES, OPTIONAL_NAMES, REQUIRED_NAMES,

@@ -22,7 +22,8 @@ use super::{srgb_to_linear, RenderError};
 /// the lens inside it that opens: with `s` from `V_a` (0) to `V_b` (1) and
 /// `t` piecewise linear in U through the rows (0, ½, 1), the points with
 /// `½ − ½ o sin(π s)^lens[1] < t < ½ + ½ o sin(π s)^lens[0]`, where
-/// `o = 1 − smoothstep(0.85, 1, shut)`.
+/// `o = 1 − smoothstep(0.85, 1, shut)`; the lower margin raised by
+/// `raise`: `½ − ½ o (1 − raise) sin(π s)^lens[1]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Opening {
     pub u: [f32; 3],
@@ -31,6 +32,9 @@ pub struct Opening {
     /// How far shut (0 open, 1 shut): the lids' curves close the band's
     /// image, and the last sliver closes by this.
     pub shut: f32,
+    /// How far the lower margin rises towards the middle row (0 none, 1
+    /// all the way): a lower lid pushed up over the eye.
+    pub raise: f32,
 }
 
 /// An eyeball behind an opening (centimetres, the face's frame).
@@ -90,7 +94,7 @@ impl Anatomy {
         let bad = |what: &str| Err(RenderError::Anatomy(what.to_string()));
         let openings = self.eyes.iter().map(|e| &e.opening).chain([&self.mouth]);
         for o in openings {
-            if !o.u.iter().chain(&o.v).chain(&o.lens).chain([&o.shut]).all(|x| x.is_finite()) {
+            if !o.u.iter().chain(&o.v).chain(&o.lens).chain([&o.shut, &o.raise]).all(|x| x.is_finite()) {
                 return bad("an opening's bounds are not finite");
             }
             if !(o.u[0] < o.u[1] && o.u[1] < o.u[2]) || o.v[0] == o.v[1] || !o.lens.iter().all(|&k| k > 0.0) {
@@ -148,6 +152,7 @@ struct EyeUniforms {
     ball: [f32; 4],
     gaze: [f32; 4],
     iris: [f32; 4],
+    raise: [f32; 4],
 }
 
 #[repr(C)]
@@ -178,6 +183,7 @@ impl AnatomyUniforms {
                 let [r, g, b] = e.iris_colour.map(srgb_to_linear);
                 [r, g, b, PUPIL]
             },
+            raise: [e.opening.raise.clamp(0.0, 0.9), 0.0, 0.0, 0.0],
         };
         // The crowns run up from the upper edge, down from the lower.
         let arch = |t: &Teeth, way: f32| ArchUniforms {

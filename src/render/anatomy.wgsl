@@ -18,6 +18,8 @@ struct Eyeball {
     gaze: vec4<f32>,
     // rgb: the iris's colour (linear); w: the pupil's radius per the iris's.
     iris: vec4<f32>,
+    // x: how far the lower lid rises over it (0..0.9).
+    raise: vec4<f32>,
 };
 
 struct Arch {
@@ -55,7 +57,7 @@ const MOUTH_LIPS: f32 = 0.5;
 // covers: x the coverage (its edge softened over about a pixel, from the
 // screen derivatives `step` of (U, V)); y s; z t; w t across the lens
 // (0 its lower margin, 1 its upper).
-fn opening_cover(o: Opening, big: vec2<f32>, step: vec2<f32>) -> vec4<f32> {
+fn opening_cover(o: Opening, big: vec2<f32>, step: vec2<f32>, raise: f32) -> vec4<f32> {
     let s = (big.y - o.v.x) / (o.v.y - o.v.x);
     let below = big.x < o.u.y;
     let span = select(o.u.z - o.u.y, o.u.y - o.u.x, below);
@@ -65,7 +67,7 @@ fn opening_cover(o: Opening, big: vec2<f32>, step: vec2<f32>) -> vec4<f32> {
     let open = 1.0 - smoothstep(0.85, 1.0, o.u.w);
     // sin(π) is a little below 0 in f32, whose power is NaN.
     let sine = max(sin(PI * clamp(s, 0.0, 1.0)), 0.0);
-    let lower = 0.5 - 0.5 * open * pow(sine, o.v.w);
+    let lower = 0.5 - 0.5 * open * (1.0 - raise) * pow(sine, o.v.w);
     let upper = 0.5 + 0.5 * open * pow(sine, o.v.z);
     let inside = min(min(t - lower, upper - t) / dt, min(s, 1.0 - s) / ds);
     return vec4<f32>(clamp(inside + 0.5, 0.0, 1.0), s, t, (t - lower) / max(upper - lower, 1e-6));
@@ -324,13 +326,13 @@ fn with_anatomy(skin: vec3<f32>, world: vec3<f32>, big: vec2<f32>, step: vec2<f3
     var colour = skin;
     for (var k = 0; k < 2; k++) {
         let e = anatomy.eyes[k];
-        let c = opening_cover(e.opening, big, step);
+        let c = opening_cover(e.opening, big, step, e.raise.x);
         if (c.x > 0.0) {
             colour = mix(colour, shade_eye(e, origin, ray, c), c.x);
         }
     }
     let distance = length(world - origin);
-    let m = opening_cover(anatomy.mouth, big, step);
+    let m = opening_cover(anatomy.mouth, big, step, 0.0);
     if (m.x > 0.0) {
         colour = mix(colour, shade_mouth(origin, ray, distance, m), m.x);
     }

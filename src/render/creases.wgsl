@@ -44,10 +44,10 @@ fn crease_segment(p: vec2<f32>, a: vec2<f32>, b: vec2<f32>) -> f32 {
     return length(p - a - ab * h);
 }
 
-// How much the skin's colour at (U, V) keeps: 1 with no crease, less on one.
-fn crease_shade(c: Creases, big: vec2<f32>, step: vec2<f32>) -> f32 {
+// How deep the creases are at (U, V), relative (a line's ink; its ridges
+// below 0), for lines widened to `px` cm.
+fn crease_depth(c: Creases, big: vec2<f32>, px: f32) -> f32 {
     let cm = c.scale.xy;
-    let px = max(step.x * cm.x, step.y * cm.y);
     var dark = 0.0;
     // The forehead: three wavy lines across, between the brows and the hair.
     if (c.weights.x > 0.0) {
@@ -111,5 +111,25 @@ fn crease_shade(c: Creases, big: vec2<f32>, step: vec2<f32>) -> f32 {
             }
         }
     }
-    return 1.0 - clamp(dark, -0.2, 0.6);
+    return clamp(dark, -0.2, 0.6);
+}
+
+// A crease's depth in cm per unit of `crease_depth`: a wrinkle is a
+// fraction of a millimetre deep.
+const CREASE_DEPTH: f32 = 0.08;
+
+// The creases at (U, V): x how much of the skin's colour the valleys keep
+// (their shadow: less light reaches in), y and z the slopes of the skin's
+// height (cm) along U and V, which tilt its normal, so that each wrinkle
+// takes light on one side and shade on the other.
+fn creased(c: Creases, big: vec2<f32>, step: vec2<f32>) -> vec3<f32> {
+    let cm = c.scale.xy;
+    let px = max(step.x * cm.x, step.y * cm.y);
+    let d = crease_depth(c, big, px);
+    // Finite differences over 0.02 cm of the face.
+    let du = 0.02 / cm.x;
+    let dv = 0.02 / cm.y;
+    let slope_u = -CREASE_DEPTH * (crease_depth(c, big + vec2<f32>(du, 0.0), px) - d) / du;
+    let slope_v = -CREASE_DEPTH * (crease_depth(c, big + vec2<f32>(0.0, dv), px) - d) / dv;
+    return vec3<f32>(1.0 - 0.6 * d, slope_u, slope_v);
 }

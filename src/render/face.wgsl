@@ -70,12 +70,28 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     if (u.shading.w > 0.5) {
         albedo = textureSample(albedo_map, albedo_sampler, in.uv).rgb;
     }
-    // The fragment's (U, V) and their screen derivatives, taken here, where
-    // control flow is uniform, for the creases and the openings.
+    // The fragment's (U, V) and their screen derivatives, and the
+    // position's, taken here, where control flow is uniform, for the
+    // creases and the openings.
     let big = vec2<f32>(1.0 - in.uv.y, in.uv.x);
     let step = fwidth(big);
-    if (anatomy.flags.x > 0.5) {
-        albedo = albedo * crease_shade(anatomy.creases, big, step);
+    let dpx = dpdx(in.world);
+    let dpy = dpdy(in.world);
+    let dbx = dpdx(big);
+    let dby = dpdy(big);
+    let creases = anatomy.creases;
+    if (anatomy.flags.x > 0.5 && (any(creases.weights > vec4<f32>(0.0)) || any(creases.weights_2 > vec4<f32>(0.0)))) {
+        let crease = creased(creases, big, step);
+        albedo = albedo * crease.x;
+        // The skin's tangents dP/dU and dP/dV from the screen derivatives,
+        // and its height's gradient on the surface: the normal tilts by it.
+        let det = dbx.x * dby.y - dbx.y * dby.x;
+        if (abs(det) > 1e-14) {
+            let tu = (dby.y * dpx - dbx.y * dpy) / det;
+            let tv = (dbx.x * dpy - dby.x * dpx) / det;
+            let gradient = crease.y * tu / max(dot(tu, tu), 1e-12) + crease.z * tv / max(dot(tv, tv), 1e-12);
+            n = normalize(n - gradient);
+        }
     }
     let wrap = u.shading.z;
     let key_l = normalize(u.key.xyz);
