@@ -95,7 +95,16 @@ impl Scan {
         let (mut positions, mut uvs, mut triangles) = (Vec::new(), Vec::new(), Vec::new());
         let mut texture_index = None;
         let mut stack: Vec<(gltf::Node, DMat4)> = scene.nodes().map(|n| (n, DMat4::IDENTITY)).collect();
+        // glTF's nodes form trees: a node met twice is a cycle (a node its
+        // own descendant, which would be walked for ever) or a second parent.
+        let mut seen = vec![false; doc.nodes().len()];
         while let Some((node, parent)) = stack.pop() {
+            if std::mem::replace(&mut seen[node.index()], true) {
+                return Err(bad(format!(
+                    "node {} is reached twice from the scene (a cycle or a second parent); glTF's nodes form trees",
+                    node.index()
+                )));
+            }
             let local = DMat4::from_cols_array_2d(&node.transform().matrix().map(|c| c.map(f64::from)));
             let world = parent * local;
             stack.extend(node.children().map(|c| (c, world)));
@@ -477,6 +486,21 @@ mod tests {
         assert_eq!(scan.positions()[2], DVec3::new(1.0, 1.0, 5.0), "the node's translation applies");
         assert_eq!(scan.uvs()[0], DVec2::new(0.0, 0.0), "glTF's t = 1 (bottom) is OBJ's t = 0");
         assert!(scan.embedded_texture().is_none());
+        // A node its own child (the fuzzer's find, once exports had child
+        // nodes), or its parent's child, would be walked for ever; a node
+        // under two parents is refused as well.
+        for (roots, nodes, twice) in [
+            (serde_json::json!([0]), serde_json::json!([{"mesh": 0, "children": [0]}]), 0),
+            (serde_json::json!([0]), serde_json::json!([{"children": [1]}, {"mesh": 0, "children": [0]}]), 0),
+            (serde_json::json!([0, 1]), serde_json::json!([{"children": [2]}, {"children": [2]}, {"mesh": 0}]), 2),
+        ] {
+            let mut cyclic = doc.clone();
+            cyclic["scenes"] = serde_json::json!([{ "nodes": roots }]);
+            cyclic["nodes"] = nodes;
+            let path = write("cyclic.gltf", &cyclic.to_string());
+            let err = Scan::read(&path).unwrap_err().to_string();
+            assert!(err.contains(&format!("node {twice} is reached twice")), "{err}");
+        }
     }
 
     #[test]
