@@ -3,7 +3,7 @@
 //! and the renderer, since neither may import the other. The web layer and
 //! the CLI draw through it.
 
-use glam::{DVec3, Mat4, Vec3};
+use glam::{DVec3, Vec3};
 
 use crate::expr::Pose;
 use crate::face::{curve_u, FaceModel, Opening};
@@ -30,24 +30,6 @@ impl<'a> From<&'a GridTables> for SurfaceGrid<'a> {
 
 fn vec3(p: DVec3) -> Vec3 {
     p.as_vec3()
-}
-
-/// `gaze` turned by `[yaw, pitch]` radians: its own yaw (about +y, towards
-/// +x) and pitch (up) plus the turn's.
-pub fn turned_gaze(gaze: DVec3, [yaw, pitch]: [f64; 2]) -> DVec3 {
-    let (yaw, pitch) = (gaze.x.atan2(gaze.z) + yaw, gaze.y.clamp(-1.0, 1.0).asin() + pitch);
-    DVec3::new(yaw.sin() * pitch.cos(), pitch.sin(), yaw.cos() * pitch.cos())
-}
-
-/// The jaw's rigid transform of `pose`: a turn by `jaw_turn` about the x
-/// axis through the lower incisal edge's midpoint `edge`, which then moves
-/// by `jaw_move`: `p ↦ edge + jaw_move + R(θ) (p − edge)` (the jaw's own
-/// turn about its hinge and its slide, expressed at the edge).
-pub fn jaw_transform(edge: DVec3, pose: &Pose) -> Mat4 {
-    let edge = vec3(edge);
-    Mat4::from_translation(edge + vec3(pose.jaw_move))
-        * Mat4::from_rotation_x(pose.jaw_turn as f32)
-        * Mat4::from_translation(-edge)
 }
 
 /// How much light gets into the mouth (ours): with g the lips' gap on the
@@ -95,6 +77,13 @@ pub fn creases(model: &FaceModel, pose: &Pose, u_knots: &[f64; 4]) -> render::Cr
 /// `model`'s anatomy in `pose`, with the openings where the solver's knots
 /// `u_knots` put the curves, as the renderer takes it.
 pub fn anatomy(model: &FaceModel, pose: &Pose, u_knots: &[f64; 4]) -> render::Anatomy {
+    anatomy_looking(model, pose, u_knots, None)
+}
+
+/// [`anatomy`], with the eyes' rest gaze turned towards `look`, a point in
+/// the model's frame, where there is one ([`Eye::towards`](crate::face::Eye::towards));
+/// the pose's gaze turns them from there.
+pub fn anatomy_looking(model: &FaceModel, pose: &Pose, u_knots: &[f64; 4], look: Option<DVec3>) -> render::Anatomy {
     let a = model.anatomy();
     let opening = |o: Opening, shut: f64, raise: f64| render::Opening {
         u: o.u.map(|x| x as f32),
@@ -109,7 +98,7 @@ pub fn anatomy(model: &FaceModel, pose: &Pose, u_knots: &[f64; 4]) -> render::An
             opening: opening(Opening::eye(k == 1, u_knots), pose.lids_shut[k], pose.lower_lids[k]),
             centre: vec3(e.centre),
             radius: e.radius as f32,
-            gaze: vec3(turned_gaze(e.gaze, pose.gaze[k])).normalize(),
+            gaze: vec3(pose.gaze_of(k, look.map_or(e.gaze, |t| e.towards(t)))).normalize(),
             iris_radius: e.iris_radius as f32,
             iris_colour: e.iris_colour.map(|c| c as f32),
         }
@@ -125,7 +114,8 @@ pub fn anatomy(model: &FaceModel, pose: &Pose, u_knots: &[f64; 4]) -> render::An
         mouth: opening(Opening::mouth(u_knots), 0.0, 0.0),
         upper_teeth: teeth(&a.mouth.upper_teeth),
         lower_teeth: teeth(&a.mouth.lower_teeth),
-        jaw: jaw_transform(a.mouth.lower_teeth.edge, pose),
+        jaw: pose.jaw_transform(a.mouth.lower_teeth.edge).as_mat4(),
+        jaw_inverse: pose.jaw_transform_inverse(a.mouth.lower_teeth.edge).as_mat4(),
         tongue_out: pose.tongue_out.clamp(0.0, 1.0) as f32,
         mouth_light: mouth_light(model, pose) as f32,
         creases: creases(model, pose, u_knots),
@@ -139,19 +129,6 @@ mod tests {
     use crate::expr::Expression;
     use crate::face;
     use crate::pde::DEFAULT_U_KNOTS;
-
-    #[test]
-    fn a_turned_gaze_by_hand() {
-        let g = turned_gaze(DVec3::Z, [30f64.to_radians(), 0.0]);
-        assert!((g - DVec3::new(0.5, 0.0, 3f64.sqrt() / 2.0)).length() < 1e-12, "towards the face's left: {g}");
-        let g = turned_gaze(DVec3::Z, [0.0, -25f64.to_radians()]);
-        assert!(g.y < 0.0 && (g.length() - 1.0).abs() < 1e-12);
-        assert!(
-            (turned_gaze(DVec3::new(0.1, 0.2, 1.0).normalize(), [0.0, 0.0]) - DVec3::new(0.1, 0.2, 1.0).normalize())
-                .length()
-                < 1e-12
-        );
-    }
 
     /// The lower teeth go where the curves' displacement takes the chin's
     /// front: the jaw's transform of the lower incisal edge is the edge
@@ -176,5 +153,45 @@ mod tests {
         assert!(pose.jaw_move.y < -0.8 && pose.jaw_move.y > -1.6, "{:?}", pose.jaw_move);
         let lip = Expression::parse("au26").unwrap().displacement(&james)[6][11];
         assert!(lip.y < pose.jaw_move.y, "the lower lip drops {} with the teeth {}", lip.y, pose.jaw_move.y);
+    }
+
+    /// Looking at a point: both eyes converge on a near point straight
+    /// ahead, follow one to the side and above, stop at the limit for one
+    /// far aside, and the expression's gaze turns them from there.
+    #[test]
+    fn the_eyes_look_at_a_point_within_their_range() {
+        let james = face::builtin("james").unwrap();
+        let rest = Pose::default();
+        let look = |target: DVec3, pose: &Pose| {
+            anatomy_looking(&james, pose, &DEFAULT_U_KNOTS, Some(target)).eyes.map(|e| e.gaze.as_dvec3())
+        };
+        let eyes = &james.anatomy().eyes;
+        let mid = 0.5 * (eyes[0].centre + eyes[1].centre);
+        // 30 cm ahead: each eye points at it (its right eye inwards, +x).
+        let near = mid + DVec3::new(0.0, 0.0, 30.0);
+        for (k, g) in look(near, &rest).into_iter().enumerate() {
+            let want = (near - eyes[k].centre).normalize();
+            assert!(g.angle_between(want) < 1e-6, "eye {k}: {g} against {want}");
+        }
+        assert!(look(near, &rest)[0].x > 0.0 && look(near, &rest)[1].x < 0.0, "they converge");
+        // Up and to the face's left, within range: followed exactly.
+        let aside = mid + DVec3::new(8.0, 5.0, 40.0);
+        for (k, g) in look(aside, &rest).into_iter().enumerate() {
+            assert!(g.angle_between((aside - eyes[k].centre).normalize()) < 1e-6, "eye {k}");
+        }
+        // Far aside and below: held at the limit.
+        let g = look(mid + DVec3::new(-100.0, -100.0, 1.0), &rest)[0];
+        assert!((g.x.atan2(g.z) + face::MAX_LOOK[0]).abs() < 1e-6, "{g}");
+        assert!((g.y.asin() + face::MAX_LOOK[1]).abs() < 1e-6, "{g}");
+        // The point at an eye's centre leaves its rest gaze.
+        assert!(look(eyes[0].centre, &rest)[0].angle_between(eyes[0].gaze) < 1e-6);
+        // With no point, the rest gaze; an expression's gaze adds to a point's.
+        let ahead = anatomy(&james, &rest, &DEFAULT_U_KNOTS).eyes.map(|e| e.gaze.as_dvec3());
+        assert!(ahead[0].angle_between(eyes[0].gaze) < 1e-6);
+        let left = Expression::parse("eyeLookOutLeft").unwrap().pose(&james);
+        let far = mid + DVec3::new(0.0, 0.0, 1e4);
+        let (still, turned) = (look(far, &rest)[1], look(far, &left)[1]);
+        let turn = turned.x.atan2(turned.z) - still.x.atan2(still.z);
+        assert!((turn - left.gaze[1][0]).abs() < 1e-6 && turn.abs() > 0.1, "turned by {turn}");
     }
 }

@@ -63,13 +63,58 @@ fn mesh_json_lists_every_patch_point() {
 
 #[test]
 fn mesh_obj_is_welded_with_normals_and_texture_coordinates() {
-    let out = pdeface(&["mesh", "--format", "obj"]);
+    let out = pdeface(&["mesh", "--format", "obj", "--surface-only"]);
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     let count = |p: &str| text.lines().filter(|l| l.starts_with(p)).count();
     let vertices = (9 * 30 + 1) * 41;
     assert_eq!((count("v "), count("vt "), count("vn ")), (vertices, vertices, vertices));
     assert_eq!(count("f "), 9 * 30 * 40 * 2);
+}
+
+/// Issue 31: an OBJ holds the eyes and the mouth's interior as objects of
+/// their own, each in its material of the library `--mtl` writes, and the
+/// surface without the triangles of its open openings; a closed eye
+/// leaves its lids whole.
+#[test]
+fn mesh_obj_holds_the_eyes_and_the_mouths_interior() {
+    let dir = std::env::temp_dir().join(format!("pdeface-parts-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mtl = dir.join("face.mtl");
+    let obj = |expression: &str| {
+        let out = pdeface(&["mesh", "--format", "obj", "--expression", expression, "--mtl", mtl.to_str().unwrap()]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let open = obj("mouth-open");
+    let objects: Vec<&str> = open.lines().filter_map(|l| l.strip_prefix("o ")).collect();
+    assert_eq!(objects[0], "skin");
+    for part in ["right sclera", "left iris", "right pupil", "upper teeth", "lower teeth", "tongue", "mouth"] {
+        assert!(objects.contains(&part), "{part} in {objects:?}");
+    }
+    let library = std::fs::read_to_string(&mtl).unwrap();
+    let used: Vec<&str> = open.lines().filter_map(|l| l.strip_prefix("usemtl ")).collect();
+    for m in &used {
+        assert!(library.lines().any(|l| l == format!("newmtl {m}")), "{m} in the library");
+    }
+    // The skin's faces come first, up to the first part's object.
+    let skin_faces = |text: &str| {
+        text.lines()
+            .skip_while(|l| *l != "o skin")
+            .skip(1)
+            .take_while(|l| !l.starts_with("o "))
+            .filter(|l| l.starts_with("f "))
+            .count()
+    };
+    let whole = 9 * 30 * 40 * 2;
+    let shut = obj("eyes-closed");
+    assert!(
+        skin_faces(&open) < skin_faces(&shut) && skin_faces(&shut) < whole,
+        "{} {}",
+        skin_faces(&open),
+        skin_faces(&shut)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -255,13 +300,23 @@ fn render_writes_a_png_and_finds_a_model_files_texture_beside_it() {
 
 #[test]
 fn mesh_glb_holds_the_welded_mesh_and_the_texture() {
-    let out = pdeface(&["mesh", "--format", "glb", "--expression", "smile"]);
+    let out = pdeface(&["mesh", "--format", "glb", "--expression", "smile", "--surface-only"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let (doc, buffers, images) = gltf::import_slice(&out.stdout).expect("a valid glb");
     let prim = doc.meshes().next().unwrap().primitives().next().unwrap();
     let reader = prim.reader(|b| Some(&buffers[b.index()]));
     assert_eq!(reader.read_positions().unwrap().count(), (9 * 30 + 1) * 41);
     assert_eq!(reader.read_indices().unwrap().into_u32().count(), 9 * 30 * 40 * 6);
+    assert_eq!(doc.meshes().count(), 1, "the surface alone");
+    // By default the eyes and the mouth's interior are meshes of their own,
+    // each with its material, the skin's first.
+    let out = pdeface(&["mesh", "--format", "glb", "--expression", "smile"]);
+    let (parts, _, _) = gltf::import_slice(&out.stdout).expect("a valid glb");
+    let names: Vec<&str> = parts.meshes().filter_map(|m| m.name()).collect();
+    assert_eq!(names.len(), 13, "{names:?}");
+    assert!(names[0] == "james" && names.contains(&"left pupil") && names.contains(&"upper teeth"), "{names:?}");
+    let materials: Vec<&str> = parts.materials().filter_map(|m| m.name()).collect();
+    assert_eq!(materials, ["skin", "sclera", "iris", "pupil", "teeth", "gums", "tongue", "mouth"]);
     // james's texture, as its file has it.
     let jpeg = image::load_from_memory(include_bytes!("../src/face/models/james/james.jpg")).unwrap();
     assert_eq!((images[0].width, images[0].height), (jpeg.width(), jpeg.height()));

@@ -10,8 +10,9 @@ use pde_face::expr::{quoted, Control, Expression, Name, Overlay, OverlayOptions,
 use pde_face::face::{self, FaceMesher, FaceModel, ModelMeta};
 use pde_face::import;
 use pde_face::pde::{
-    sample_parameter, write_glb, write_obj, GlbTexture, MeshDocument, MeshOptions, Order, SolverOptions, Tangents,
-    DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV, DEFAULT_ORDER, DEFAULT_TANGENTS,
+    mtl_parts, sample_parameter, write_glb, write_glb_parts, write_obj, write_obj_parts, GlbTexture, MeshDocument,
+    MeshOptions, Order, SolverOptions, Tangents, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV, DEFAULT_ORDER,
+    DEFAULT_TANGENTS, PLAIN_SKIN,
 };
 
 #[derive(Parser)]
@@ -45,6 +46,8 @@ enum Command {
         json: bool,
     },
     /// Solve the nine PDE patches and write the mesh as JSON (unwelded, patch by patch), OBJ or glTF (welded).
+    /// OBJ and glTF hold the eyes and the mouth's interior too, each a mesh with its material, and the
+    /// surface with its openings (the eyes' and the lips') left out where they are open.
     Mesh {
         #[command(flatten)]
         model: ModelArg,
@@ -52,6 +55,12 @@ enum Command {
         grid: MeshArgs,
         #[arg(long, value_enum, default_value_t = MeshFormat::Json)]
         format: MeshFormat,
+        /// OBJ and glTF: the PDE surface alone, closed, with no eyes or mouth's interior.
+        #[arg(long)]
+        surface_only: bool,
+        /// OBJ: also write the material library the file names (face.mtl) here.
+        #[arg(long, value_name = "FILE")]
+        mtl: Option<PathBuf>,
         #[command(flatten)]
         output: OutputArg,
     },
@@ -253,7 +262,7 @@ struct OutputArg {
     output: Option<PathBuf>,
 }
 
-#[derive(Clone, Copy, ValueEnum)]
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum MeshFormat {
     Json,
     Obj,
@@ -652,15 +661,30 @@ fn run(cli: Cli) -> Result<()> {
                 Ok(writeln!(out)?)
             })?;
         }
-        Command::Mesh { model, grid, format, output } => {
-            let face = model.load()?;
+        Command::Mesh { model, grid, format, surface_only, mtl, output } => {
+            let (neutral, expression) = model.load_parts()?;
+            let face = model.apply(&neutral, &expression)?;
             let mesh = grid.mesh(&face)?;
+            let anatomy = neutral.anatomy();
+            let export = (!surface_only).then(|| {
+                let pose = expression.pose(&neutral).parts(anatomy);
+                face::Export::new(anatomy, &pose, mesh.uvs(), mesh.indices(), &grid.options().0.u_knots)
+            });
             let MeshArgs { nu, nv, modes, a, ref method } = grid;
             let order = match method.order {
                 Order::Fourth => "order 4".to_string(),
                 Order::Sixth => format!("order 6 ({} tangents)", method.tangents),
             };
             // Everything that can fail is done before the output is opened.
+            if let Some(path) = &mtl {
+                anyhow::ensure!(format == MeshFormat::Obj, "--mtl is for --format obj");
+                let texture = face.meta().texture.as_deref();
+                let library = match &export {
+                    Some(export) => mtl_parts(&export.obj_materials(texture)),
+                    None => pde_face::pde::mtl(texture),
+                }?;
+                write_file(path, |out| Ok(out.write_all(library.as_bytes())?))?;
+            }
             let bytes = match format {
                 MeshFormat::Glb => {
                     let texture = texture_file(&model, &face, None)?;
@@ -675,7 +699,15 @@ fn run(cli: Cli) -> Result<()> {
                         }
                         None => None,
                     };
-                    Some(write_glb((&mesh).into(), &face.meta().name, texture)?)
+                    let name = &face.meta().name;
+                    Some(match &export {
+                        Some(export) => {
+                            let (colour, textured) =
+                                if texture.is_some() { ([1.0; 4], true) } else { (PLAIN_SKIN, false) };
+                            write_glb_parts(&export.glb((&mesh).into(), name, colour, textured), name, texture)?
+                        }
+                        None => write_glb((&mesh).into(), name, texture)?,
+                    })
                 }
                 _ => None,
             };
@@ -688,7 +720,10 @@ fn run(cli: Cli) -> Result<()> {
                             "pde-face mesh of model {:?}\n{order}, N = {modes}, a = {a}, {nu} × {nv} points per patch, 9 patches, welded",
                             face.meta().name
                         );
-                        write_obj(&mesh, &header, &mut &mut *out)?;
+                        match &export {
+                            Some(export) => write_obj_parts(&export.obj((&mesh).into()), &header, &mut &mut *out)?,
+                            None => write_obj(&mesh, &header, &mut &mut *out)?,
+                        }
                     }
                 }
                 Ok(writeln!(out)?)

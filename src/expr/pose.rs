@@ -4,7 +4,7 @@
 //! are shut. A few numbers, linear in the controls' weights as the curves'
 //! displacement is: a state's pose is `Σ_c w_c P_c`.
 
-use glam::DVec3;
+use glam::{DMat4, DVec3};
 
 /// A family of creases an expression shows (ours, issue 31): shading in
 /// the (U, V) domain, blended by the controls' weights. FACS describes
@@ -103,5 +103,76 @@ impl Pose {
     /// Whether it differs from the neutral pose.
     pub fn is_moved(&self) -> bool {
         *self != Pose::default()
+    }
+
+    /// Where eye `eye` (0 the face's right) looks, from its `rest` gaze:
+    /// the rest's own yaw (about +y, towards +x) and pitch (up) plus the
+    /// pose's turn, `(sin ψ cos θ, sin θ, cos ψ cos θ)`.
+    pub fn gaze_of(&self, eye: usize, rest: DVec3) -> DVec3 {
+        let [yaw, pitch] = self.gaze[eye];
+        let (yaw, pitch) = (rest.x.atan2(rest.z) + yaw, rest.y.clamp(-1.0, 1.0).asin() + pitch);
+        DVec3::new(yaw.sin() * pitch.cos(), pitch.sin(), yaw.cos() * pitch.cos())
+    }
+
+    /// The pose of `anatomy`'s parts (for export: `face::Export`).
+    pub fn parts(&self, anatomy: &crate::face::Anatomy) -> crate::face::PartPose {
+        crate::face::PartPose {
+            gazes: [0, 1].map(|k| self.gaze_of(k, anatomy.eyes[k].gaze)),
+            jaw: self.jaw_transform(anatomy.mouth.lower_teeth.edge),
+            tongue_out: self.tongue_out,
+            shut: self.lids_shut,
+            raise: self.lower_lids.map(|r| r.clamp(0.0, 0.9)),
+        }
+    }
+
+    /// The jaw's rigid transform, which carries the lower teeth and the
+    /// tongue: a turn by `jaw_turn` about the x axis through the lower
+    /// incisal edge's midpoint `edge`, which then moves by `jaw_move`:
+    /// `p ↦ edge + jaw_move + R(θ) (p − edge)` (the jaw's own turn about its
+    /// hinge and its slide, expressed at the edge).
+    pub fn jaw_transform(&self, edge: DVec3) -> DMat4 {
+        DMat4::from_translation(edge + self.jaw_move)
+            * DMat4::from_rotation_x(self.jaw_turn)
+            * DMat4::from_translation(-edge)
+    }
+
+    /// [`Pose::jaw_transform`]'s inverse (a rigid transform's, so no
+    /// general inverse): `p ↦ edge + R(−θ) (p − edge − jaw_move)`.
+    pub fn jaw_transform_inverse(&self, edge: DVec3) -> DMat4 {
+        DMat4::from_translation(edge)
+            * DMat4::from_rotation_x(-self.jaw_turn)
+            * DMat4::from_translation(-edge - self.jaw_move)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::*;
+
+    #[test]
+    fn a_turned_gaze_by_hand() {
+        let turned = |gaze: [f64; 2]| Pose { gaze: [gaze, [0.0; 2]], ..Pose::default() };
+        let g = turned([30f64.to_radians(), 0.0]).gaze_of(0, DVec3::Z);
+        assert!((g - DVec3::new(0.5, 0.0, 3f64.sqrt() / 2.0)).length() < 1e-12, "towards the face's left: {g}");
+        let g = turned([0.0, -25f64.to_radians()]).gaze_of(0, DVec3::Z);
+        assert!(g.y < 0.0 && (g.length() - 1.0).abs() < 1e-12);
+        let rest = DVec3::new(0.1, 0.2, 1.0).normalize();
+        assert!((Pose::default().gaze_of(1, rest) - rest).length() < 1e-12);
+    }
+
+    #[test]
+    fn the_jaw_turns_about_the_edge_and_moves_it() {
+        let pose = Pose { jaw_turn: 0.3, jaw_move: DVec3::new(0.1, -1.0, -0.5), ..Pose::default() };
+        let edge = DVec3::new(0.0, -7.0, 6.0);
+        let m = pose.jaw_transform(edge);
+        assert!((m.transform_point3(edge) - (edge + pose.jaw_move)).length() < 1e-12);
+        // A point 1 cm in front of the edge goes down by sin 0.3 as it turns.
+        let ahead = m.transform_point3(edge + DVec3::Z) - m.transform_point3(edge);
+        assert!((ahead - DVec3::new(0.0, -(0.3f64).sin(), 0.3f64.cos())).length() < 1e-12);
+        let back = pose.jaw_transform_inverse(edge) * m;
+        assert!(back.abs_diff_eq(DMat4::IDENTITY, 1e-12), "{back}");
     }
 }

@@ -113,7 +113,31 @@ mod ratio {
     pub const HINGE_BELOW_EYES: f64 = 0.12;
 }
 
+/// The farthest an eye turns from its rest gaze to follow a point (ours,
+/// issue 31: the element's `look-at`), as yaw and pitch in radians: eyes
+/// move comfortably about ±25° across and ±15° up and down before the head
+/// turns with them, and the lids, which a point does not move, still frame
+/// the iris there.
+pub const MAX_LOOK: [f64; 2] = [25.0 * PI / 180.0, 15.0 * PI / 180.0];
+
 impl Eye {
+    /// The eye's gaze turned towards `target`, a point in the model's frame
+    /// (ours): with `d = target − centre`, the yaw `ψ = atan2(d_x, d_z)` and
+    /// the pitch `θ = atan2(d_y, |(d_x, d_z)|)`, each held within
+    /// [`MAX_LOOK`] of the rest gaze's own, give `(sin ψ cos θ, sin θ,
+    /// cos ψ cos θ)`. A target at the eye's centre, or not finite, leaves
+    /// the rest gaze.
+    pub fn towards(&self, target: DVec3) -> DVec3 {
+        let d = target - self.centre;
+        if !d.is_finite() || d == DVec3::ZERO {
+            return self.gaze;
+        }
+        let (rest_yaw, rest_pitch) = (self.gaze.x.atan2(self.gaze.z), self.gaze.y.clamp(-1.0, 1.0).asin());
+        let yaw = d.x.atan2(d.z).clamp(rest_yaw - MAX_LOOK[0], rest_yaw + MAX_LOOK[0]);
+        let pitch = d.y.atan2(d.x.hypot(d.z)).clamp(rest_pitch - MAX_LOOK[1], rest_pitch + MAX_LOOK[1]);
+        DVec3::new(yaw.sin() * pitch.cos(), pitch.sin(), yaw.cos() * pitch.cos())
+    }
+
     /// The eyeballs' radius for fissures (corner to corner) of `right` and
     /// `left` widths: [`ratio::EYE_RADIUS`] of their mean (both eyeballs
     /// are one size, though fissures, and landmarks, differ).
@@ -175,6 +199,15 @@ impl Mouth {
 }
 
 impl Anatomy {
+    /// The irises' colour in linear light, both eyes' mean (one material
+    /// in an export).
+    pub fn iris_linear(&self) -> [f32; 3] {
+        let linear = |c: f64| if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) };
+        std::array::from_fn(|k| {
+            (0.5 * (linear(self.eyes[0].iris_colour[k]) + linear(self.eyes[1].iris_colour[k]))) as f32
+        })
+    }
+
     /// The anatomy placed from a model's curves, by the landmark layout
     /// (conventions §2): each eye's corners are points 5 and 10 (14 and 19)
     /// of curve 19, its centre's front the surface between them
@@ -350,8 +383,16 @@ impl Opening {
     /// `½ + ½ sin(π s)^k_upper`, times `open` (1 open, 0 shut to the
     /// middle row). Ours: the corners sit on the middle row.
     pub fn margins(&self, s: f64, open: f64) -> (f64, f64) {
+        self.margins_raised(s, open, 0.0)
+    }
+
+    /// [`Opening::margins`] with the lower margin raised towards the middle
+    /// row by `raise` (0 none, 1 all the way): `½ − ½ open (1 − raise)
+    /// sin(π s)^k_lower` (a lower lid pushed up over the eye).
+    pub fn margins_raised(&self, s: f64, open: f64, raise: f64) -> (f64, f64) {
         let sine = (PI * s.clamp(0.0, 1.0)).sin().max(0.0);
-        (0.5 - 0.5 * open * sine.powf(self.lens[1]), 0.5 + 0.5 * open * sine.powf(self.lens[0]))
+        let lower = 0.5 - 0.5 * open * (1.0 - raise) * sine.powf(self.lens[1]);
+        (lower, 0.5 + 0.5 * open * sine.powf(self.lens[0]))
     }
 
     /// Whether `(U, V)` lies inside the lens (with `open` as in
@@ -359,8 +400,13 @@ impl Opening {
     /// renderer's `opening_cover` is this, with its edge softened over a
     /// pixel.
     pub fn inside(&self, big_u: f64, big_v: f64, open: f64) -> bool {
+        self.inside_raised(big_u, big_v, open, 0.0)
+    }
+
+    /// [`Opening::inside`] with the lower margin raised by `raise`.
+    pub fn inside_raised(&self, big_u: f64, big_v: f64, open: f64, raise: f64) -> bool {
         let (s, t) = self.band(big_u, big_v);
-        let (lower, upper) = self.margins(s, open);
+        let (lower, upper) = self.margins_raised(s, open, raise);
         s > 0.0 && s < 1.0 && t > lower && t < upper
     }
 }

@@ -5,16 +5,18 @@
 
 mod anatomy;
 mod model;
+mod parts;
 mod test_face;
 
 pub use anatomy::{
     curve_u, point_v, Anatomy, AnatomyError, Arch, Eye, Mouth, Opening, DEFAULT_IRIS_COLOUR, EYE_LENS, MAX_ARCH_ANGLE,
-    MOUTH_LENS,
+    MAX_LOOK, MOUTH_LENS,
 };
 pub use model::{
     FaceCurve, FaceModel, ModelError, ModelMeta, COINCIDENT_TOLERANCE, CURVES, FLAT_TOLERANCE, FORMAT, FORMAT_VERSION,
     MAX_COORDINATE, MAX_MODEL_BYTES, MIDLINE_POINT, POINTS, SAMPLES,
 };
+pub use parts::{opened, Export, Part, PartPose, Stuff};
 pub use test_face::analytic_test_face;
 
 use crate::pde::{BoundaryCurve, Mesh, MeshOptions, Mesher, SolveError, SolverOptions, Surface};
@@ -64,14 +66,59 @@ pub const BUILTIN_MODELS: &[&str] = &["james", "mediapipe-canonical", "analytic-
 #[cfg(not(feature = "mediapipe-model"))]
 pub const BUILTIN_MODELS: &[&str] = &["james", "analytic-test-face"];
 
+/// The bytes of a JSON document without the whitespace between its tokens
+/// (inside strings it stays), written into `out` when it is long enough;
+/// returns their length. A `const fn`, so that a built-in model's file
+/// stays as readable as `FaceModel::to_json` writes it while the binary
+/// carries it compact (james's: 190 bytes gzipped less in the widget's
+/// first load).
+const fn compact_json(json: &[u8], out: &mut [u8]) -> usize {
+    let (mut i, mut n, mut in_string, mut escaped) = (0, 0, false, false);
+    while i < json.len() {
+        let c = json[i];
+        i += 1;
+        if in_string {
+            in_string = escaped || c != b'"';
+            escaped = !escaped && c == b'\\';
+        } else if c == b' ' || c == b'\n' || c == b'\r' || c == b'\t' {
+            continue;
+        } else {
+            in_string = c == b'"';
+        }
+        if n < out.len() {
+            out[n] = c;
+        }
+        n += 1;
+    }
+    n
+}
+
+/// A JSON file named relative to this one, [`compact_json`]ed at compile
+/// time, as a `&'static str`.
+macro_rules! compact_json {
+    ($file:literal) => {{
+        const SOURCE: &[u8] = include_str!($file).as_bytes();
+        const LENGTH: usize = compact_json(SOURCE, &mut []);
+        const COMPACT: [u8; LENGTH] = {
+            let mut out = [0u8; LENGTH];
+            compact_json(SOURCE, &mut out);
+            out
+        };
+        match core::str::from_utf8(&COMPACT) {
+            Ok(text) => text,
+            Err(_) => panic!("a model file is UTF-8"),
+        }
+    }};
+}
+
 /// The default face: the scan "james" of menpo3d 0.8.6, imported by
 /// `tools/rebuild-james.sh` (see `src/face/models/james/NOTICE`).
-const JAMES: &str = include_str!("models/james/james.json");
+const JAMES: &str = compact_json!("models/james/james.json");
 /// A stylised face: MediaPipe's canonical face mesh, imported by
 /// `tools/rebuild-mediapipe.sh` with a painted texture (see
 /// `src/face/models/mediapipe-canonical/NOTICE`).
 #[cfg(feature = "mediapipe-model")]
-const MEDIAPIPE: &str = include_str!("models/mediapipe-canonical/mediapipe-canonical.json");
+const MEDIAPIPE: &str = compact_json!("models/mediapipe-canonical/mediapipe-canonical.json");
 
 /// The built-in model called `name`, if there is one.
 pub fn builtin(name: &str) -> Option<FaceModel> {

@@ -83,13 +83,15 @@ pub const MAX_SIDE_SMOOTHING: f64 = 5.0;
 /// How far behind the rearmost face point the mirror plane is put (cm).
 pub const MIRROR_GAP: f64 = 0.5;
 /// Steps per centimetre that every number of an imported model is rounded
-/// to: 0.1 µm, far below any scan's precision, so that a model file writes
-/// each coordinate in a few digits (james's file: 39 KB at 17 digits,
-/// 19 KB).
-pub const MODEL_STEPS_PER_CM: f64 = 1e5;
+/// to: 10 µm, ten times finer than a structured-light scan resolves
+/// (about 0.1 mm), so that a model file writes each coordinate in a few
+/// digits (james's file: 39 KB at 17 digits, 20 KB at 0.1 µm, 16 KB at
+/// 10 µm; the built-in model is in the widget's first load, where 10 µm
+/// saved 1.7 KB gzipped against 0.1 µm).
+pub const MODEL_STEPS_PER_CM: f64 = 1e3;
 
 /// `x` rounded to a whole number of [`MODEL_STEPS_PER_CM`]: the f64
-/// nearest `n / 10⁵` (a division by an exact 10⁵, so that it writes as
+/// nearest `n / 10³` (a division by an exact 10³, so that it writes as
 /// its short decimal).
 pub fn rounded(x: f64) -> f64 {
     (x * MODEL_STEPS_PER_CM).round() / MODEL_STEPS_PER_CM

@@ -8,6 +8,22 @@ use serde::Serialize;
 use crate::pde::mesh::push_grid_triangles;
 use crate::pde::Mesh;
 
+/// A triangle mesh as parallel arrays, as [`Mesh`] holds it (see its
+/// docs for the texture coordinates' meaning).
+#[derive(Clone, Copy, Debug)]
+pub struct MeshArrays<'a> {
+    pub positions: &'a [[f32; 3]],
+    pub normals: &'a [[f32; 3]],
+    pub uvs: &'a [[f32; 2]],
+    pub indices: &'a [u32],
+}
+
+impl<'a> From<&'a Mesh> for MeshArrays<'a> {
+    fn from(mesh: &'a Mesh) -> Self {
+        MeshArrays { positions: mesh.positions(), normals: mesh.normals(), uvs: mesh.uvs(), indices: mesh.indices() }
+    }
+}
+
 /// The JSON mesh document: `positions`, `normals` and `uvs` of the unwelded
 /// `P · nu · nv` points, patch by patch, each patch u-major then v, and
 /// `indices` of its triangles into those lists.
@@ -47,24 +63,100 @@ impl<'a> MeshDocument<'a> {
 /// upright (forehead at the top, face's right on the left) has U running up.
 /// The file names the material `face` of `face.mtl`.
 pub fn write_obj(mesh: &Mesh, header: &str, out: &mut impl Write) -> io::Result<()> {
+    let part = ObjPart {
+        name: "",
+        material: OBJ_MATERIAL,
+        positions: mesh.positions(),
+        normals: mesh.normals(),
+        uvs: mesh.uvs(),
+        indices: mesh.indices(),
+    };
+    write_obj_parts(&[part], header, out)
+}
+
+/// A part of a [`write_obj_parts`] file: its own vertices (texture
+/// coordinates may be left empty) and triangles, and its material's name.
+#[derive(Clone, Copy, Debug)]
+pub struct ObjPart<'a> {
+    /// Written as an object (`o name`) where not empty.
+    pub name: &'a str,
+    pub material: &'a str,
+    pub positions: &'a [[f32; 3]],
+    pub normals: &'a [[f32; 3]],
+    pub uvs: &'a [[f32; 2]],
+    pub indices: &'a [u32],
+}
+
+/// Writes `parts` as one Wavefront OBJ, as [`write_obj`] writes a mesh:
+/// each part an object with its material (of `face.mtl`), its vertices
+/// numbered on from the parts before it.
+pub fn write_obj_parts(parts: &[ObjPart<'_>], header: &str, out: &mut impl Write) -> io::Result<()> {
     for line in header.lines() {
         writeln!(out, "# {line}")?;
     }
-    writeln!(out, "mtllib {OBJ_MATERIAL}.mtl\nusemtl {OBJ_MATERIAL}")?;
-    for p in mesh.positions() {
-        writeln!(out, "v {} {} {}", p[0], p[1], p[2])?;
-    }
-    for t in mesh.uvs() {
-        writeln!(out, "vt {} {}", t[1], t[0])?;
-    }
-    for n in mesh.normals() {
-        writeln!(out, "vn {} {} {}", n[0], n[1], n[2])?;
-    }
-    for t in mesh.indices().chunks_exact(3) {
-        let [a, b, c] = [t[0] + 1, t[1] + 1, t[2] + 1];
-        writeln!(out, "f {a}/{a}/{a} {b}/{b}/{b} {c}/{c}/{c}")?;
+    writeln!(out, "mtllib {OBJ_MATERIAL}.mtl")?;
+    let (mut vertices, mut texcoords) = (0, 0);
+    for part in parts {
+        if !part.name.is_empty() {
+            writeln!(out, "o {}", part.name)?;
+        }
+        writeln!(out, "usemtl {}", part.material)?;
+        for p in part.positions {
+            writeln!(out, "v {} {} {}", p[0], p[1], p[2])?;
+        }
+        for t in part.uvs {
+            writeln!(out, "vt {} {}", t[1], t[0])?;
+        }
+        for n in part.normals {
+            writeln!(out, "vn {} {} {}", n[0], n[1], n[2])?;
+        }
+        let textured = !part.uvs.is_empty();
+        for t in part.indices.chunks_exact(3) {
+            let corner = |i: u32| {
+                let (v, t) = (vertices + i + 1, texcoords + i + 1);
+                if textured {
+                    format!("{v}/{t}/{v}")
+                } else {
+                    format!("{v}//{v}")
+                }
+            };
+            writeln!(out, "f {} {} {}", corner(t[0]), corner(t[1]), corner(t[2]))?;
+        }
+        vertices += part.positions.len() as u32;
+        texcoords += part.uvs.len() as u32;
     }
     Ok(())
+}
+
+/// A material of [`mtl_parts`]: its name, its colour (each of r, g, b in
+/// [0, 1]) and its diffuse map, if any.
+#[derive(Clone, Copy, Debug)]
+pub struct ObjMaterial<'a> {
+    pub name: &'a str,
+    pub colour: [f32; 3],
+    pub texture: Option<&'a str>,
+}
+
+/// The material library of a [`write_obj_parts`] file: each material
+/// matte, its colour its `Kd`, its texture its `map_Kd`.
+pub fn mtl_parts(materials: &[ObjMaterial<'_>]) -> Result<String, BadTextureName> {
+    let mut out = format!("# pde-face materials, for the OBJ's mtllib {OBJ_MATERIAL}.mtl\n");
+    for m in materials {
+        let [r, g, b] = m.colour;
+        out.push_str(&format!("newmtl {}\nKa 1 1 1\nKd {r} {g} {b}\nKs 0 0 0\nd 1\nillum 1\n", m.name));
+        if let Some(name) = m.texture {
+            out.push_str(&format!("map_Kd {}\n", checked_texture_name(name)?));
+        }
+    }
+    Ok(out)
+}
+
+/// `name`, a texture's file name as a material library may hold it.
+fn checked_texture_name(name: &str) -> Result<&str, BadTextureName> {
+    if name.trim().is_empty() || name.chars().any(char::is_control) {
+        return Err(BadTextureName(name.chars().map(|c| if c.is_control() { '\u{fffd}' } else { c }).collect()));
+    }
+    Ok(name)
 }
 
 /// The name of the material [`write_obj`]'s files use, and of the file
@@ -83,17 +175,7 @@ pub struct BadTextureName(pub String);
 /// material `face`, white and matte, with `texture` (a file name or path
 /// relative to the `.mtl`) as its diffuse map when given.
 pub fn mtl(texture: Option<&str>) -> Result<String, BadTextureName> {
-    let mut out = format!("# pde-face material, for the OBJ's mtllib {OBJ_MATERIAL}.mtl\nnewmtl {OBJ_MATERIAL}\n");
-    out.push_str("Ka 1 1 1\nKd 1 1 1\nKs 0 0 0\nd 1\nillum 1\n");
-    if let Some(name) = texture {
-        if name.trim().is_empty() || name.chars().any(char::is_control) {
-            return Err(BadTextureName(name.chars().map(|c| if c.is_control() { '\u{fffd}' } else { c }).collect()));
-        }
-        out.push_str("map_Kd ");
-        out.push_str(name);
-        out.push('\n');
-    }
-    Ok(out)
+    mtl_parts(&[ObjMaterial { name: OBJ_MATERIAL, colour: [1.0; 3], texture }])
 }
 
 #[cfg(test)]

@@ -18,7 +18,7 @@
 
 use serde::Serialize;
 
-use crate::pde::Mesh;
+use crate::pde::MeshArrays;
 
 /// An image to embed as the base colour, with its MIME type
 /// (`image/jpeg` or `image/png`, the two glTF allows).
@@ -30,46 +30,25 @@ pub struct GlbTexture<'a> {
 
 /// The base colour without a texture: the renderer's plain skin, in linear
 /// light as glTF's factors are.
-const PLAIN_SKIN: [f32; 4] = [0.73, 0.45, 0.32, 1.0];
+pub const PLAIN_SKIN: [f32; 4] = [0.73, 0.45, 0.32, 1.0];
 
-/// A triangle mesh as parallel arrays, as [`Mesh`] holds it (see its
-/// docs for the texture coordinates' meaning).
-#[derive(Clone, Copy, Debug)]
-pub struct MeshArrays<'a> {
-    pub positions: &'a [[f32; 3]],
-    pub normals: &'a [[f32; 3]],
-    pub uvs: &'a [[f32; 2]],
-    pub indices: &'a [u32],
-}
-
-impl<'a> From<&'a Mesh> for MeshArrays<'a> {
-    fn from(mesh: &'a Mesh) -> Self {
-        MeshArrays { positions: mesh.positions(), normals: mesh.normals(), uvs: mesh.uvs(), indices: mesh.indices() }
+/// Checks `mesh`'s arrays agree and name only its vertices.
+fn validate(mesh: &MeshArrays<'_>) -> Result<(), GltfError> {
+    let n = mesh.positions.len();
+    let bad = |m: String| Err(GltfError::Mesh(m));
+    if n == 0 || mesh.normals.len() != n || !(mesh.uvs.len() == n || mesh.uvs.is_empty()) {
+        return bad(format!("{n} positions, {} normals, {} texture coordinates", mesh.normals.len(), mesh.uvs.len()));
     }
-}
-
-impl MeshArrays<'_> {
-    fn validate(&self) -> Result<(), GltfError> {
-        let n = self.positions.len();
-        let bad = |m: String| Err(GltfError::Mesh(m));
-        if n == 0 || self.normals.len() != n || self.uvs.len() != n {
-            return bad(format!(
-                "{n} positions, {} normals, {} texture coordinates",
-                self.normals.len(),
-                self.uvs.len()
-            ));
-        }
-        if !self.indices.len().is_multiple_of(3) || self.indices.is_empty() {
-            return bad(format!("{} triangle corners", self.indices.len()));
-        }
-        if let Some(at) = self.indices.iter().position(|&i| i as usize >= n) {
-            return bad(format!("corner {at} is vertex {}, past the {n} vertices", self.indices[at]));
-        }
-        if let Some(at) = self.positions.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
-            return bad(format!("position {at} is not finite"));
-        }
-        Ok(())
+    if !mesh.indices.len().is_multiple_of(3) || mesh.indices.is_empty() {
+        return bad(format!("{} triangle corners", mesh.indices.len()));
     }
+    if let Some(at) = mesh.indices.iter().position(|&i| i as usize >= n) {
+        return bad(format!("corner {at} is vertex {}, past the {n} vertices", mesh.indices[at]));
+    }
+    if let Some(at) = mesh.positions.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+        return bad(format!("position {at} is not finite"));
+    }
+    Ok(())
 }
 
 /// Why a glTF could not be written.
@@ -87,11 +66,60 @@ pub enum GltfError {
 /// colour when given (see the module docs for the conventions). A mesh
 /// whose arrays disagree, or name vertices it lacks, is refused.
 pub fn write_glb(mesh: MeshArrays<'_>, name: &str, texture: Option<GlbTexture<'_>>) -> Result<Vec<u8>, GltfError> {
-    mesh.validate()?;
+    let material = GlbMaterial {
+        name: "skin",
+        colour: if texture.is_some() { [1.0; 4] } else { PLAIN_SKIN },
+        textured: texture.is_some(),
+        roughness: 0.6,
+    };
+    write_glb_parts(&[GlbPart { name, mesh, material }], name, texture)
+}
+
+/// A part of a [`write_glb_parts`] file: a mesh of its own and its
+/// material. Its texture coordinates may be empty where its material has
+/// no texture.
+#[derive(Clone, Copy, Debug)]
+pub struct GlbPart<'a> {
+    pub name: &'a str,
+    pub mesh: MeshArrays<'a>,
+    pub material: GlbMaterial<'a>,
+}
+
+/// A part's material: a base colour in linear light (times the file's
+/// texture where `textured`), not metallic, double-sided.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GlbMaterial<'a> {
+    pub name: &'a str,
+    pub colour: [f32; 4],
+    pub textured: bool,
+    pub roughness: f32,
+}
+
+/// The parts as one `.glb` file named `name`: a node scaling centimetres
+/// to metres, with a child node and mesh for each part, each part's
+/// material once by name, `texture` the base colour of those whose
+/// material is textured. A part whose arrays disagree, or a textured one
+/// with no texture coordinates, is refused.
+pub fn write_glb_parts(
+    parts: &[GlbPart<'_>],
+    name: &str,
+    texture: Option<GlbTexture<'_>>,
+) -> Result<Vec<u8>, GltfError> {
+    if parts.is_empty() {
+        return Err(GltfError::Mesh("no parts".to_string()));
+    }
+    for part in parts {
+        validate(&part.mesh).map_err(|e| match e {
+            GltfError::Mesh(m) if parts.len() > 1 => GltfError::Mesh(format!("{}: {m}", part.name)),
+            e => e,
+        })?;
+        if part.material.textured && part.mesh.uvs.is_empty() {
+            return Err(GltfError::Mesh(format!("{}: a textured part needs texture coordinates", part.name)));
+        }
+    }
     if let Some(t) = texture.filter(|t| !matches!(t.mime_type, "image/jpeg" | "image/png")) {
         return Err(GltfError::MimeType(t.mime_type.to_string()));
     }
-    let uvs: Vec<[f32; 2]> = mesh.uvs.iter().map(|&[u, v]| [v, 1.0 - u]).collect();
     let mut bin = Vec::new();
     let mut buffer_views = Vec::new();
     // Appends bytes, 4-aligned, as a buffer view (with its target, if any).
@@ -101,9 +129,6 @@ pub fn write_glb(mesh: MeshArrays<'_>, name: &str, texture: Option<GlbTexture<'_
         bin.extend_from_slice(bytes);
         buffer_views.len() - 1
     };
-    let lo = mesh.positions.iter().fold([f32::INFINITY; 3], |a, p| std::array::from_fn(|k| a[k].min(p[k])));
-    let hi = mesh.positions.iter().fold([f32::NEG_INFINITY; 3], |a, p| std::array::from_fn(|k| a[k].max(p[k])));
-    let n = mesh.positions.len();
     let vertex = Some(ARRAY_BUFFER);
     let accessor = |buffer_view, count, kind, component_type| Accessor {
         buffer_view,
@@ -113,21 +138,65 @@ pub fn write_glb(mesh: MeshArrays<'_>, name: &str, texture: Option<GlbTexture<'_
         min: None,
         max: None,
     };
-    let accessors = vec![
-        Accessor {
+    let (mut accessors, mut meshes, mut materials, mut nodes) =
+        (Vec::new(), Vec::new(), Vec::<Material>::new(), Vec::new());
+    nodes.push(Node {
+        mesh: None,
+        name: name.to_string(),
+        scale: Some([0.01; 3]),
+        children: (1..=parts.len()).collect(),
+    });
+    for (k, part) in parts.iter().enumerate() {
+        let mesh = part.mesh;
+        let n = mesh.positions.len();
+        let lo = mesh.positions.iter().fold([f32::INFINITY; 3], |a, p| std::array::from_fn(|k| a[k].min(p[k])));
+        let hi = mesh.positions.iter().fold([f32::NEG_INFINITY; 3], |a, p| std::array::from_fn(|k| a[k].max(p[k])));
+        let first = accessors.len();
+        accessors.push(Accessor {
             min: Some(lo),
             max: Some(hi),
             ..accessor(view(bytemuck::cast_slice(mesh.positions), vertex), n, "VEC3", FLOAT)
-        },
-        accessor(view(bytemuck::cast_slice(mesh.normals), vertex), n, "VEC3", FLOAT),
-        accessor(view(bytemuck::cast_slice(&uvs), vertex), n, "VEC2", FLOAT),
-        accessor(
+        });
+        accessors.push(accessor(view(bytemuck::cast_slice(mesh.normals), vertex), n, "VEC3", FLOAT));
+        let texcoord_0 = (!mesh.uvs.is_empty()).then(|| {
+            let uvs: Vec<[f32; 2]> = mesh.uvs.iter().map(|&[u, v]| [v, 1.0 - u]).collect();
+            accessors.push(accessor(view(bytemuck::cast_slice(&uvs), vertex), n, "VEC2", FLOAT));
+            accessors.len() - 1
+        });
+        accessors.push(accessor(
             view(bytemuck::cast_slice(mesh.indices), Some(ELEMENT_ARRAY_BUFFER)),
             mesh.indices.len(),
             "SCALAR",
             UNSIGNED_INT,
-        ),
-    ];
+        ));
+        let textured = part.material.textured && texture.is_some();
+        let material = match materials.iter().position(|m| m.name == part.material.name) {
+            Some(m) => m,
+            None => {
+                materials.push(Material {
+                    name: part.material.name.to_string(),
+                    double_sided: true,
+                    pbr_metallic_roughness: Pbr {
+                        base_color_factor: part.material.colour,
+                        base_color_texture: textured.then_some(TextureInfo { index: 0 }),
+                        metallic_factor: 0.0,
+                        roughness_factor: part.material.roughness,
+                    },
+                });
+                materials.len() - 1
+            }
+        };
+        meshes.push(MeshEntry {
+            name: part.name.to_string(),
+            primitives: [Primitive {
+                attributes: Attributes { position: first, normal: first + 1, texcoord_0 },
+                indices: accessors.len() - 1,
+                material,
+                mode: TRIANGLES,
+            }],
+        });
+        nodes.push(Node { mesh: Some(k), name: part.name.to_string(), scale: None, children: Vec::new() });
+    }
     let image = texture.map(|t| Image { buffer_view: view(t.bytes, None), mime_type: t.mime_type });
     bin.resize(bin.len().next_multiple_of(4), 0);
     let textured = image.is_some();
@@ -135,26 +204,9 @@ pub fn write_glb(mesh: MeshArrays<'_>, name: &str, texture: Option<GlbTexture<'_
         asset: Asset { version: "2.0", generator: concat!("pde-face ", env!("CARGO_PKG_VERSION")) },
         scene: 0,
         scenes: [Scene { nodes: [0] }],
-        nodes: [Node { mesh: 0, name, scale: [0.01; 3] }],
-        meshes: [MeshEntry {
-            name,
-            primitives: [Primitive {
-                attributes: Attributes { position: 0, normal: 1, texcoord_0: 2 },
-                indices: 3,
-                material: 0,
-                mode: TRIANGLES,
-            }],
-        }],
-        materials: [Material {
-            name: "skin",
-            double_sided: true,
-            pbr_metallic_roughness: Pbr {
-                base_color_factor: if textured { [1.0; 4] } else { PLAIN_SKIN },
-                base_color_texture: textured.then_some(TextureInfo { index: 0 }),
-                metallic_factor: 0.0,
-                roughness_factor: 0.6,
-            },
-        }],
+        nodes,
+        meshes,
+        materials,
         samplers: textured
             .then_some(Sampler {
                 mag_filter: LINEAR,
@@ -188,9 +240,9 @@ struct Document<'a> {
     asset: Asset,
     scene: u32,
     scenes: [Scene; 1],
-    nodes: [Node<'a>; 1],
-    meshes: [MeshEntry<'a>; 1],
-    materials: [Material; 1],
+    nodes: Vec<Node>,
+    meshes: Vec<MeshEntry>,
+    materials: Vec<Material>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     samplers: Vec<Sampler>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -214,38 +266,43 @@ struct Scene {
 }
 
 #[derive(Serialize)]
-struct Node<'a> {
-    mesh: u32,
-    name: &'a str,
-    scale: [f32; 3],
+struct Node {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    mesh: Option<usize>,
+    name: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    scale: Option<[f32; 3]>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    children: Vec<usize>,
 }
 
 #[derive(Serialize)]
-struct MeshEntry<'a> {
-    name: &'a str,
+struct MeshEntry {
+    name: String,
     primitives: [Primitive; 1],
 }
 
 #[derive(Serialize)]
 struct Primitive {
     attributes: Attributes,
-    indices: u32,
-    material: u32,
+    indices: usize,
+    material: usize,
     mode: u32,
 }
 
 #[derive(Serialize)]
 #[serde(rename_all = "SCREAMING_SNAKE_CASE")]
 struct Attributes {
-    position: u32,
-    normal: u32,
-    texcoord_0: u32,
+    position: usize,
+    normal: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    texcoord_0: Option<usize>,
 }
 
 #[derive(Serialize)]
 #[serde(rename_all = "camelCase")]
 struct Material {
-    name: &'static str,
+    name: String,
     double_sided: bool,
     pbr_metallic_roughness: Pbr,
 }
@@ -331,6 +388,7 @@ const CLAMP_TO_EDGE: u32 = 33071;
 mod tests {
     use super::*;
     use crate::pde::test_curves::{smooth_chain, CurveShape};
+    use crate::pde::Mesh;
     use crate::pde::{MeshOptions, Mesher, SolverOptions};
 
     fn small_mesh() -> Mesh {
@@ -354,8 +412,9 @@ mod tests {
         let glb =
             write_glb((&mesh).into(), "test face", Some(GlbTexture { bytes: &png, mime_type: "image/png" })).unwrap();
         let (doc, buffers, images) = gltf::import_slice(&glb).expect("a valid glTF");
-        let node = doc.default_scene().unwrap().nodes().next().unwrap();
-        assert_eq!(node.transform().decomposed().2, [0.01; 3], "centimetres to metres");
+        let root = doc.default_scene().unwrap().nodes().next().unwrap();
+        assert_eq!(root.transform().decomposed().2, [0.01; 3], "centimetres to metres");
+        let node = root.children().next().expect("the part's node");
         let prim = node.mesh().unwrap().primitives().next().unwrap();
         let reader = prim.reader(|b| Some(&buffers[b.index()]));
         let positions: Vec<[f32; 3]> = reader.read_positions().unwrap().collect();

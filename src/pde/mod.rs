@@ -30,13 +30,16 @@ pub(crate) mod test_curves;
 
 pub use basis::{Cardinal, Group, GroupKind, UBasis, MAX_CONDITIONS, MAX_OVERSHOOT};
 pub use error::SolveError;
-pub use export::{mtl, write_obj, BadTextureName, MeshDocument, OBJ_MATERIAL};
+pub use export::{
+    mtl, mtl_parts, write_obj, write_obj_parts, BadTextureName, MeshArrays, MeshDocument, ObjMaterial, ObjPart,
+    OBJ_MATERIAL,
+};
 pub use fourier::{
     resolvable, sample_parameter, BoundaryCurve, Combination, CurveFit, CurveSeries, SeriesPlan, SparseFit, MAX_SAMPLE,
     MIN_EXTENT, MIN_EXTENT_TO_REACH,
 };
 #[cfg(feature = "gltf-export")]
-pub use glb::{write_glb, GlbTexture, GltfError, MeshArrays};
+pub use glb::{write_glb, write_glb_parts, GlbMaterial, GlbPart, GlbTexture, GltfError, PLAIN_SKIN};
 pub use grid::{GridPlan, GridTables, SparseTable, ENTRY_FLOATS};
 pub use mesh::{push_run, Mesh, Mesher, VANISHING_TANGENT};
 pub use options::{

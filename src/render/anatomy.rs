@@ -74,8 +74,9 @@ pub struct Anatomy {
     /// At rest, in the jaw's frame, which [`Anatomy::jaw`] carries.
     pub lower_teeth: Teeth,
     /// The jaw's rest frame to the face's: where the jaw's turn and slide
-    /// take the lower teeth and the tongue (a rigid transform).
+    /// take the lower teeth and the tongue (a rigid transform), and back.
     pub jaw: Mat4,
+    pub jaw_inverse: Mat4,
     /// How far the tongue is out: 0 in, 1 out past the lips.
     pub tongue_out: f32,
     /// How much light gets into the mouth, 0 (the lips a slit: it shows
@@ -88,37 +89,25 @@ pub struct Anatomy {
 }
 
 impl Anatomy {
-    /// Checks every number is finite and every size positive, naming the
-    /// first that is not.
+    /// Checks every number is finite and every size positive (what the
+    /// shader divides by), so that a bad anatomy is refused here rather
+    /// than drawn as garbage.
     pub fn validate(&self) -> Result<(), RenderError> {
-        let bad = |what: &str| Err(RenderError::Anatomy(what.to_string()));
+        let uniforms = AnatomyUniforms::new(Some(self));
+        if !bytemuck::cast_slice::<_, f32>(std::slice::from_ref(&uniforms)).iter().all(|x| x.is_finite()) {
+            return Err(RenderError::Anatomy("a number is not finite".into()));
+        }
         let openings = self.eyes.iter().map(|e| &e.opening).chain([&self.mouth]);
-        for o in openings {
-            if !o.u.iter().chain(&o.v).chain(&o.lens).chain([&o.shut, &o.raise]).all(|x| x.is_finite()) {
-                return bad("an opening's bounds are not finite");
-            }
-            if !(o.u[0] < o.u[1] && o.u[1] < o.u[2]) || o.v[0] == o.v[1] || !o.lens.iter().all(|&k| k > 0.0) {
-                return bad("an opening's rows do not climb, its columns coincide, or its lens is not positive");
-            }
-        }
-        for e in &self.eyes {
-            let numbers = [e.radius, e.iris_radius].into_iter().chain(e.iris_colour);
-            if !(e.centre.is_finite() && e.gaze.is_finite() && numbers.clone().all(f32::is_finite)) {
-                return bad("an eyeball is not finite");
-            }
-            if !(e.radius > 0.0 && e.iris_radius > 0.0 && e.iris_radius < e.radius && e.gaze.is_normalized()) {
-                return bad("an eyeball's radius, iris or gaze is out of range");
-            }
-        }
-        for t in [&self.upper_teeth, &self.lower_teeth] {
-            if !(t.edge.is_finite() && [t.half_width, t.depth, t.height].iter().all(|&x| x.is_finite() && x > 0.0)) {
-                return bad("a row of teeth is not finite and positive");
-            }
-        }
-        if !(self.jaw.is_finite()
-            && [self.tongue_out, self.tongue_floor, self.mouth_light].iter().all(|x| x.is_finite()))
-        {
-            return bad("the jaw or the tongue is not finite");
+        let climbs = openings.clone().all(|o| o.u[0] < o.u[1] && o.u[1] < o.u[2] && o.v[0] != o.v[1]);
+        let lenses = openings.flat_map(|o| o.lens).all(|k| k > 0.0);
+        let eyes = self.eyes.iter().all(|e| e.radius > e.iris_radius && e.iris_radius > 0.0 && e.gaze.is_normalized());
+        let teeth = [&self.upper_teeth, &self.lower_teeth]
+            .iter()
+            .all(|t| t.half_width > 0.0 && t.depth > 0.0 && t.height > 0.0);
+        if !(climbs && lenses && eyes && teeth && self.creases.scale.iter().all(|&x| x > 0.0)) {
+            return Err(RenderError::Anatomy(
+                "an opening's rows do not climb or its lens is not positive, or an eyeball, a row of teeth or the creases' scale is out of range".into(),
+            ));
         }
         Ok(())
     }
@@ -197,7 +186,7 @@ impl AnatomyUniforms {
             upper: arch(&a.upper_teeth, 1.0),
             lower: arch(&a.lower_teeth, -1.0),
             jaw: a.jaw.to_cols_array_2d(),
-            jaw_inverse: a.jaw.inverse().to_cols_array_2d(),
+            jaw_inverse: a.jaw_inverse.to_cols_array_2d(),
             creases: CreaseUniforms::new(&a.creases),
         }
     }

@@ -30,14 +30,6 @@ pub struct Creases {
     pub scale: [f32; 2],
 }
 
-impl Creases {
-    /// Whether every number is finite.
-    pub fn is_finite(&self) -> bool {
-        let numbers = self.weights.iter().chain(&self.forehead).chain(&self.brows).chain(&self.nose);
-        numbers.chain(self.fold.iter().flatten()).chain(&self.corner).chain(&self.scale).all(|x| x.is_finite())
-    }
-}
-
 /// The uniform block's part for the creases (`creases.wgsl`).
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]

@@ -15,10 +15,10 @@ use crate::expr::{
 use crate::face::FaceMesher;
 use crate::face::{self, FaceModel};
 use crate::face::{CURVES, SAMPLES};
-#[cfg(feature = "cpu-mesh")]
-use crate::pde::write_obj;
 #[cfg(feature = "gltf-export")]
-use crate::pde::{write_glb, GlbTexture, MeshArrays};
+use crate::pde::{write_glb, write_glb_parts, GlbTexture, MeshArrays};
+#[cfg(feature = "cpu-mesh")]
+use crate::pde::{write_obj, write_obj_parts};
 use crate::pde::{GridPlan, GridTables, Mesh, MeshOptions, Order, SolverOptions, DEFAULT_ORDER, DEFAULT_TANGENTS};
 
 /// A distinct number for each face made, so that a view can tell faces apart.
@@ -433,13 +433,22 @@ impl Face {
     }
 
     /// The mesh as Wavefront OBJ (welded, with normals and texture
-    /// coordinates; material `face` of `face.mtl`).
+    /// coordinates; material `face` of `face.mtl`), with the eyes and the
+    /// mouth's interior as objects of their own, each in its material, and
+    /// the surface's openings left out where they are open; with
+    /// `surface_only`, the PDE surface alone.
     #[cfg(feature = "cpu-mesh")]
     #[wasm_bindgen(js_name = toObj)]
-    pub fn to_obj(&mut self) -> String {
-        let header = format!("pde-face mesh of model {:?}, expression {:?}", self.name(), self.expression());
+    pub fn to_obj(&mut self, surface_only: Option<bool>) -> String {
+        let header = format!("pde-face mesh of model {:?}, expression {:?}", self.name(), self.shown_expression());
+        let export = (!surface_only.unwrap_or(false)).then(|| self.export());
+        let mesh = self.remeshed();
         let mut out = Vec::new();
-        write_obj(self.remeshed(), &header, &mut out).expect("writing to memory cannot fail");
+        match &export {
+            Some(export) => write_obj_parts(&export.obj(mesh.into()), &header, &mut out),
+            None => write_obj(mesh, &header, &mut out),
+        }
+        .expect("writing to memory cannot fail");
         String::from_utf8(out).expect("OBJ text is UTF-8")
     }
 
@@ -450,25 +459,49 @@ impl Face {
     /// package's `assets/james.jpg`), the empty string none.
     /// Only in the solver build, with glTF export: the widget has no use
     /// for it, and it would cost each widget build about 0.8 KB gzipped.
+    /// With the eyes and the mouth's interior (as `toObj` writes them),
+    /// their materials too (sclera, iris, pupil, teeth, gums, tongue,
+    /// mouth); with `surface_only`, `face` alone.
     #[cfg(feature = "gltf-export")]
     #[wasm_bindgen(js_name = toMtl)]
-    pub fn to_mtl(&self, texture: Option<String>) -> Result<String, JsError> {
+    pub fn to_mtl(&self, texture: Option<String>, surface_only: Option<bool>) -> Result<String, JsError> {
         let texture = match texture {
             None => self.texture(),
             Some(name) if name.is_empty() => None,
             Some(name) => Some(name),
         };
-        crate::pde::mtl(texture.as_deref()).map_err(|e| JsError::new(&e.to_string()))
+        let library = if surface_only.unwrap_or(false) {
+            crate::pde::mtl(texture.as_deref())
+        } else {
+            crate::pde::mtl_parts(&self.export().obj_materials(texture.as_deref()))
+        };
+        library.map_err(|e| JsError::new(&e.to_string()))
     }
 
     /// The mesh as binary glTF 2.0 (`.glb`, in metres; see
     /// `pde::write_glb`), with `texture`'s file bytes (`mimeType`
     /// "image/jpeg" or "image/png") as its base colour when given.
+    /// With the eyes and the mouth's interior as meshes (nodes) of their
+    /// own, each with its material, and the surface's openings left out
+    /// where they are open; with `surface_only`, the PDE surface alone.
     #[cfg(all(feature = "gltf-export", feature = "cpu-mesh"))]
     #[wasm_bindgen(js_name = toGlb)]
-    pub fn to_glb(&mut self, texture: Option<Vec<u8>>, mime_type: Option<String>) -> Result<Vec<u8>, JsError> {
+    pub fn to_glb(
+        &mut self,
+        texture: Option<Vec<u8>>,
+        mime_type: Option<String>,
+        surface_only: Option<bool>,
+    ) -> Result<Vec<u8>, JsError> {
         let name = self.name();
-        glb(self.remeshed().into(), &name, texture, mime_type)
+        if surface_only.unwrap_or(false) {
+            return glb(self.remeshed().into(), &name, texture, mime_type);
+        }
+        let export = self.export();
+        let mesh = self.remeshed();
+        let mime_type = mime_type.unwrap_or_default();
+        let texture = texture.as_deref().map(|bytes| GlbTexture { bytes, mime_type: &mime_type });
+        let (colour, textured) = if texture.is_some() { ([1.0; 4], true) } else { (crate::pde::PLAIN_SKIN, false) };
+        write_glb_parts(&export.glb(mesh.into(), &name, colour, textured), &name, texture).map_err(js_error)
     }
 
     /// The names in the expression that move nothing on this face (tracker
@@ -697,6 +730,16 @@ impl Face {
     /// The pose of the state on the mesh now: the eyes' and the jaw's turns.
     pub fn pose(&self) -> Pose {
         self.rig.pose(&self.weights)
+    }
+
+    /// The state shown as a file holds it: the openings left out of the
+    /// surface, the eyes and the mouth's interior as parts.
+    #[cfg(any(feature = "cpu-mesh", feature = "gltf-export"))]
+    fn export(&self) -> crate::face::Export {
+        let anatomy = self.rig.neutral().anatomy();
+        let mesh = &self.mesh;
+        let knots = self.rig.mesher().options().u_knots;
+        crate::face::Export::new(anatomy, &self.pose().parts(anatomy), mesh.uvs(), mesh.indices(), &knots)
     }
 
     /// (face, shape, positions) versions: a view re-uploads what changed.

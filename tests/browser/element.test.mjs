@@ -4,7 +4,7 @@ import { after, before, describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
-import { ARTIFACTS, ROOT, UNTHROTTLED, browser, declared, serve } from './harness.mjs';
+import { ARTIFACTS, ROOT, UNTHROTTLED, animationFrames, browser, declared, serve } from './harness.mjs';
 
 let server, chrome;
 before(async () => {
@@ -93,7 +93,12 @@ for (const backend of ['webgpu', 'webgl2']) {
           vertices: last.face.vertexCount,
           finite: [...smile.positions, ...smile.normals].every(Number.isFinite),
           header: obj.split('\n')[0],
-          objVertices: obj.split('\n').filter((l) => l.startsWith('v ')).length,
+          // The skin's vertices: those of its object, before the eyes' and the mouth's.
+          objVertices: (() => {
+            const skin = obj.split('\n').slice(obj.split('\n').indexOf('o skin') + 1);
+            return skin.slice(0, skin.findIndex((l) => l.startsWith('o '))).filter((l) => l.startsWith('v ')).length;
+          })(),
+          objects: obj.split('\n').filter((l) => l.startsWith('o ')).map((l) => l.slice(2)),
           moved,
           meshesItself: typeof last.face.positions === 'function',
         };
@@ -102,6 +107,9 @@ for (const backend of ['webgpu', 'webgl2']) {
       assert.deepEqual(meshed.lengths.slice(0, 3), [3 * v, 3 * v, 2 * v], 'a whole mesh');
       assert.ok(meshed.lengths[3] > 0 && meshed.finite, 'with triangles, finite');
       assert.equal(meshed.objVertices, v);
+      for (const part of ['right sclera', 'left iris', 'upper teeth', 'lower teeth', 'tongue', 'mouth']) {
+        assert.ok(meshed.objects.includes(part), `the OBJ holds ${part} (issue 31): ${meshed.objects}`);
+      }
       assert.match(meshed.header, /expression "smile"/, 'the OBJ is of the state shown');
       assert.ok(meshed.moved > 0.05, `the smile's mesh is the neutral's moved (by at most ${meshed.moved})`);
       assert.equal(meshed.meshesItself, backend === 'webgl2', 'only the WebGL2 build has a CPU mesher of its own');
@@ -235,6 +243,117 @@ for (const backend of ['webgpu', 'webgl2']) {
       // The only console error allowed is the browser's own line for the 404 asked for.
       const problems = page.problems.filter((p) => !/Failed to load resource.*404/.test(p));
       assert.deepEqual(problems, []);
+      await page.close();
+    });
+
+    test('look-at: the eyes follow the pointer or the camera, nothing else moves, and they hold still under reduced motion', async (t) => {
+      const page = await open();
+      const first = await page.evaluate((b) => makeFace({ backend: b, background: '#ffffff' }), backend);
+      if (backend === 'webgpu' && first.event === 'error' && first.detail.type === 'webgl-unsupported') {
+        t.skip(`WebGPU is not available in this Chromium (${first.detail.message})`);
+        return;
+      }
+      assert.equal(first.event, 'load', JSON.stringify(first.detail));
+      const shape = await page.evaluate(() => shape());
+      // The pointer as the page sees it: a pointermove at a point of the
+      // canvas (fx, fy from its top left), dispatched where the element
+      // listens; each grab draws the state as it is then.
+      const looks = await page.evaluate(async (box) => {
+        const rect = last.shadowRoot.querySelector('canvas').getBoundingClientRect();
+        const point = (fx, fy) => window.dispatchEvent(new PointerEvent('pointermove', { clientX: rect.left + fx * rect.width, clientY: rect.top + fy * rect.height }));
+        // The x of the dark pixels' centroid in the eyes' band (the irises
+        // and pupils; the brows lie above it), in the face box's widths.
+        const irisX = (img) => {
+          const [x0, y0, x1, y1] = box;
+          let sum = 0, n = 0;
+          for (let y = Math.round(y0 + 0.3 * (y1 - y0)); y < Math.round(y0 + 0.5 * (y1 - y0)); y++) {
+            for (let x = x0; x < x1; x++) {
+              const i = 4 * (y * img.width + x);
+              if (0.3 * img.data[i] + 0.59 * img.data[i + 1] + 0.11 * img.data[i + 2] < 70) { sum += x; n++; }
+            }
+          }
+          return n ? (sum / n - x0) / (x1 - x0) : NaN;
+        };
+        const d = (a, b, region) => regionDiff(a, b, box, region);
+        const [FACE, MOUTH, FOREHEAD] = [[0, 0, 1, 1], [0.25, 0.62, 0.75, 0.85], [0.25, 0.05, 0.75, 0.2]];
+        const rest = await grab();
+        last.lookAt = 'pointer';
+        point(0.5, 0.5);
+        const centre = await grab();
+        point(0, 0.5);
+        const left = await grab();
+        point(1, 0.5);
+        const right = await grab();
+        point(-3, 0.5);
+        const farLeft = await grab();
+        point(0.5, 0);
+        const up = await grab();
+        // An unknown mode is an attribute error; the pointer is still followed.
+        const bad = await new Promise((resolve) => {
+          last.addEventListener('error', (e) => resolve(`${e.detail.type}: ${e.detail.message}`), { once: true });
+          last.lookAt = 'mouse';
+        });
+        point(0, 0.5);
+        const stillFollowing = d(left, await grab(), FACE);
+        // The camera: the eyes meet the viewer as the camera orbits; the head stays.
+        last.lookAt = 'camera';
+        last.view.setCamera(25, 0, 1);
+        const atCamera = await grab();
+        last.lookAt = '';
+        const aside = await grab();
+        last.view.setCamera(0, 0, 1);
+        const back = await grab();
+        return {
+          irises: [rest, left, right, farLeft, centre].map(irisX),
+          centre: d(rest, centre, FACE), turned: d(left, right, FACE), up: d(rest, up, FACE),
+          mouth: d(left, right, MOUTH), forehead: d(left, right, FOREHEAD),
+          held: d(left, farLeft, FACE), bad, stillFollowing,
+          camera: d(atCamera, aside, FACE), cameraMouth: d(atCamera, aside, MOUTH), back: d(rest, back, FACE),
+        };
+      }, shape.box);
+      t.diagnostic(`look-at on ${backend}: ${JSON.stringify(looks)}`);
+      const [restX, leftX, rightX, farX, centreX] = looks.irises;
+      assert.ok(leftX < restX - 0.005 && rightX > restX + 0.005, `the irises follow the pointer across: ${looks.irises}`);
+      assert.ok(Math.abs(farX - leftX) < 0.01, `beyond the canvas they hold at their limit: ${looks.irises}`);
+      assert.ok(looks.turned > 0.05 && looks.up > 0.02, `the eyes turned: ${JSON.stringify(looks)}`);
+      // At the centre the eyes meet on the axis, halfway to the viewer: they converge, the irises' centroid stays.
+      assert.ok(Math.abs(centreX - restX) < Math.abs(leftX - restX) / 2 && looks.centre < looks.turned / 2, `a pointer at the centre: ${looks.irises}`);
+      assert.ok(looks.mouth < 0.01 && looks.forehead < 0.01, `only the eyes move, the head stays: ${JSON.stringify(looks)}`);
+      assert.match(looks.bad, /^attribute: look-at "mouse" is not/);
+      assert.ok(looks.stillFollowing < 0.01, 'a bad value keeps the mode it had');
+      assert.ok(looks.camera > 0.02 && looks.cameraMouth < 0.01, `"camera" turns the eyes to a camera 25° aside: ${JSON.stringify(looks)}`);
+      assert.ok(looks.back < 0.01, 'look-at removed, the eyes rest');
+      for (const [name, fx, fy] of [['left', 0, 0.5], ['up-right', 1, 0]]) {
+        await page.evaluate(([fx, fy]) => {
+          last.lookAt = 'pointer';
+          const rect = last.shadowRoot.querySelector('canvas').getBoundingClientRect();
+          window.dispatchEvent(new PointerEvent('pointermove', { clientX: rect.left + fx * rect.width, clientY: rect.top + fy * rect.height }));
+        }, [fx, fy]);
+        await animationFrames(page);
+        await page.locator('pde-face').first().screenshot({ path: `${ARTIFACTS}/element-${backend}-look-${name}.png` });
+      }
+
+      // Under prefers-reduced-motion the eyes hold still, at rest.
+      await page.evaluate(() => {
+        last.lookAt = 'pointer';
+        window.reduced = new Promise((resolve) => matchMedia('(prefers-reduced-motion: reduce)').addEventListener('change', resolve, { once: true }));
+      });
+      await page.emulateMedia({ reducedMotion: 'reduce' });
+      const reduced = await page.evaluate(async (box) => {
+        await window.reduced;
+        const rect = last.shadowRoot.querySelector('canvas').getBoundingClientRect();
+        const point = (fx) => window.dispatchEvent(new PointerEvent('pointermove', { clientX: rect.left + fx * rect.width, clientY: rect.top + rect.height / 2 }));
+        last.lookAt = '';
+        const rest = await grab();
+        last.lookAt = 'pointer';
+        point(0);
+        const left = await grab();
+        point(1);
+        const right = await grab();
+        return { moved: regionDiff(left, right, box, [0, 0, 1, 1]), fromRest: regionDiff(rest, left, box, [0, 0, 1, 1]) };
+      }, shape.box);
+      assert.ok(reduced.moved < 0.01 && reduced.fromRest < 0.01, `reduced motion: ${JSON.stringify(reduced)}`);
+      assert.deepEqual(page.problems, []);
       await page.close();
     });
 

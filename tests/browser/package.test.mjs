@@ -9,8 +9,12 @@ import { execFileSync } from 'node:child_process';
 import { cpSync, mkdtempSync, readFileSync, readdirSync, rmSync, symlinkSync, writeFileSync, mkdirSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
+import { createRequire } from 'node:module';
 import ts from 'typescript';
 import { ARTIFACTS, ROOT, browser, declared, faceLoaded, serve } from './harness.mjs';
+
+// The Khronos glTF validator (npm gltf-validator, its official JS build).
+const validator = createRequire(import.meta.url)('gltf-validator');
 
 const work = mkdtempSync(join(tmpdir(), 'pde-face-package-'));
 let tarball, chrome;
@@ -75,10 +79,10 @@ test('the tarball carries what package.json lists: its README, LICENSE, FORMAT.m
   assert.match(readFileSync(join(ROOT, 'pkg', 'assets', 'mediapipe-canonical.NOTICE'), 'utf8'), /Apache License/);
 });
 
-test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glTF, clear errors', (t) => {
+test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glTF, clear errors', async (t) => {
   const dir = install('node-app');
   writeFileSync(join(dir, 'main.js'), `
-    import { copyFileSync, writeFileSync } from 'node:fs';
+    import { copyFileSync, readFileSync, writeFileSync } from 'node:fs';
     import { Face, buildInfo, meshToGlb } from 'pde-face';
     const face = new Face();
     face.setExpression('smile:0.8, blink');
@@ -89,7 +93,9 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glT
       info: buildInfo(), name: face.name, expression: face.expression, vertices: face.vertexCount,
       lengths: [positions.length, normals.length, uvs.length, indices.length],
       kinds: [positions.constructor.name, indices.constructor.name],
-      obj: face.toObj().split('\\n').filter((l) => l.startsWith('v ')).length, error,
+      obj: face.toObj(true).split('\\n').filter((l) => l.startsWith('v ')).length, error,
+      objects: face.toObj().split('\\n').filter((l) => l.startsWith('o ')).map((l) => l.slice(2)),
+      materials: face.toMtl().split('\\n').filter((l) => l.startsWith('newmtl ')).map((l) => l.slice(7)),
       // OBJ with its material and texture, written as the README says.
       mtl: (() => {
         writeFileSync('face.obj', face.toObj());
@@ -104,7 +110,14 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glT
       happiness: Face.expressionNames().find((n) => n.name === 'happiness'),
       letters: [0, 0.2, 0.6, 1].map((x) => Face.facsLetter(x)),
       glb: [...face.toGlb().subarray(0, 4)].map((b) => String.fromCharCode(b)).join(''),
-      glbOf: meshToGlb(positions, normals, uvs, indices, face.name).join() === face.toGlb().join(),
+      glbOf: meshToGlb(positions, normals, uvs, indices, face.name).join() === face.toGlb(undefined, undefined, true).join(),
+      glbParts: face.toGlb().length > face.toGlb(undefined, undefined, true).length,
+      // For the Khronos glTF validator, below: plain and textured.
+      glbFiles: (() => {
+        writeFileSync('plain.glb', face.toGlb());
+        writeFileSync('textured.glb', face.toGlb(readFileSync('node_modules/pde-face/assets/james.jpg'), 'image/jpeg'));
+        return true;
+      })(),
       glbError: (() => { try { meshToGlb(positions, normals, uvs.subarray(2), indices, 'x'); } catch (e) { return e.message; } })(),
       // Issue 17: refused, each with a message naming what was wrong, fast,
       // and the same face still works after each.
@@ -136,7 +149,18 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glT
   assert.deepEqual(r.lengths, [3 * r.vertices, 3 * r.vertices, 2 * r.vertices, r.lengths[3]]);
   assert.ok(r.lengths[3] > 0 && r.lengths[3] % 3 === 0);
   assert.deepEqual(r.kinds, ['Float32Array', 'Uint32Array']);
-  assert.equal(r.obj, r.vertices);
+  assert.equal(r.obj, r.vertices, 'the surface alone');
+  // Issue 31: the eyes and the mouth's interior, each in its material.
+  assert.equal(r.objects[0], 'skin');
+  assert.ok(['right sclera', 'left pupil', 'upper teeth', 'tongue', 'mouth'].every((p) => r.objects.includes(p)), String(r.objects));
+  assert.deepEqual(r.materials, ['face', 'sclera', 'iris', 'pupil', 'teeth', 'gums', 'tongue', 'mouth']);
+  assert.ok(r.glbParts, 'the glTF holds the parts too');
+  // The Khronos glTF validator finds nothing wrong with either.
+  for (const file of ['plain.glb', 'textured.glb']) {
+    const report = await validator.validateBytes(new Uint8Array(readFileSync(join(dir, file))));
+    const found = report.issues.messages.map((m) => `${m.code} ${m.pointer}: ${m.message}`);
+    assert.equal(report.issues.numErrors + report.issues.numWarnings, 0, `${file}: ${found.join('; ')}`);
+  }
   assert.match(r.error, /smiel/);
   // The OBJ's mtllib and the material's map_Kd name files that are there.
   const line = (file, key) => readFileSync(join(dir, file), 'utf8').split('\n').find((l) => l.startsWith(`${key} `))?.slice(key.length + 1);
@@ -157,7 +181,7 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glT
   assert.deepEqual(r.letters, [null, 'A', 'C', 'E']);
   // glTF: from the face, or from its arrays; bad arrays are refused.
   assert.equal(r.glb, 'glTF');
-  assert.ok(r.glbOf, 'meshToGlb of the face\'s arrays is its toGlb');
+  assert.ok(r.glbOf, 'meshToGlb of the face\'s arrays is its surface-only toGlb');
   assert.match(r.glbError, /texture coordinates/);
   const wanted = [/nu must be a whole number/, /nu must be a whole number/, /at most 262144 points per patch/, /modes must be a whole number/, /order must be a whole number/, /order must be a whole number/, /1048576 characters long/, /intensity of smile/, /at most 1048576 bytes/, /must be a string/, /must be given as a string/];
   r.refused.forEach((o, k) => {

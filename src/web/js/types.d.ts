@@ -98,17 +98,26 @@ export declare class Face extends WidgetFace {
   positions(): Float32Array;
   normals(): Float32Array;
   mesh(): { positions: Float32Array; normals: Float32Array; uvs: Float32Array; indices: Uint32Array };
-  /** The mesh as Wavefront OBJ text; it names material `face` of `face.mtl` (see `toMtl`). */
-  toObj(): string;
   /**
-   * The material library `face.mtl` that `toObj()` names: white and matte, with `texture` (a file name relative
-   * to the `.mtl`) as its diffuse map. Omitted: the model's own texture (`james.jpg` for the default face, the
-   * package's `assets/james.jpg`); `''`: none. Throws on a name with a line break or another control character.
+   * The state shown as Wavefront OBJ text: the surface (material `face` of `face.mtl`, see `toMtl`) with its
+   * openings left out where they are open, and the eyes (sclera, iris, pupil) and the mouth's interior (teeth,
+   * gums, tongue, its lining) as objects of their own, each in its material. `surfaceOnly`: the PDE surface alone.
+   */
+  toObj(surfaceOnly?: boolean): string;
+  /**
+   * The material library `face.mtl` that `toObj()` names: `face` white and matte, with `texture` (a file name
+   * relative to the `.mtl`) as its diffuse map, and the eyes' and the mouth's materials (`surfaceOnly`: `face`
+   * alone). Omitted: the model's own texture (`james.jpg` for the default face, the package's
+   * `assets/james.jpg`); `''`: none. Throws on a name with a line break or another control character.
    * Solver build only (Node, `pde-face/solver`).
    */
-  toMtl?(texture?: string): string;
-  /** The mesh as binary glTF 2.0 (in metres), with a texture file (PNG or JPEG) as its base colour when given. Solver build only (Node, `pde-face/solver`). */
-  toGlb?(texture?: Uint8Array, mimeType?: 'image/png' | 'image/jpeg'): Uint8Array;
+  toMtl?(texture?: string, surfaceOnly?: boolean): string;
+  /**
+   * The state shown as binary glTF 2.0 (in metres), with a texture file (PNG or JPEG) as the skin's base colour
+   * when given: a node per part (the surface, its openings left out where open, the eyes, the mouth's interior),
+   * each with its material; `surfaceOnly`: the PDE surface alone. Solver build only (Node, `pde-face/solver`).
+   */
+  toGlb?(texture?: Uint8Array, mimeType?: 'image/png' | 'image/jpeg', surfaceOnly?: boolean): Uint8Array;
 }
 
 /**
@@ -171,6 +180,13 @@ export declare class View {
   setCamera(yawDeg: number, pitchDeg: number, zoom: number): void;
   cameraState(): Float32Array;
   setBreath(lift: number): void;
+  /**
+   * What the eyes follow, from the next draw: "none" (the expression's gaze
+   * alone), "camera" (the viewer), or "pointer" with the view's point (x, y),
+   * -1 to 1 from the left and bottom edges. They turn at most 25° across and
+   * 15° up or down. Throws for another mode or a coordinate that is not finite.
+   */
+  setLookAt(mode: 'none' | 'camera' | 'pointer', x: number, y: number): void;
   /** Draws the face; throws "context-lost: …" once the Gpu is lost, touching nothing. */
   draw(face: WidgetFace): void;
   free(): void;

@@ -29,13 +29,22 @@ function time(f, n = 100, rounds = 15) {
  * widget's) has no re-solve and no mesh to time, and gives the blend alone.
  */
 export function measure(Face) {
+  // A new face: the model read and the rig made (every control's fit and
+  // table), as the element does once per model.
+  const loads = Array.from({ length: 7 }, () => {
+    const t0 = performance.now();
+    new Face().free();
+    return performance.now() - t0;
+  });
+  const load_ms = median(loads);
   const face = new Face();
   face.setExpression(STATE);
   // A change of weights alone: the rig checks the state (includes parsing
   // the string). The fits are blended and the mesh made when something asks.
   const blend_us = time(() => face.setExpression(STATE));
-  if (typeof face.positions !== 'function') return { blend_us };
+  if (typeof face.positions !== 'function') return { load_ms, blend_us };
   return {
+    load_ms,
     // Curves → Fourier coefficients → mesh (the solver route).
     resolve_us: time(() => face.solve()),
     blend_us,
