@@ -466,6 +466,9 @@ playButton.addEventListener('click', () => {
 document.getElementById('idle').addEventListener('change', (e) => {
   face.animated = e.target.checked;
 });
+document.getElementById('look-at').addEventListener('change', (e) => {
+  face.lookAt = e.target.value;
+});
 
 // ---- the method's parameters ----------------------------------------------------------------
 

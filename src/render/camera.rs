@@ -102,14 +102,42 @@ impl Camera {
         self.target + self.distance * Vec3::new(cp * sy, sp, cp * cy)
     }
 
+    /// The vertical field of view for a view `aspect` = width / height: a
+    /// wide canvas keeps `fov_y`; a tall one keeps the horizontal field
+    /// `fov_y` gives a square, so the face never spills off the sides.
+    fn fov(&self, aspect: f32) -> f32 {
+        if aspect >= 1.0 {
+            self.fov_y
+        } else {
+            2.0 * ((self.fov_y * 0.5).tan() / aspect).atan()
+        }
+    }
+
+    /// What a face at the target looks at when it follows the view's
+    /// `(x, y)` (−1 to 1 from the left and the bottom edge, 0 the centre;
+    /// ours, issue 31, the element's `look-at="pointer"`): the point that
+    /// `(x, y)` covers on the plane through the target facing the eye,
+    /// brought halfway to the eye. With `d` the distance and φ the vertical
+    /// field, `h = d tan(φ / 2)`, it is `(target + eye) / 2 + x h aspect
+    /// right + y h up`, so that the face turns by `atan(2 tan(φ / 2))`
+    /// (24° at the default field) to a square view's edge. (The point under
+    /// the pointer on the canvas's own glass would be half as far aside,
+    /// and the eyes' turn too small to read.)
+    pub fn point_on_view(&self, aspect: f32, x: f32, y: f32) -> Vec3 {
+        let eye = self.eye();
+        let forward = (self.target - eye).normalize();
+        let right = forward.cross(Vec3::Y).normalize();
+        let up = right.cross(forward);
+        let h = self.distance * (0.5 * self.fov(aspect)).tan();
+        0.5 * (self.target + eye) + x * h * aspect * right + y * h * up
+    }
+
     /// Clip from world for a view `aspect` = width / height. The near and
     /// far planes hug the framed sphere, for depth precision.
     pub fn view_proj(&self, aspect: f32) -> Mat4 {
         let near = (self.distance - 2.0 * self.radius).max(self.distance * 0.05);
         let far = self.distance + 2.0 * self.radius;
-        // A wide canvas keeps the vertical field; a tall one keeps the
-        // horizontal one, so the face never spills off the sides.
-        let fov = if aspect >= 1.0 { self.fov_y } else { 2.0 * ((self.fov_y * 0.5).tan() / aspect).atan() };
+        let fov = self.fov(aspect);
         let proj = glam::camera::rh::proj::directx::perspective(fov, aspect.max(1e-3), near, far);
         proj * glam::camera::rh::view::look_at_mat4(self.eye(), self.target, Vec3::Y)
     }
@@ -143,6 +171,27 @@ mod tests {
         // The sphere's top just past the view's top edge, at cos(fov / 2) / 0.92 = 1.061.
         let top = cam.view_proj(1.0).project_point3(cam.target + Vec3::Y);
         assert!((top.y - (DEFAULT_FOV_DEG.to_radians() / 2.0).cos() / 0.92).abs() < 1e-4, "{top}");
+    }
+
+    #[test]
+    fn a_point_on_the_view_lies_under_it_halfway_to_the_eye() {
+        let mut cam = unit();
+        for (yaw, pitch, aspect) in [(0.0, 0.0, 1.0), (30.0, 10.0, 1.6), (-50.0, -20.0, 0.7)] {
+            cam.set_angles_deg(yaw, pitch);
+            let eye = cam.eye();
+            let centre = cam.point_on_view(aspect, 0.0, 0.0);
+            assert!((centre - 0.5 * (cam.target + eye)).length() < 1e-5, "the centre is halfway");
+            // Its offset is the view's (x, y) at the target's plane; halfway
+            // to the eye the same offset spans twice the view: (2x, 2y).
+            let vp = cam.view_proj(aspect);
+            let p = vp.project_point3(cam.point_on_view(aspect, 0.5, -0.25));
+            assert!((p.x - 1.0).abs() < 1e-4 && (p.y + 0.5).abs() < 1e-4, "{p}");
+        }
+        // A square view's edge: 2 tan(φ / 2) across, seen from the target.
+        cam.set_angles_deg(0.0, 0.0);
+        let edge = cam.point_on_view(1.0, 1.0, 0.0) - cam.target;
+        let want = (2.0 * (0.5 * DEFAULT_FOV_DEG.to_radians()).tan()).atan();
+        assert!((edge.x.atan2(edge.z) - want).abs() < 1e-5, "{edge}");
     }
 
     #[test]

@@ -17,6 +17,7 @@ use super::face::Face;
 use super::gpu::{err, Gpu, Stage};
 use crate::expr::{Overlay, OverlayOptions};
 use crate::render::{Bounds, Camera, Lines, MeshData, Renderer, Style, SurfaceData};
+use glam::Vec3;
 
 /// A canvas, the renderer drawing on it, and the camera.
 #[wasm_bindgen]
@@ -40,6 +41,19 @@ pub struct View {
     /// The shown state's curves, for the overlay and the framing (scratch).
     curves: Vec<[f32; 3]>,
     path: Path,
+    look: Look,
+    /// Whether the anatomy on the GPU has the eyes turned by `look`.
+    looking: bool,
+}
+
+/// What the eyes follow (the element's `look-at`): nothing (the
+/// expression's gaze alone), the camera, or a point of the view.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Look {
+    Rest,
+    Camera,
+    /// The view's (x, y), −1 to 1 from the left and bottom edges.
+    Point(f32, f32),
 }
 
 /// How a view gets the surface's points: evaluated on the GPU
@@ -148,6 +162,8 @@ impl View {
             overlaid: None,
             curves: Vec::new(),
             path: if stage.surface_path { Path::Gpu } else { Path::Cpu },
+            look: Look::Rest,
+            looking: false,
             stage,
         })
     }
@@ -308,6 +324,26 @@ impl View {
         }
     }
 
+    /// What the eyes follow (ours, issue 31): `"none"` (the expression's
+    /// gaze alone, the default), `"camera"` (the viewer, wherever the camera
+    /// orbits) or `"pointer"`, the view's point `(x, y)`, −1 to 1 from the
+    /// left and bottom edges (beyond them too; [`Camera::point_on_view`]).
+    /// The eyes turn at most [`MAX_LOOK`](crate::face::MAX_LOOK) from rest,
+    /// and the expression's gaze turns them from there; the head stays. An
+    /// unknown mode or a coordinate that is not finite is an error, and
+    /// the eyes keep what they followed.
+    #[wasm_bindgen(js_name = setLookAt)]
+    pub fn set_look_at(&mut self, mode: &str, x: f32, y: f32) -> Result<(), JsError> {
+        self.look = match mode {
+            "none" => Look::Rest,
+            "camera" => Look::Camera,
+            "pointer" if x.is_finite() && y.is_finite() => Look::Point(x.clamp(-100.0, 100.0), y.clamp(-100.0, 100.0)),
+            "pointer" => return Err(JsError::new(&format!("look-at: the pointer's ({x}, {y}) is not finite"))),
+            _ => return Err(JsError::new(&format!("look-at: {mode:?} is not \"none\", \"camera\" or \"pointer\""))),
+        };
+        Ok(())
+    }
+
     /// A breath: lifts the camera's target by `lift` × the face's size
     /// (the element passes a slow sine of about 0.004).
     #[wasm_bindgen(js_name = setBreath)]
@@ -334,6 +370,9 @@ impl View {
         self.prepare(face)?;
         let mut camera = self.camera.expect("framed by upload");
         camera.target.y += self.breath * camera.framing * 0.3;
+        if self.look != Look::Rest || self.looking {
+            self.follow(face, &camera)?;
+        }
         let device = self.renderer.device().clone();
         #[cfg(not(feature = "webgl"))]
         {
@@ -395,6 +434,23 @@ impl View {
             sets.iter().map(|s| Lines { points: s.points, segments: s.segments, colour: s.colour }).collect();
         self.renderer.set_lines(&lines).map_err(|e| err("the overlay", e))?;
         self.overlaid = Some(versions);
+        Ok(())
+    }
+
+    /// The anatomy with the eyes turned towards what the view's `look`
+    /// names, as `camera` sees the face this frame, or back at rest (a few
+    /// uniforms: an upload sets them for the rest gaze).
+    fn follow(&mut self, face: &Face, camera: &Camera) -> Result<(), JsError> {
+        let target = match self.look {
+            Look::Rest => None,
+            Look::Camera => Some(camera.eye()),
+            Look::Point(x, y) => Some(camera.point_on_view(self.size.0 as f32 / self.size.1.max(1) as f32, x, y)),
+        };
+        let knots = face.rig().mesher().options().u_knots;
+        let anatomy =
+            crate::drawing::anatomy_looking(face.rig().neutral(), &face.pose(), &knots, target.map(Vec3::as_dvec3));
+        self.renderer.set_anatomy(Some(&anatomy)).map_err(|e| err("the anatomy", e))?;
+        self.looking = target.is_some();
         Ok(())
     }
 

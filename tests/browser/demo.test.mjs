@@ -151,6 +151,11 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.match(await page.locator('#status').textContent(), /a = 0 is invalid/);
     assert.equal(await page.evaluate(() => document.getElementById('face').face.vertexCount), 9 * 20 * 41 + 41);
     assert.equal(await page.locator('#a').inputValue(), '0.5', 'the controls show the face kept');
+    // The eyes follow the pointer, then nothing again.
+    await page.selectOption('#look-at', 'pointer');
+    assert.equal(await page.evaluate(() => document.getElementById('face').getAttribute('look-at')), 'pointer');
+    await page.selectOption('#look-at', '');
+    assert.equal(await page.evaluate(() => document.getElementById('face').getAttribute('look-at')), '');
     // The order: 4 takes the paper's configuration (a = 1) into the controls and the hash; 6 the default again.
     await page.selectOption('#order', '4');
     await page.waitForFunction(() => document.getElementById('face').face.order === 4);

@@ -48,7 +48,7 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.equal(state.pwned, null, 'no script from an attribute ran');
     assert.match(state.label, /^<img src=x/, 'alt is the accessible name, as text');
     const own = new Set(['/tests/browser/pages/strict.html', '/tests/browser/pages/strict.css', '/tests/browser/pages/strict.js', '/tests/browser/pages/icon.svg', '/www/poster.webp',
-      '/pkg/pde-face.js', '/pkg/stage.js', `/pkg/wasm/${backend}/pde_face.js`, `/pkg/wasm/${backend}/pde_face_bg.wasm`, '/pkg/assets/james.jpg']);
+      '/pkg/pde-face.js', '/pkg/stage.js', '/pkg/look.js', `/pkg/wasm/${backend}/pde_face.js`, `/pkg/wasm/${backend}/pde_face_bg.wasm`, '/pkg/assets/james.jpg']);
     const others = requests.filter((p) => !own.has(p));
     assert.deepEqual(others, [], 'no request but the page, the package and the face and poster it was given');
     assert.deepEqual(page.problems, []);

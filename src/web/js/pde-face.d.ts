@@ -26,6 +26,7 @@ export interface PdeFaceAttributes {
   overlay?: string;
   order?: '4' | '6' | 4 | 6;
   path?: 'gpu' | 'cpu';
+  'look-at'?: 'pointer' | 'camera' | '';
 }
 
 /** The details of the element's events. */
@@ -71,6 +72,13 @@ export declare class PdeFaceElement extends HTMLElement {
    * uploads about 32 KB) or "cpu" (the CPU mesh, uploaded whole).
    */
   path: string | null;
+  /**
+   * What the eyes follow: "pointer" (the mouse or touch point, anywhere on
+   * the page), "camera" (the viewer, as the camera orbits), or nothing
+   * (absent or empty, the default: the expression's gaze alone). The head
+   * never turns; under prefers-reduced-motion the eyes hold still.
+   */
+  lookAt: string | null;
   /** The renderer in use once loaded. */
   readonly renderer: 'webgpu' | 'webgl2' | null;
   /** The path drawing now, once loaded (a bad `path` attribute leaves it as it was). */

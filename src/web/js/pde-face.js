@@ -8,6 +8,7 @@
 // browser has an adapter, else WebGL2 (a larger wasm, fetched only then);
 // `backend="webgl2"` or `"webgpu"` forces one. See pde-face.d.ts.
 
+import { LookAt } from './look.js';
 import { GPU_LOST, decodeImage, loadBackend, packageFile, stageFor } from './stage.js';
 
 export { loadBackend };
@@ -107,7 +108,7 @@ function styleSheet() {
 
 const ATTRIBUTES = [
   'src', 'model', 'expression', 'alt', 'camera-controls', 'auto-rotate', 'animate', 'loading', 'poster',
-  'backend', 'background', 'overlay', 'order', 'path',
+  'backend', 'background', 'overlay', 'order', 'path', 'look-at',
 ];
 const BOOLEAN = new Set(['camera-controls', 'auto-rotate', 'animate']);
 // Each attribute's property is its camelCase name, but for `animate`: every
@@ -133,6 +134,7 @@ export class PdeFaceElement extends ElementBase {
   #backend = null; // { backend, api, memory }
   #stage = null; // the page's shared GPU for that backend (stage.js)
   #gpu = null; // the Gpu #view is on
+  #look; // what the eyes follow (look.js)
   #face = null;
   #view = null;
   #textureUrl = null; // the texture shown, for toGlb and after a lost GPU
@@ -171,6 +173,7 @@ export class PdeFaceElement extends ElementBase {
     this.#message.setAttribute('role', 'status');
     this.#root.append(this.#poster, this.#canvas, this.#message);
     this.#bindControls();
+    this.#look = new LookAt(this.#canvas, () => this.#applyLook());
   }
 
   // ---- attributes as properties -------------------------------------------------------------
@@ -257,10 +260,12 @@ export class PdeFaceElement extends ElementBase {
     this.#resize = new ResizeObserver(() => this.#fit());
     this.#resize.observe(this);
     this.#followPixelRatio();
+    this.#look.start();
     this.#wake();
   }
 
   disconnectedCallback() {
+    this.#look.stop();
     this.#observer?.disconnect();
     this.#resize?.disconnect();
     this.#pixelRatio?.removeEventListener('change', this.#pixelRatioChanged);
@@ -307,6 +312,14 @@ export class PdeFaceElement extends ElementBase {
         break;
       case 'path':
         this.#applyPath();
+        break;
+      case 'look-at':
+        try {
+          this.#look.set(value);
+        } catch (e) {
+          this.#report('attribute', e);
+        }
+        this.#applyLook();
         break;
       default:
         this.#wake();
@@ -495,6 +508,7 @@ export class PdeFaceElement extends ElementBase {
     this.#applyBackground();
     this.#applyOverlay();
     this.#applyPath();
+    this.#applyLook();
     if (this.#face) await this.#showTexture(this.#textureUrl);
   }
 
@@ -708,6 +722,18 @@ export class PdeFaceElement extends ElementBase {
   #settle() {
     this.#morph?.resolve();
     this.#morph = null;
+  }
+
+  /** What `look-at` follows now, on the view (drawn with the next frame). */
+  #applyLook() {
+    if (!this.#view) return;
+    try {
+      this.#view.setLookAt(...this.#look.args());
+    } catch (e) {
+      this.#report('attribute', e);
+    }
+    this.#dirty = true;
+    this.#wake();
   }
 
   /** The `overlay` attribute on the view; an unknown name is reported and the overlay shown stays. */
