@@ -289,6 +289,13 @@ fn render_writes_a_png_and_finds_a_model_files_texture_beside_it() {
         args.extend(extra);
         let out = pdeface(&args);
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        // A render that succeeds prints no error, with no desktop session
+        // too (Mesa's device-select layer probes Wayland when the Vulkan
+        // instance is made; libwayland complained when XDG_RUNTIME_DIR is unset).
+        let quiet =
+            Command::new(env!("CARGO_BIN_EXE_pdeface")).args(&args).env_remove("XDG_RUNTIME_DIR").output().unwrap();
+        let noise = String::from_utf8_lossy(&quiet.stderr);
+        assert!(quiet.status.success() && !noise.contains("error"), "{noise}");
         let img = image::open(&png).unwrap().to_rgb8();
         assert_eq!(img.dimensions(), (64, 64));
         assert_ne!(img.get_pixel(32, 32).0, [255, 255, 255], "the face is drawn in the middle");

@@ -733,7 +733,22 @@ fn run(cli: Cli) -> Result<()> {
     Ok(())
 }
 
+/// Mesa's Vulkan device-select layer (implicit, from Debian's
+/// `mesa-vulkan-drivers`) looks for the Wayland display's GPU when an
+/// instance is made, and where there is no session (no
+/// `XDG_RUNTIME_DIR`: a server, CI) libwayland prints "error:
+/// XDG_RUNTIME_DIR is invalid or not set" twice, though the render
+/// succeeds. With no session there is no display's GPU to find, so the
+/// layer is switched off then, by its own variable, unless the user set it.
+fn quiet_vulkan_probe() {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() && std::env::var_os("NODEVICE_SELECT").is_none() {
+        // At the start of main, before any thread exists.
+        std::env::set_var("NODEVICE_SELECT", "1");
+    }
+}
+
 fn main() -> ExitCode {
+    quiet_vulkan_probe();
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         // A reader that stops early (`pdeface curves | head`) is no error.
