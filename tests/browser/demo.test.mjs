@@ -89,20 +89,34 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.equal(await page.locator('input[data-name="au12"] + output').textContent(), 'C');
     await shoot(page, `demo-${backend}-au12`);
 
-    // A preset morphs there: the frames differ while it runs, then settle;
-    // and its action units show on the sliders. (The element's own
-    // screenshots, so that the frames are the page's as shown.)
+    // A preset morphs there: the states drawn differ while it runs, then
+    // settle; and its action units show on the sliders. Watched in the
+    // page, frame by frame (the element's `frames` counts the draws), not
+    // by screenshots taken against the morph's clock: on a busy machine one
+    // screenshot took the whole 2.5 s morph.
     await page.selectOption('#duration', '2500');
-    await page.click('button[data-spec="happiness"]');
-    const shots = [];
-    while (shots.length < 12 && (await page.evaluate(() => document.getElementById('face').face.animating))) {
-      shots.push(await page.locator('#face').screenshot());
-    }
-    await page.waitForFunction(() => !document.getElementById('face').face.animating);
+    const morph = await page.evaluate(
+      () =>
+        new Promise((resolve) => {
+          const el = document.getElementById('face');
+          const states = new Set();
+          const frames = el.frames;
+          const watch = () => {
+            if (el.face.animating) {
+              states.add(el.face.shownExpression);
+              requestAnimationFrame(watch);
+            } else {
+              resolve({ states: states.size, frames: el.frames - frames });
+            }
+          };
+          document.querySelector('button[data-spec="happiness"]').click();
+          if (el.face.animating) watch();
+          else resolve({ states: 0, frames: 0, started: false });
+        }),
+    );
     await animationFrames(page);
-    const distinct = new Set(shots.map((b) => b.toString('base64'))).size;
-    t.diagnostic(`the morph to happiness: ${distinct} distinct frames of ${shots.length} taken while it ran`);
-    assert.ok(distinct >= 2, `the morph shows moving frames (${distinct} of ${shots.length})`);
+    t.diagnostic(`the morph to happiness: ${morph.states} distinct states shown over ${morph.frames} frames drawn while it ran`);
+    assert.ok(morph.states >= 2 && morph.frames >= 2, `the morph shows moving frames: ${JSON.stringify(morph)}`);
     const [settled1, settled2] = [await page.locator('#face').screenshot(), await page.locator('#face').screenshot()];
     assert.ok(settled1.equals(settled2), 'after the morph the frames settle');
     await page.selectOption('#duration', '600');
