@@ -39,16 +39,24 @@ for (const backend of ['webgpu', 'webgl2']) {
     // the GPU has caught up. (Waiting on the faces' own frames, not on the
     // clock: on a busy machine a frame of 32 faces takes SwiftShader over a
     // second, and runs frames behind.)
-    const grid = page.locator('#grid');
+    // The grid as the page shows it, clipped from a full-page shot: an
+    // element's screenshot first waits for it to keep still over two
+    // animation frames, which 32 faces on SwiftShader can keep from coming
+    // within its timeout.
+    const box = await page.evaluate(() => {
+      const r = document.getElementById('grid').getBoundingClientRect();
+      return { x: r.left + scrollX, y: r.top + scrollY, width: r.width, height: r.height };
+    });
+    const shot = (options = {}) => page.screenshot({ fullPage: true, clip: box, ...options });
     await page.evaluate(() => presented());
-    const first = await grid.screenshot();
+    const first = await shot();
     const marks = await page.evaluate(() => marks());
     await page.waitForFunction(([m, sway]) => swayed(m, sway), [marks, SWAY], { timeout: 120000, polling: 100 });
     const swayedAt = await page.evaluate(() => marks());
     await page.waitForFunction((m) => drewSince(m, 2), swayedAt, { timeout: 120000, polling: 100 });
     await page.evaluate(() => presented());
     mkdirSync(ARTIFACTS, { recursive: true });
-    const second = await grid.screenshot({ path: join(ARTIFACTS, `many-${backend}.png`) });
+    const second = await shot({ path: join(ARTIFACTS, `many-${backend}.png`) });
     const frame = await page.evaluate(() => frameInterval(10));
     t.diagnostic(`a frame of ${FACES} faces: ${frame.toFixed(0)} ms, median of 10 (SwiftShader, no GPU)`);
     const cpu = await page.evaluate(() => cpuShare());
