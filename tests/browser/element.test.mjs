@@ -23,6 +23,22 @@ async function open() {
   return page;
 }
 
+/**
+ * The test page with one face on `backend`, loaded; null (the test marked
+ * skipped, and why) where this Chromium has no WebGPU.
+ */
+async function openFace(t, backend) {
+  const page = await open();
+  const first = await page.evaluate((b) => makeFace({ backend: b, background: '#ffffff' }), backend);
+  if (backend === 'webgpu' && first.event === 'error' && first.detail.type === 'webgl-unsupported') {
+    t.skip(`WebGPU is not available in this Chromium (${first.detail.message})`);
+    await page.close();
+    return null;
+  }
+  assert.equal(first.event, 'load', JSON.stringify(first.detail));
+  return page;
+}
+
 for (const backend of ['webgpu', 'webgl2']) {
   describe(`<pde-face> on ${backend}`, () => {
     test('draws the face, smiles at the mouth only, reports bad models, no console errors', async (t) => {
@@ -247,13 +263,8 @@ for (const backend of ['webgpu', 'webgl2']) {
     });
 
     test('look-at: the eyes follow the pointer or the camera, nothing else moves, and they hold still under reduced motion', async (t) => {
-      const page = await open();
-      const first = await page.evaluate((b) => makeFace({ backend: b, background: '#ffffff' }), backend);
-      if (backend === 'webgpu' && first.event === 'error' && first.detail.type === 'webgl-unsupported') {
-        t.skip(`WebGPU is not available in this Chromium (${first.detail.message})`);
-        return;
-      }
-      assert.equal(first.event, 'load', JSON.stringify(first.detail));
+      const page = await openFace(t, backend);
+      if (!page) return;
       const shape = await page.evaluate(() => shape());
       // The pointer as the page sees it: a pointermove at a point of the
       // canvas (fx, fy from its top left), dispatched where the element
@@ -358,13 +369,8 @@ for (const backend of ['webgpu', 'webgl2']) {
     });
 
     test('follows a devicePixelRatio change that comes with no resize (zoom, another screen)', async (t) => {
-      const page = await open();
-      const first = await page.evaluate((b) => makeFace({ backend: b, background: '#ffffff' }), backend);
-      if (backend === 'webgpu' && first.event === 'error' && first.detail.type === 'webgl-unsupported') {
-        t.skip(`WebGPU is not available in this Chromium (${first.detail.message})`);
-        return;
-      }
-      assert.equal(first.event, 'load', JSON.stringify(first.detail));
+      const page = await openFace(t, backend);
+      if (!page) return;
       const size = () => page.evaluate(() => {
         const canvas = last.shadowRoot.querySelector('canvas');
         return { css: last.clientWidth, canvas: [canvas.width, canvas.height], dpr: devicePixelRatio };
