@@ -10,9 +10,9 @@ use pde_face::expr::{quoted, Control, Expression, Name, Overlay, OverlayOptions,
 use pde_face::face::{self, FaceMesher, FaceModel, ModelMeta};
 use pde_face::import;
 use pde_face::pde::{
-    mtl_parts, sample_parameter, write_glb, write_glb_parts, write_obj, write_obj_parts, GlbTexture, MeshDocument,
-    MeshOptions, Order, SolverOptions, Tangents, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV, DEFAULT_ORDER,
-    DEFAULT_TANGENTS, PLAIN_SKIN,
+    mtl_parts, sample_parameter, write_glb, write_glb_parts, write_obj, write_obj_parts, GlbTexture, Knots,
+    MeshDocument, MeshOptions, Order, SolverOptions, Tangents, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV,
+    DEFAULT_ORDER, DEFAULT_TANGENTS, PLAIN_SKIN,
 };
 
 #[derive(Parser)]
@@ -25,7 +25,8 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Print the 28 × 23 generating curves as JSON: {"curves": [[[x,y,z], …23], …28], "z_mirror": z};
-    /// at --order 6 also the tangents X_u on curves 1, 4, …, 28: {"tangents": [[[x,y,z], …23], …10]}.
+    /// at --order 6 also the chain's tangents on curves 1, 4, …, 28 (X_u; at --knots chord X_u over the
+    /// patch's length): {"tangents": [[[x,y,z], …23], …10]}.
     Curves {
         #[command(flatten)]
         model: ModelArg,
@@ -202,11 +203,30 @@ struct MethodArgs {
     /// neighbours) or "spline" (the C2 cubic spline through every curve).
     #[arg(long, default_value_t = DEFAULT_TANGENTS)]
     tangents: Tangents,
+    /// Where each patch meets its two inner curves: "shared" (every patch at the thirds of its
+    /// u, sharing X_u with its neighbours) or "chord" (each patch at the neutral face's chord
+    /// lengths between its curves, X_u scaled by the patch's length: G1 joins).
+    #[arg(long, value_enum, default_value_t = KnotsArg::Shared)]
+    knots: KnotsArg,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum KnotsArg {
+    Shared,
+    Chord,
+    Centripetal,
 }
 
 impl MethodArgs {
-    fn options(&self) -> SolverOptions {
-        SolverOptions::default().with_order(self.order).with_tangents(self.tangents)
+    /// The options for faces of the model `neutral` (the chord knots are
+    /// its, whatever the expression).
+    fn options(&self, neutral: &FaceModel) -> SolverOptions {
+        let knots = match self.knots {
+            KnotsArg::Shared => Knots::Shared,
+            KnotsArg::Chord => Knots::chord(&neutral.boundary_curves()),
+            KnotsArg::Centripetal => Knots::by_chords(&neutral.boundary_curves(), 0.5),
+        };
+        SolverOptions::default().with_order(self.order).with_tangents(self.tangents).with_knots(knots)
     }
 }
 
@@ -230,16 +250,17 @@ struct MeshArgs {
 }
 
 impl MeshArgs {
-    fn options(&self) -> (SolverOptions, MeshOptions) {
+    /// The options for faces of the model `neutral`.
+    fn options(&self, neutral: &FaceModel) -> (SolverOptions, MeshOptions) {
         (
-            self.method.options().with_modes(self.modes).with_a(self.a),
+            self.method.options(neutral).with_modes(self.modes).with_a(self.a),
             MeshOptions::default().with_grid(self.nu, self.nv),
         )
     }
 
-    /// The mesh of `face` with these parameters.
-    fn mesh(&self, face: &FaceModel) -> Result<pde_face::pde::Mesh> {
-        let (options, mesh_options) = self.options();
+    /// The mesh of `face`, a state of the model `neutral`, with these parameters.
+    fn mesh(&self, neutral: &FaceModel, face: &FaceModel) -> Result<pde_face::pde::Mesh> {
+        let (options, mesh_options) = self.options(neutral);
         FaceMesher::new(&options, &mesh_options).and_then(|mut m| m.mesh(face)).context("invalid solver or mesh option")
     }
 }
@@ -576,13 +597,13 @@ fn render_png(args: &RenderArgs) -> Result<()> {
     let mut overlay = Overlay::new(options);
     let mesh = if options.any() {
         // The rig's mesh, whose mesher carries the curves the overlay draws.
-        let (solver, grid) = args.grid.options();
+        let (solver, grid) = args.grid.options(&neutral);
         let mut rig = Rig::new(&neutral, &solver, &grid).context("invalid solver or mesh option")?;
         let mesh = rig.mesh(&expression)?;
         overlay.update(&rig, &expression, &mesh);
         mesh
     } else {
-        args.grid.mesh(&face)?
+        args.grid.mesh(&neutral, &face)?
     };
     let lines: Vec<Lines> =
         overlay.sets().iter().map(|s| Lines { points: s.points, segments: s.segments, colour: s.colour }).collect();
@@ -591,7 +612,7 @@ fn render_png(args: &RenderArgs) -> Result<()> {
         offscreen.renderer().set_texture(tex.width(), tex.height(), tex.as_raw()).context("the texture")?;
     }
     // The eyes and the mouth's interior behind the openings, in the state's pose.
-    let knots = args.grid.options().0.u_knots;
+    let knots = args.grid.options(&neutral).0.u_knots;
     let anatomy = pde_face::drawing::anatomy(&neutral, &expression.pose(&neutral), &knots);
     offscreen.renderer().set_anatomy(Some(&anatomy)).context("the anatomy")?;
     let data =
@@ -604,7 +625,7 @@ fn render_png(args: &RenderArgs) -> Result<()> {
     let pixels = match args.path {
         PathArg::Cpu => offscreen.render(data, &lines, args.size, args.size, &camera, &style),
         PathArg::Gpu => {
-            let (solver, grid) = args.grid.options();
+            let (solver, grid) = args.grid.options(&neutral);
             let fit = Mesher::new(face::CURVES, face::SAMPLES, &solver, &grid)
                 .and_then(|m| m.fit(&face.boundary_curves()))
                 .context("invalid solver or mesh option")?;
@@ -643,14 +664,17 @@ fn run(cli: Cli) -> Result<()> {
             let curves: Vec<Vec<[f64; 3]>> =
                 face.curves().iter().map(|c| c.iter().map(|p| p.to_array()).collect()).collect();
             let mut doc = serde_json::json!({ "curves": curves, "z_mirror": face.z_mirror() });
-            let options = method.options();
+            let options = method.options(&face);
             if options.order == Order::Sixth {
                 let surface = face::surface(&face, &options).context("solving the surface")?;
                 doc["tangents"] = (0..=surface.patch_count())
                     .map(|q| {
                         let (patch, u) = if q == 0 { (0, 0.0) } else { (q - 1, 1.0) };
-                        let at =
-                            |i: usize| surface.eval(patch, u, sample_parameter(i - 1, face::SAMPLES)).du.to_array();
+                        // X_u = L X_t: the chain's tangent, whatever the patch's length.
+                        let length = options.patch_length(patch);
+                        let at = |i: usize| {
+                            (surface.eval(patch, u, sample_parameter(i - 1, face::SAMPLES)).du / length).to_array()
+                        };
                         (1..=face::POINTS).map(at).collect::<Vec<_>>()
                     })
                     .collect::<Vec<_>>()
@@ -664,11 +688,11 @@ fn run(cli: Cli) -> Result<()> {
         Command::Mesh { model, grid, format, surface_only, mtl, output } => {
             let (neutral, expression) = model.load_parts()?;
             let face = model.apply(&neutral, &expression)?;
-            let mesh = grid.mesh(&face)?;
+            let mesh = grid.mesh(&neutral, &face)?;
             let anatomy = neutral.anatomy();
             let export = (!surface_only).then(|| {
                 let pose = expression.pose(&neutral).parts(anatomy);
-                face::Export::new(anatomy, &pose, mesh.uvs(), mesh.indices(), &grid.options().0.u_knots)
+                face::Export::new(anatomy, &pose, mesh.uvs(), mesh.indices(), &grid.options(&neutral).0.u_knots)
             });
             let MeshArgs { nu, nv, modes, a, ref method } = grid;
             let order = match method.order {

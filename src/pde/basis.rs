@@ -23,7 +23,7 @@
 
 use glam::{DMat4, DVec4};
 
-use crate::pde::{Order, SolveError};
+use crate::pde::{Knots, Order, SolveError, SolverOptions};
 
 /// The most conditions (so cardinal functions) a group has: six, at sixth order.
 pub const MAX_CONDITIONS: usize = 6;
@@ -282,11 +282,18 @@ fn raw_second(kind: GroupKind, order: Order, u: f64) -> Cardinal {
 }
 
 /// The groups of one patch, in the order of eq. 2: mode 0 (polynomial),
-/// modes 1..N (rate `a n`), then the remainder (rate `w`).
+/// modes 1..N (rate `a n`), then the remainder (rate `w`), on the patch's
+/// knots, with its length `L` in the chain's parameter (see
+/// [`Knots`](crate::pde::Knots)): at sixth order the patch's tangent
+/// conditions are `X_u = L T` for the chain's tangents T, so its cardinal
+/// functions of the tangents, ψ_4 and ψ_5, are taken times L
+/// ([`UBasis::eval`]).
 #[derive(Clone, Debug)]
 pub struct UBasis {
     order: Order,
     a: f64,
+    knots: [f64; 4],
+    length: f64,
     groups: Vec<Group>,
 }
 
@@ -310,7 +317,62 @@ impl UBasis {
         let groups = std::iter::once(Group::new(GroupKind::Polynomial, order, knots))
             .chain(rates.map(|rate| Group::new(GroupKind::Exponential { rate }, order, knots)))
             .collect::<Result<_, _>>()?;
-        Ok(Self { order, a, groups })
+        Ok(Self { order, a, knots, length: 1.0, groups })
+    }
+
+    /// The bases of the `patches` patches of a chain under `options`
+    /// (validated for the chain): one per patch, on its knots and with its
+    /// length.
+    pub fn chain(options: &SolverOptions, patches: usize) -> Result<Vec<Self>, SolveError> {
+        let shared = Self::new(options.order, options.modes, options.a, options.u_knots)?;
+        (0..patches)
+            .map(|p| match options.knots {
+                Knots::Shared => Ok(shared.clone()),
+                Knots::PerPatch { .. } => {
+                    let basis = Self::new(options.order, options.modes, options.a, options.patch_knots(p))?;
+                    Ok(basis.with_length(options.patch_length(p)))
+                }
+            })
+            .collect()
+    }
+
+    /// This basis for a patch `length` long in the chain's parameter.
+    pub fn with_length(self, length: f64) -> Self {
+        Self { length, ..self }
+    }
+
+    /// The knots the patch meets its curves at.
+    pub fn knots(&self) -> [f64; 4] {
+        self.knots
+    }
+
+    /// The patch's length L in the chain's parameter.
+    pub fn length(&self) -> f64 {
+        self.length
+    }
+
+    /// Group g's cardinal functions and their u-derivatives at u, as
+    /// [`Group::eval`], with ψ_4 and ψ_5 times the patch's length: the
+    /// functions by which the patch's curves and the chain's tangents enter.
+    pub fn eval(&self, g: usize, u: f64) -> (Cardinal, Cardinal) {
+        let (mut value, mut deriv) = self.groups[g].eval(u);
+        self.scale_tangents(&mut value);
+        self.scale_tangents(&mut deriv);
+        (value, deriv)
+    }
+
+    /// Group g's second u-derivatives at u, scaled as [`UBasis::eval`]'s.
+    pub fn second_derivative(&self, g: usize, u: f64) -> Cardinal {
+        let mut value = self.groups[g].second_derivative(u);
+        self.scale_tangents(&mut value);
+        value
+    }
+
+    fn scale_tangents(&self, c: &mut Cardinal) {
+        if self.length != 1.0 {
+            c[4] *= self.length;
+            c[5] *= self.length;
+        }
     }
 
     /// The largest `Σ_l |ψ_{g,l}(u)|` over the groups g and the points `us`
@@ -320,8 +382,8 @@ impl UBasis {
         let conditions = self.order.conditions();
         let mut factor: f64 = 0.0;
         for u in us {
-            for group in &self.groups {
-                factor = factor.max(group.eval(u).0[..conditions].iter().map(|p| p.abs()).sum());
+            for g in 0..self.groups.len() {
+                factor = factor.max(self.eval(g, u).0[..conditions].iter().map(|p| p.abs()).sum());
             }
         }
         if factor > MAX_OVERSHOOT {

@@ -42,8 +42,11 @@ pub struct GridTables {
     pub conditions: usize,
     /// Samples per curve, S.
     pub samples: usize,
-    /// The u-functions at the rows: `u[((g L + l) nu + i) 2 + d]`, d = 0 the
-    /// value, 1 the u-derivative; groups g = 0..N + 1 as in the module docs.
+    /// The u-functions of each patch at its rows: `u[(((p G + g) L + l) nu
+    /// + i) 2 + d]`, d = 0 the value, 1 the u-derivative; groups g = 0..N + 1
+    /// (G = N + 2) as in the module docs. Row i is even in the patch's chart
+    /// (`u_i` is [`SolverOptions::local_u`] of it), and at sixth order the
+    /// tangents' functions carry the patch's length.
     pub u: Vec<f32>,
     /// The v-side of the modes at the columns: `v[((j N) + n − 1) 4 + k]`,
     /// k = 0..3: `cos n v_j`, `sin n v_j`, `−n sin n v_j`, `n cos n v_j`.
@@ -137,17 +140,19 @@ impl GridPlan {
         options: &SolverOptions,
         mesh_options: &MeshOptions,
     ) -> Result<Self, SolveError> {
-        let ubasis = plan_basis(curves, samples, options, mesh_options)?;
+        let bases = plan_bases(curves, samples, options, mesh_options)?;
         let (nu, nv, modes) = (mesh_options.nu, mesh_options.nv, options.modes);
         let conditions = options.order.conditions();
-        let groups = ubasis.groups();
-        let mut u = vec![0.0; groups.len() * conditions * nu * 2];
-        for i in 0..nu {
-            for (g, group) in groups.iter().enumerate() {
-                let (psi, dpsi) = group.eval(mesh_options.u_at(i));
-                for l in 0..conditions {
-                    let at = ((g * conditions + l) * nu + i) * 2;
-                    (u[at], u[at + 1]) = (psi[l] as f32, dpsi[l] as f32);
+        let groups = modes + 2;
+        let mut u = vec![0.0; bases.len() * groups * conditions * nu * 2];
+        for (p, basis) in bases.iter().enumerate() {
+            for i in 0..nu {
+                for g in 0..groups {
+                    let (psi, dpsi) = basis.eval(g, options.local_u(p, mesh_options.u_at(i)));
+                    for l in 0..conditions {
+                        let at = (((p * groups + g) * conditions + l) * nu + i) * 2;
+                        (u[at], u[at + 1]) = (psi[l] as f32, dpsi[l] as f32);
+                    }
                 }
             }
         }
@@ -165,7 +170,7 @@ impl GridPlan {
         }
         let patches = (curves - 1) / 3;
         let tables = GridTables { patches, nu, nv, modes, conditions, samples, u, v, stencil_samples, stencil_weights };
-        Ok(Self { tables, tangents: TangentPlan::of(options, curves, &ubasis), tangent_fit: CurveFit::default() })
+        Ok(Self { tables, tangents: TangentPlan::of(options, &bases), tangent_fit: CurveFit::default() })
     }
 
     pub fn tables(&self) -> &GridTables {
@@ -258,24 +263,27 @@ fn write_sources(fit: &CurveFit, out: &mut Vec<f32>) {
 }
 
 /// The checks a mesh plan makes of its chain and options, and the
-/// u-basis it plans with.
-pub(crate) fn plan_basis(
+/// u-bases of its patches.
+pub(crate) fn plan_bases(
     curves: usize,
     samples: usize,
     options: &SolverOptions,
     mesh_options: &MeshOptions,
-) -> Result<UBasis, SolveError> {
+) -> Result<Vec<UBasis>, SolveError> {
     if curves < 4 || !(curves - 1).is_multiple_of(3) {
         return Err(SolveError::CurveCount { count: curves });
     }
     if samples < 4 || !samples.is_multiple_of(2) {
         return Err(SolveError::TooFewSamples { curve: 1, found: samples });
     }
-    options.validate(samples)?;
+    let patches = (curves - 1) / 3;
+    options.validate_chain(patches, samples)?;
     mesh_options.validate()?;
-    let ubasis = UBasis::new(options.order, options.modes, options.a, options.u_knots)?;
-    ubasis.bound_overshoot((0..mesh_options.nu).map(|i| mesh_options.u_at(i)))?;
-    Ok(ubasis)
+    let bases = UBasis::chain(options, patches)?;
+    for (p, basis) in bases.iter().enumerate() {
+        basis.bound_overshoot((0..mesh_options.nu).map(|i| options.local_u(p, mesh_options.u_at(i))))?;
+    }
+    Ok(bases)
 }
 
 #[cfg(test)]
@@ -292,15 +300,15 @@ mod tests {
             let plan = GridPlan::new(10, 46, &options, &grid).unwrap();
             let t = plan.tables();
             let (groups, l) = (options.modes + 2, options.order.conditions());
-            assert_eq!(t.u.len(), groups * l * 5 * 2);
+            assert_eq!(t.u.len(), 3 * groups * l * 5 * 2);
             assert_eq!((t.v.len(), t.stencil_samples.len(), t.stencil_weights.len()), (7 * 3 * 4, 7 * 4, 7 * 8));
             assert_eq!(t.sources(), sources);
             // Patch 1's conditions: curves 3..6, then (sixth order) tangents 1 and 2.
             let want: &[usize] = if l == 6 { &[3, 4, 5, 6, 11, 12] } else { &[3, 4, 5, 6] };
             assert_eq!((0..l).map(|c| t.source(1, c)).collect::<Vec<_>>(), want);
             // Each u-function is 1 at its own knot: at u = 0 (row 0) only
-            // condition 0's value, in every group.
-            for g in 0..groups {
+            // condition 0's value, in every group of every patch.
+            for g in 0..3 * groups {
                 let at_zero: Vec<f32> = (0..l).map(|c| t.u[((g * l + c) * 5) * 2]).collect();
                 assert!(at_zero.iter().enumerate().all(|(c, &b)| (b - f32::from(c == 0)).abs() < 1e-6), "{at_zero:?}");
             }
@@ -309,11 +317,10 @@ mod tests {
 
     #[test]
     fn the_tables_curves_are_the_meshers() {
-        use crate::pde::test_curves::{every_order, smooth_chain, CurveShape};
+        use crate::pde::test_curves::every_configuration;
         use crate::pde::Mesher;
-        let curves = smooth_chain(10, 46, CurveShape::Wavy);
         let grid = MeshOptions::default().with_grid(7, 13);
-        for options in every_order() {
+        for (curves, options) in every_configuration(10) {
             let mut mesher = Mesher::new(10, 46, &options, &grid).unwrap();
             mesher.mesh(&curves).unwrap();
             let (mut want, mut got, mut table) = (Vec::new(), Vec::new(), Vec::new());

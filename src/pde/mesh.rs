@@ -19,12 +19,12 @@ use glam::{DVec3, Vec3};
 use crate::pde::basis::Cardinal;
 use crate::pde::fourier::{validate_curves, CurveFit, SeriesPlan};
 use crate::pde::gemm::Gemm;
-use crate::pde::grid::plan_basis;
+use crate::pde::grid::plan_bases;
 use crate::pde::kernels;
 use crate::pde::spline::Stencil;
 use crate::pde::surface::CURVES_PER_PATCH;
 use crate::pde::tangent::TangentPlan;
-use crate::pde::{BoundaryCurve, MeshOptions, SolveError, SolverOptions};
+use crate::pde::{BoundaryCurve, Knots, MeshOptions, SolveError, SolverOptions};
 
 /// A triangle mesh of a chain of patches, with shared rows welded.
 ///
@@ -251,13 +251,23 @@ pub struct Mesher {
     /// Columns of the products: `nv` rounded up to
     /// [`kernels::PRODUCT_COLUMNS`]; the extra columns are zero.
     width: usize,
-    /// `L_l(u_i)` and `L_l'(u_i)`, the cardinal polynomials of mode 0.
+    /// How many patches' u-functions the tables below hold, one after
+    /// another: 1 where every patch has the same ([`Knots::Shared`]),
+    /// else P.
+    u_tables: usize,
+    /// `L_l(u_i)` and `L_l'(u_i)`, the cardinal polynomials of mode 0, at
+    /// `[t nu + i]` for table t.
     lagrange: Vec<(Cardinal, Cardinal)>,
     /// The modes' cardinal functions, column by column: `B_{ln}(u_i)` at
-    /// `[(l N + n − 1) rows + i]`.
+    /// `[t L N rows + (l N + n − 1) rows + i]`.
     modes_basis: Vec<f64>,
     /// `B'_{ln}(u_i)`, laid out as `modes_basis`.
     modes_dbasis: Vec<f64>,
+    /// The remainder's cardinal functions `R_l(u_i)` and their slopes, at
+    /// `[t L rows + l rows + i]`: `lhs`'s fixed columns, which a patch of
+    /// its own table writes there before its products.
+    remainder: Vec<f64>,
+    dremainder: Vec<f64>,
     stencils: Vec<Stencil>,
     /// The fit being meshed.
     fit: CurveFit,
@@ -323,38 +333,45 @@ impl Mesher {
         options: &SolverOptions,
         mesh_options: &MeshOptions,
     ) -> Result<Self, SolveError> {
-        let ubasis = plan_basis(curves, samples, options, mesh_options)?;
+        let bases = plan_bases(curves, samples, options, mesh_options)?;
         let (nu, nv, modes) = (mesh_options.nu, mesh_options.nv, options.modes);
         let conditions = options.order.conditions();
         let patches = (curves - 1) / 3;
         let (rows, width) = (nu.next_multiple_of(kernels::PRODUCT_ROWS), nv.next_multiple_of(kernels::PRODUCT_COLUMNS));
         let k = 2 * modes + conditions;
-        let tangents = TangentPlan::of(options, curves, &ubasis);
-        let mut lagrange = Vec::with_capacity(nu);
-        let (mut modes_basis, mut modes_dbasis) =
-            (vec![0.0; conditions * modes * rows], vec![0.0; conditions * modes * rows]);
-        let (mut lhs, mut dlhs) = (vec![0.0; rows * k], vec![0.0; rows * k]);
-        for i in 0..nu {
-            let u = mesh_options.u_at(i);
-            lagrange.push(ubasis.group(0).eval(u));
-            for (g, group) in ubasis.groups()[1..].iter().enumerate() {
-                let (psi, dpsi) = group.eval(u);
-                for l in 0..conditions {
-                    if g < modes {
-                        modes_basis[(l * modes + g) * rows + i] = psi[l];
-                        modes_dbasis[(l * modes + g) * rows + i] = dpsi[l];
-                    } else {
-                        lhs[(2 * modes + l) * rows + i] = psi[l];
-                        dlhs[(2 * modes + l) * rows + i] = dpsi[l];
+        let tangents = TangentPlan::of(options, &bases);
+        let u_tables = if options.knots == Knots::Shared { 1 } else { patches };
+        let mut lagrange = Vec::with_capacity(u_tables * nu);
+        let per_table = conditions * modes * rows;
+        let (mut modes_basis, mut modes_dbasis) = (vec![0.0; u_tables * per_table], vec![0.0; u_tables * per_table]);
+        let (mut remainder, mut dremainder) =
+            (vec![0.0; u_tables * conditions * rows], vec![0.0; u_tables * conditions * rows]);
+        for (t, basis) in bases.iter().take(u_tables).enumerate() {
+            for i in 0..nu {
+                let u = options.local_u(t, mesh_options.u_at(i));
+                lagrange.push(basis.eval(0, u));
+                for g in 0..=modes {
+                    let (psi, dpsi) = basis.eval(g + 1, u);
+                    for l in 0..conditions {
+                        if g < modes {
+                            let at = t * per_table + (l * modes + g) * rows + i;
+                            (modes_basis[at], modes_dbasis[at]) = (psi[l], dpsi[l]);
+                        } else {
+                            let at = (t * conditions + l) * rows + i;
+                            (remainder[at], dremainder[at]) = (psi[l], dpsi[l]);
+                        }
                     }
                 }
             }
         }
+        let (mut lhs, mut dlhs) = (vec![0.0; rows * k], vec![0.0; rows * k]);
+        lhs[2 * modes * rows..].copy_from_slice(&remainder[..conditions * rows]);
+        dlhs[2 * modes * rows..].copy_from_slice(&dremainder[..conditions * rows]);
         if modes_basis
             .iter()
             .chain(&modes_dbasis)
-            .chain(&lhs)
-            .chain(&dlhs)
+            .chain(&remainder)
+            .chain(&dremainder)
             .any(|b| !b.is_finite() || b.abs() > f32::MAX as f64)
         {
             return Err(SolveError::BasisOverflow { rate: options.w() });
@@ -387,9 +404,12 @@ impl Mesher {
             tangents,
             rows,
             width,
+            u_tables,
             lagrange,
             modes_basis,
             modes_dbasis,
+            remainder,
+            dremainder,
             stencils,
             fit: CurveFit::default(),
             residual: vec![0.0; nv * 3 * curves],
@@ -588,6 +608,22 @@ impl Mesher {
                 (&self.tangent_fit, p + l - CURVES_PER_PATCH, &self.tangent_residual, &self.tangent_dresidual)
             }
         };
+        let table = p.min(self.u_tables - 1);
+        if self.u_tables > 1 {
+            // This patch's remainder columns, into every coordinate's factors.
+            let span = self.conditions * rows;
+            let (value, slope) = (&self.remainder[table * span..][..span], &self.dremainder[table * span..][..span]);
+            for axis in 0..3 {
+                let at = axis * left + 2 * modes * rows..axis * left + left;
+                self.lhs[at.clone()].copy_from_slice(value);
+                self.dlhs[at.clone()].copy_from_slice(slope);
+                for ((v32, s32), (v, s)) in
+                    self.lhs32[at.clone()].iter_mut().zip(&mut self.dlhs32[at]).zip(value.iter().zip(slope))
+                {
+                    (*v32, *s32) = (*v as f32, *s as f32);
+                }
+            }
+        }
         let coefficients = &mut self.coefficients;
         let per_axis = 2 * modes * self.conditions;
         for l in 0..self.conditions {
@@ -609,10 +645,11 @@ impl Mesher {
                 }
             }
         }
+        let per_table = self.conditions * modes * rows;
         kernels::coefficient_columns(
             &self.coefficients,
-            &self.modes_basis,
-            &self.modes_dbasis,
+            &self.modes_basis[table * per_table..][..per_table],
+            &self.modes_dbasis[table * per_table..][..per_table],
             (modes, rows, left),
             &mut self.lhs,
             &mut self.dlhs,
@@ -648,7 +685,7 @@ impl Mesher {
             _ => DVec3::ZERO,
         });
         let mode0_at = |i: usize| {
-            let (lagrange, dlagrange) = self.lagrange[i];
+            let (lagrange, dlagrange) = self.lagrange[p.min(self.u_tables - 1) * nu + i];
             let conditions = 0..self.conditions;
             let mode0 = conditions.clone().fold(DVec3::ZERO, |s, l| s + means[l] * lagrange[l]);
             (mode0, conditions.fold(DVec3::ZERO, |s, l| s + means[l] * dlagrange[l]).as_vec3().to_array())
@@ -741,7 +778,7 @@ mod tests {
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     use super::*;
-    use crate::pde::test_curves::{every_order, smooth_chain, CurveShape};
+    use crate::pde::test_curves::{every_configuration, smooth_chain, CurveShape};
     use crate::pde::{Order, Surface, Tangents};
 
     fn mesh_of(curves: &[BoundaryCurve], mesh_options: &MeshOptions) -> (Mesh, Surface) {
@@ -759,15 +796,15 @@ mod tests {
 
     #[test]
     fn the_grid_products_match_point_evaluation() {
-        let curves = smooth_chain(28, 46, CurveShape::Wavy);
         let mo = MeshOptions::default().with_grid(13, 17);
-        for options in every_order() {
+        for (curves, options) in every_configuration(28) {
             let (mesh, surface) = mesh_with(&curves, &options, &mo);
             assert_eq!(mesh.positions().len(), (9 * 12 + 1) * 17);
             for p in 0..9 {
                 for i in 0..13 {
                     for j in 0..17 {
-                        let point = surface.eval(p, mo.u_at(i), mo.v_at(j));
+                        // Row i is even in the patch's chart.
+                        let point = surface.eval(p, options.local_u(p, mo.u_at(i)), mo.v_at(j));
                         let got = mesh.positions()[mesh.vertex(p, i, j)];
                         let want = point.position.as_vec3().to_array();
                         let err = (0..3).map(|a| (got[a] - want[a]).abs()).fold(0.0, f32::max);
@@ -809,8 +846,8 @@ mod tests {
 
     #[test]
     fn curve_points_are_the_surface_at_each_curves_knot() {
-        let curves = smooth_chain(28, 46, CurveShape::Wavy);
-        let options = SolverOptions::default();
+        let curves = smooth_chain(28, 46, CurveShape::Uneven);
+        let options = SolverOptions::default().with_knots(Knots::chord(&curves));
         let mo = MeshOptions::default().with_grid(13, 17);
         let mut mesher = Mesher::new(28, 46, &options, &mo).unwrap();
         let mut points = Vec::new();
@@ -825,23 +862,25 @@ mod tests {
             // for a shared curve: the same point).
             let (p, l) = if c == 27 { (8, 3) } else { (c / 3, c % 3) };
             for j in 0..17 {
-                let want = surface.eval(p, options.u_knots[l], mo.v_at(j)).position.as_vec3();
+                let want = surface.eval(p, options.patch_knots(p)[l], mo.v_at(j)).position.as_vec3();
                 let got = Vec3::from(points[c * 17 + j]);
                 assert!((got - want).abs().max_element() < 1e-5, "curve {c}, v_{j}: {got} vs {want}");
             }
         }
-        // The knots at patch joins are rows of the mesh (to rounding).
+        // Every curve is a row of the mesh (to rounding): the rows are even
+        // in the chart, which puts the curves at the thirds.
         for j in 0..17 {
-            let row = Vec3::from(mesh.positions()[mesh.vertex(1, 0, j)]);
-            assert!((Vec3::from(points[3 * 17 + j]) - row).abs().max_element() < 1e-5);
+            for (c, p, i) in [(3, 1, 0), (4, 1, 4), (5, 1, 8)] {
+                let row = Vec3::from(mesh.positions()[mesh.vertex(p, i, j)]);
+                assert!((Vec3::from(points[c * 17 + j]) - row).abs().max_element() < 1e-5, "curve {c}");
+            }
         }
     }
 
     #[test]
     fn normals_are_unit_and_continuous_across_joins() {
-        let curves = smooth_chain(28, 46, CurveShape::Wavy);
         let mo = MeshOptions::default();
-        for options in every_order() {
+        for (curves, options) in every_configuration(28) {
             let (mesh, surface) = mesh_with(&curves, &options, &mo);
             for n in mesh.normals() {
                 let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();

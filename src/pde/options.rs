@@ -188,6 +188,64 @@ pub struct SolverOptions {
     /// so that neighbouring patches meet on their shared curve; the inner two
     /// must lie strictly between, in order.
     pub u_knots: [f64; 4],
+    /// Whether every patch meets its curves at `u_knots` and shares `X_u`
+    /// with its neighbours ([`Knots::Shared`], the default), or each patch
+    /// has knots and a length of its own ([`Knots::PerPatch`]).
+    pub knots: Knots,
+}
+
+/// Where each patch of a chain meets its four curves, and how much of the
+/// chain's parameter it spans (conventions §3: the project's to choose per
+/// patch, fixed per model).
+///
+/// The chain's parameter t runs through the patches, patch p from
+/// `t_p = Σ_{q<p} L_q` to `t_p + L_p`, with its curves at
+/// `t_p + L_p k_{p,l}`; a patch's own parameter is `u = (t − t_p) / L_p`.
+/// At sixth order the tangent `T = X_t` of each shared curve is estimated
+/// in t, and each patch takes it as `X_u = L_p T`: the two patches' `X_u`
+/// point the same way at a join with lengths in the ratio of theirs (G1).
+/// Both stay fixed as the curves move, so the surface stays linear in them.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum Knots {
+    /// Every patch at the options' `u_knots`, one unit of t long: the
+    /// patches share `X_u` (C1 in t). The paper's configuration.
+    #[default]
+    Shared,
+    /// Patch p at `knots[p]`, `lengths[p]` long.
+    PerPatch { knots: Vec<[f64; 4]>, lengths: Vec<f64> },
+}
+
+impl Knots {
+    /// The knots of a chain by its chord lengths: the length between
+    /// neighbouring curves is the mean distance between their samples
+    /// (each at least a thousandth of the chain's mean, so that curves that
+    /// touch still get distinct knots); patch p's knots are its curves'
+    /// cumulative lengths over its own, and its length is its own over the
+    /// patches' mean (so that t has the size of the patches' count).
+    /// For `3 P + 1` curves of equal sample counts (see
+    /// [`validate_curves`](crate::pde::validate_curves)).
+    pub fn chord(curves: &[crate::pde::BoundaryCurve]) -> Knots {
+        Knots::by_chords(curves, 1.0)
+    }
+
+    /// As [`Knots::chord`], with each gap raised to the power `exponent`
+    /// first: 1 the chord lengths, ½ the centripetal parameter of spline
+    /// interpolation, 0 even (the thirds, every patch one long).
+    pub fn by_chords(curves: &[crate::pde::BoundaryCurve], exponent: f64) -> Knots {
+        let gaps: Vec<f64> = curves
+            .windows(2)
+            .map(|w| {
+                let (a, b) = (w[0].samples(), w[1].samples());
+                a.iter().zip(b).map(|(a, b)| (*b - *a).length()).sum::<f64>() / a.len().max(1) as f64
+            })
+            .collect();
+        let mean = gaps.iter().sum::<f64>() / gaps.len().max(1) as f64;
+        let gaps: Vec<f64> = gaps.iter().map(|g| g.max(1e-3 * mean).powf(exponent)).collect();
+        let totals: Vec<f64> = gaps.chunks_exact(3).map(|g| g.iter().sum()).collect();
+        let patch_mean = totals.iter().sum::<f64>() / totals.len().max(1) as f64;
+        let knots = gaps.chunks_exact(3).zip(&totals).map(|(g, t)| [0.0, g[0] / t, (g[0] + g[1]) / t, 1.0]).collect();
+        Knots::PerPatch { knots, lengths: totals.iter().map(|t| t / patch_mean).collect() }
+    }
 }
 
 impl Default for SolverOptions {
@@ -198,6 +256,7 @@ impl Default for SolverOptions {
             modes: DEFAULT_MODES,
             a: DEFAULT_A,
             u_knots: DEFAULT_U_KNOTS,
+            knots: Knots::Shared,
         }
     }
 }
@@ -240,6 +299,49 @@ impl SolverOptions {
         self
     }
 
+    /// These options with each patch's knots and length `knots`.
+    pub fn with_knots(mut self, knots: Knots) -> Self {
+        self.knots = knots;
+        self
+    }
+
+    /// Patch p's knots, `[0, u1, u2, 1]`.
+    pub fn patch_knots(&self, p: usize) -> [f64; 4] {
+        match &self.knots {
+            Knots::Shared => self.u_knots,
+            Knots::PerPatch { knots, .. } => knots[p],
+        }
+    }
+
+    /// Patch p's length `L_p` in the chain's parameter.
+    pub fn patch_length(&self, p: usize) -> f64 {
+        match &self.knots {
+            Knots::Shared => 1.0,
+            Knots::PerPatch { lengths, .. } => lengths[p],
+        }
+    }
+
+    /// Patch p's own u at its chart's `chart_u`: the map, linear between
+    /// knots, that takes the options' `u_knots` to the patch's knots. A
+    /// mesh's rows and texture coordinates are even in the chart (so the
+    /// texture and every feature placed in (U, V) keep their places on the
+    /// curves whatever the knots); the PDE is solved in u. The identity at
+    /// [`Knots::Shared`].
+    pub fn local_u(&self, p: usize, chart_u: f64) -> f64 {
+        match &self.knots {
+            Knots::Shared => chart_u,
+            Knots::PerPatch { knots, .. } => piecewise(&self.u_knots, &knots[p], chart_u),
+        }
+    }
+
+    /// The chart's u of patch p's own `u`: [`SolverOptions::local_u`]'s inverse.
+    pub fn chart_u(&self, p: usize, u: f64) -> f64 {
+        match &self.knots {
+            Knots::Shared => u,
+            Knots::PerPatch { knots, .. } => piecewise(&knots[p], &self.u_knots, u),
+        }
+    }
+
     /// The decay rate of the remainder term, `w = a (N + 1)` (below eq. 6).
     pub fn w(&self) -> f64 {
         self.a * (self.modes as f64 + 1.0)
@@ -254,13 +356,46 @@ impl SolverOptions {
         if !(self.a.is_finite() && self.a > 0.0) {
             return Err(SolveError::InvalidA { a: self.a });
         }
-        let k = self.u_knots;
-        let ordered = k.iter().all(|x| x.is_finite()) && k[0] < k[1] && k[1] < k[2] && k[2] < k[3];
-        if !(ordered && k[0] == 0.0 && k[3] == 1.0) {
-            return Err(SolveError::InvalidUKnots { u_knots: k });
+        if !valid_knots(self.u_knots) {
+            return Err(SolveError::InvalidUKnots { u_knots: self.u_knots });
+        }
+        if let Knots::PerPatch { knots, lengths } = &self.knots {
+            for (p, (&k, &length)) in knots.iter().zip(lengths).enumerate() {
+                if !valid_knots(k) || !(length.is_finite() && length > 0.0) {
+                    return Err(SolveError::InvalidPatchKnots { patch: p + 1, u_knots: k, length });
+                }
+            }
         }
         Ok(())
     }
+
+    /// Checks the options for a chain of `patches` patches of curves of
+    /// `samples` samples each.
+    pub fn validate_chain(&self, patches: usize, samples: usize) -> Result<(), SolveError> {
+        self.validate(samples)?;
+        match &self.knots {
+            Knots::PerPatch { knots, lengths } if knots.len() != patches || lengths.len() != patches => {
+                Err(SolveError::PatchKnotsCount { knots: knots.len(), lengths: lengths.len(), patches })
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
+/// `[0, u1, u2, 1]` with `0 < u1 < u2 < 1`.
+fn valid_knots(k: [f64; 4]) -> bool {
+    let ordered = k.iter().all(|x| x.is_finite()) && k[0] < k[1] && k[1] < k[2] && k[2] < k[3];
+    ordered && k[0] == 0.0 && k[3] == 1.0
+}
+
+/// x mapped by the function, linear between knots, that takes `from[l]` to
+/// `to[l]` (both valid knots); exact at the knots.
+fn piecewise(from: &[f64; 4], to: &[f64; 4], x: f64) -> f64 {
+    if let Some(k) = from.iter().position(|&f| f == x) {
+        return to[k];
+    }
+    let l = (1..3).take_while(|&l| x >= from[l]).count();
+    to[l] + (x - from[l]) * (to[l + 1] - to[l]) / (from[l + 1] - from[l])
 }
 
 /// Options of the mesh drawn on a solved surface (conventions §3, "Mesh").
@@ -380,6 +515,22 @@ mod tests {
                 "knots {k:?}"
             );
         }
+        let bad = |knots: [f64; 4], length: f64| Knots::PerPatch {
+            knots: vec![DEFAULT_U_KNOTS, knots],
+            lengths: vec![1.0, length],
+        };
+        for (k, length) in [([0.0, 0.5, 0.4, 1.0], 1.0), (DEFAULT_U_KNOTS, 0.0), (DEFAULT_U_KNOTS, f64::NAN)] {
+            assert!(
+                matches!(
+                    o.clone().with_knots(bad(k, length)).validate(46),
+                    Err(SolveError::InvalidPatchKnots { patch: 2, .. })
+                ),
+                "knots {k:?}, length {length}"
+            );
+        }
+        let two = o.clone().with_knots(bad([0.0, 0.1, 0.35, 1.0], 1.6));
+        assert!(two.validate_chain(2, 46).is_ok());
+        assert_eq!(two.validate_chain(3, 46), Err(SolveError::PatchKnotsCount { knots: 2, lengths: 2, patches: 3 }));
         let m = MeshOptions::default();
         for (nu, nv) in [(1, 41), (31, 0), (MAX_GRID + 1, 2), (MAX_GRID, MAX_GRID), (513, 512)] {
             assert!(matches!(m.clone().with_grid(nu, nv).validate(), Err(SolveError::InvalidGrid { .. })));
@@ -387,6 +538,25 @@ mod tests {
         for r in [[1.0, 1.0], [0.0, 7.0], [f64::NAN, 1.0], [2.0, 1.0]] {
             assert!(matches!(m.clone().with_v_range(r).validate(), Err(SolveError::InvalidVRange { .. })));
         }
+    }
+
+    #[test]
+    fn the_chart_takes_the_thirds_to_each_patchs_knots() {
+        let o = SolverOptions::default().with_knots(Knots::PerPatch {
+            knots: vec![DEFAULT_U_KNOTS, [0.0, 0.1, 0.35, 1.0]],
+            lengths: vec![1.0, 1.6],
+        });
+        for (chart, want) in
+            [(0.0, 0.0), (1.0 / 3.0, 0.1), (0.5, 0.225), (2.0 / 3.0, 0.35), (5.0 / 6.0, 0.675), (1.0, 1.0)]
+        {
+            let u = o.local_u(1, chart);
+            assert!((u - want).abs() < 1e-15, "chart {chart}: u {u}, not {want}");
+            assert!((o.chart_u(1, u) - chart).abs() < 1e-15);
+        }
+        assert_eq!((o.local_u(1, 1.0 / 3.0), o.local_u(1, 1.0)), (0.1, 1.0), "exact at the knots");
+        assert_eq!((o.local_u(0, 0.3), o.patch_length(1), o.patch_knots(1)[2]), (0.3, 1.6, 0.35));
+        let shared = SolverOptions::default().with_u_knots([0.0, 0.2, 0.5, 1.0]);
+        assert_eq!((shared.local_u(4, 0.3), shared.chart_u(4, 0.3), shared.patch_length(4)), (0.3, 0.3, 1.0));
     }
 
     #[test]

@@ -76,7 +76,8 @@ pub struct PatchCoefficients {
 pub struct Surface {
     options: SolverOptions,
     samples: usize,
-    basis: UBasis,
+    /// Each patch's u-functions, on its knots.
+    bases: Vec<UBasis>,
     series: Vec<CurveSeries>,
     /// At sixth order, the tangent on curve 3q (q = 0..P), as a series with
     /// its residual; empty at fourth order.
@@ -89,12 +90,15 @@ impl Surface {
     /// are refused as a mesher refuses them).
     pub fn new(curves: &[BoundaryCurve], options: &SolverOptions) -> Result<Self, SolveError> {
         let samples = validate_curves(curves)?;
-        options.validate(samples)?;
-        let basis = UBasis::new(options.order, options.modes, options.a, options.u_knots)?;
-        basis.bound_overshoot((0..=OVERSHOOT_STEPS).map(|i| i as f64 / OVERSHOOT_STEPS as f64))?;
+        let patches = (curves.len() - 1) / 3;
+        options.validate_chain(patches, samples)?;
+        let bases = UBasis::chain(options, patches)?;
+        for basis in &bases {
+            basis.bound_overshoot((0..=OVERSHOOT_STEPS).map(|i| i as f64 / OVERSHOOT_STEPS as f64))?;
+        }
         let fit = SeriesPlan::new(samples, options.modes).fit(curves);
         let series = (0..curves.len()).map(|c| fit.series(c)).collect();
-        let tangents = match TangentPlan::of(options, curves.len(), &basis) {
+        let tangents = match TangentPlan::of(options, &bases) {
             None => Vec::new(),
             Some(plan) => {
                 let mut tangents = CurveFit::default();
@@ -102,7 +106,7 @@ impl Surface {
                 (0..plan.count()).map(|q| tangents.series(q)).collect()
             }
         };
-        Ok(Self { options: options.clone(), samples, basis, series, tangents })
+        Ok(Self { options: options.clone(), samples, bases, series, tangents })
     }
 
     pub fn options(&self) -> &SolverOptions {
@@ -119,13 +123,17 @@ impl Surface {
         self.samples
     }
 
-    /// At sixth order, the tangent `X_u` on curve 3q (q = 0..P) as a series
-    /// with its residual; `None` at fourth order or past the chain.
+    /// At sixth order, the tangent on curve 3q (q = 0..P) as a series with
+    /// its residual: `X_t` in the chain's parameter, which patch p takes
+    /// as `X_u = L_p X_t` (at [`Knots::Shared`](crate::pde::Knots), `L_p = 1`);
+    /// `None` at fourth order or past the chain.
     pub fn tangent(&self, q: usize) -> Option<&CurveSeries> {
         self.tangents.get(q)
     }
 
-    /// `X(u, v)` of patch `patch` (from 0) with its exact partial derivatives.
+    /// `X(u, v)` of patch `patch` (from 0) with its exact partial derivatives,
+    /// at the patch's own u (its curves at its knots; a mesh's chart is
+    /// [`SolverOptions::local_u`]).
     ///
     /// Writing each u-function in the cardinal basis of its group (see
     /// [`basis`](crate::pde::basis)), eq. 2 becomes
@@ -142,8 +150,9 @@ impl Surface {
         assert!(patch < self.patch_count(), "patch {patch} of {}", self.patch_count());
         let stencil = Stencil::at(v, self.samples);
         let mut point = SurfacePoint { position: DVec3::ZERO, du: DVec3::ZERO, dv: DVec3::ZERO };
-        for (g, group) in self.basis.groups().iter().enumerate() {
-            let (psi, dpsi) = group.eval(u);
+        let basis = &self.bases[patch];
+        for g in 0..basis.group_count() {
+            let (psi, dpsi) = basis.eval(g, u);
             for l in 0..self.options.order.conditions() {
                 let (h, hv) = self.v_term(self.condition(patch, l), g, v, &stencil);
                 point.position += h * psi[l];
@@ -190,10 +199,14 @@ impl Surface {
     pub fn coefficients(&self, patch: usize) -> PatchCoefficients {
         assert!(patch < self.patch_count(), "patch {patch} of {}", self.patch_count());
         let conditions = self.options.order.conditions();
+        // The tangent conditions are X_u = L T: the chain's tangents times
+        // the patch's length.
+        let length = self.bases[patch].length();
         let values = |f: &dyn Fn(&CurveSeries) -> DVec3| -> Vec<DVec3> {
-            (0..conditions).map(|l| f(self.condition(patch, l))).collect()
+            let scale = |l: usize| if l < CURVES_PER_PATCH { 1.0 } else { length };
+            (0..conditions).map(|l| f(self.condition(patch, l)) * scale(l)).collect()
         };
-        let groups = self.basis.groups();
+        let groups = self.bases[patch].groups();
         let modes = self.options.modes;
         let a0 = groups[0].coefficients(&values(&|s| s.mean));
         let a = (1..=modes).map(|n| groups[n].coefficients(&values(&|s| s.cos[n - 1]))).collect();
@@ -221,8 +234,8 @@ mod tests {
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     use super::*;
-    use crate::pde::test_curves::{every_order, smooth_chain, CurveShape};
-    use crate::pde::{Order, Tangents};
+    use crate::pde::test_curves::{every_configuration, every_order, smooth_chain, CurveShape};
+    use crate::pde::{Knots, Order, Tangents};
 
     #[test]
     fn with_c2_tangents_the_second_u_derivative_agrees_across_every_join() {
@@ -249,11 +262,11 @@ mod tests {
 
     #[test]
     fn meets_every_sample_of_every_curve() {
-        let curves = smooth_chain(28, 46, CurveShape::Wavy);
-        for options in every_order() {
+        for (curves, options) in every_configuration(28) {
             let s = Surface::new(&curves, &options).unwrap();
             for (c, curve) in curves.iter().enumerate() {
-                let (patch, u) = if c == 27 { (8, 1.0) } else { (c / 3, (c % 3) as f64 / 3.0) };
+                let (patch, l) = if c == 27 { (8, 3) } else { (c / 3, c % 3) };
+                let u = options.patch_knots(patch)[l];
                 for (m, &p) in curve.samples().iter().enumerate() {
                     let got = s.eval(patch, u, s.sample_parameter(m)).position;
                     assert!((got - p).length() < 1e-12, "{options:?} curve {} sample {m}: {got} vs {p}", c + 1);
@@ -304,8 +317,7 @@ mod tests {
 
     #[test]
     fn partial_derivatives_match_finite_differences() {
-        let curves = smooth_chain(28, 46, CurveShape::Wavy);
-        for options in every_order() {
+        for (curves, options) in every_configuration(28) {
             let s = Surface::new(&curves, &options).unwrap();
             let h = 1e-6;
             for patch in [0, 4, 8] {
@@ -323,8 +335,7 @@ mod tests {
 
     #[test]
     fn neighbouring_patches_agree_on_their_shared_curve() {
-        let curves = smooth_chain(28, 46, CurveShape::Wavy);
-        for options in every_order() {
+        for (curves, options) in every_configuration(28) {
             let s = Surface::new(&curves, &options).unwrap();
             for p in 0..8 {
                 for k in 0..=60 {
@@ -344,8 +355,8 @@ mod tests {
         let (paper, sixth) =
             (SolverOptions::paper(), SolverOptions::paper().with_order(Order::Sixth).with_tangents(Tangents::Central));
         let (four, six) = (Surface::new(&curves, &paper).unwrap(), Surface::new(&curves, &sixth).unwrap());
-        let basis = UBasis::new(Order::Sixth, sixth.modes, sixth.a, sixth.u_knots).unwrap();
-        let plan = TangentPlan::new(sixth.tangents, 28, sixth.u_knots, &basis);
+        let bases = UBasis::chain(&sixth, 9).unwrap();
+        let plan = TangentPlan::new(sixth.tangents, &bases);
         let mut worst_four = 0.0f64;
         for p in 0..8 {
             for k in 0..=60 {
@@ -411,12 +422,85 @@ mod tests {
         let curves = smooth_chain(10, 46, CurveShape::Wavy);
         let offset = DVec3::new(3.0, -7.5, 0.25);
         let moved: Vec<_> = curves.iter().map(|c| c.translated(offset)).collect();
-        for options in every_order() {
+        let chord = SolverOptions::default().with_knots(Knots::chord(&smooth_chain(10, 46, CurveShape::Uneven)));
+        for options in every_order().into_iter().chain([chord]) {
             let (a, b) = (Surface::new(&curves, &options).unwrap(), Surface::new(&moved, &options).unwrap());
             for (p, u, v) in [(0, 0.2, 0.4), (1, 0.6, 2.0), (2, 0.95, 5.0)] {
                 let (pa, pb) = (a.eval(p, u, v), b.eval(p, u, v));
                 assert!((pb.position - pa.position - offset).length() < 1e-12);
                 assert!((pb.du - pa.du).length() < 1e-11 && (pb.dv - pa.dv).length() < 1e-11);
+            }
+        }
+    }
+
+    /// Circles of radius 2 at the heights `ys`.
+    fn rings(ys: &[f64]) -> Vec<BoundaryCurve> {
+        let ring =
+            |y: f64| (0..46).map(|m| sample_parameter(m, 46)).map(move |v| DVec3::new(2.0 * v.cos(), y, 2.0 * v.sin()));
+        ys.iter().map(|&y| BoundaryCurve::new(ring(y).collect())).collect()
+    }
+
+    #[test]
+    fn chord_knots_are_the_curves_cumulative_gaps() {
+        // Gaps 1, 2, 3 | 1, 0.5, 2: patches 6 and 3.5 long, 4.75 on average.
+        let Knots::PerPatch { knots, lengths } = Knots::chord(&rings(&[0.0, 1.0, 3.0, 6.0, 7.0, 7.5, 9.5])) else {
+            panic!("chord knots are per patch");
+        };
+        let close = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(a, b)| (a - b).abs() < 1e-12);
+        assert!(close(&knots[0], &[0.0, 1.0 / 6.0, 0.5, 1.0]) && close(&knots[1], &[0.0, 1.0 / 3.5, 1.5 / 3.5, 1.0]));
+        assert!(close(&lengths, &[6.0 / 4.75, 3.5 / 4.75]), "{lengths:?}");
+        // Curves that touch still get distinct knots.
+        let Knots::PerPatch { knots, .. } = Knots::chord(&rings(&[0.0, 1.0, 1.0, 2.0])) else { unreachable!() };
+        assert!(knots[0][1] < knots[0][2], "{knots:?}");
+        // A ring of rings evenly apart: the height is the chain's parameter
+        // times the patches' mean length, so linear in each patch's u.
+        let ys = [0.0, 1.0, 3.0, 6.0, 7.0, 7.5, 9.5];
+        let options = SolverOptions::default().with_knots(Knots::chord(&rings(&ys)));
+        let s = Surface::new(&rings(&ys), &options).unwrap();
+        for (p, u, want) in [(0, 0.25, 1.5), (1, 0.5, 7.75), (1, 0.9, 9.15)] {
+            let y = s.eval(p, u, 1.0).position.y;
+            assert!((y - want).abs() < 1e-9, "p{p} u {u}: height {y}, not {want}");
+        }
+    }
+
+    #[test]
+    fn with_knots_of_their_own_the_patches_join_with_one_normal() {
+        let curves = smooth_chain(28, 46, CurveShape::Uneven);
+        let options = SolverOptions::default().with_knots(Knots::chord(&curves));
+        let Knots::PerPatch { knots, lengths } = &options.knots else { unreachable!() };
+        // Not the thirds: the test means something.
+        let off = knots.iter().flat_map(|k| [(k[1] - 1.0 / 3.0).abs(), (k[2] - 2.0 / 3.0).abs()]).fold(0.0, f64::max);
+        assert!(off > 0.1 && lengths.iter().any(|l| (l - 1.0).abs() > 0.1), "{knots:?} {lengths:?}");
+        let h = 1e-5;
+        for tangents in [Tangents::C2, Tangents::Central, Tangents::Spline] {
+            let s = Surface::new(&curves, &options.clone().with_tangents(tangents)).unwrap();
+            let (mut worst_angle, mut worst_xtt) = (0.0f64, 0.0f64);
+            for p in 0..8 {
+                for k in 0..=60 {
+                    let v = std::f64::consts::TAU * k as f64 / 60.0;
+                    let (a, b) = (s.eval(p, 1.0, v), s.eval(p + 1, 0.0, v));
+                    assert!((a.position - b.position).length() < 1e-12, "join {p}/{} at v {v}", p + 1);
+                    // X_u = L X_t on both sides: parallel, in the ratio of the lengths.
+                    let (ta, tb) = (a.du / lengths[p], b.du / lengths[p + 1]);
+                    assert!(
+                        (ta - tb).length() < 1e-12 * (1.0 + ta.length()),
+                        "{tangents:?} X_t at join {p}: {ta} vs {tb}"
+                    );
+                    // (atan2 of the cross and dot products: acos of the dot
+                    // product cannot resolve angles below about 2e-8.)
+                    let (na, nb) = (a.normal(), b.normal());
+                    worst_angle = worst_angle.max(na.cross(nb).length().atan2(na.dot(nb)));
+                    // X_tt = X_uu / L² from one-sided differences.
+                    let below = (s.eval(p, 1.0, v).du - s.eval(p, 1.0 - h, v).du) / h / (lengths[p] * lengths[p]);
+                    let above =
+                        (s.eval(p + 1, h, v).du - s.eval(p + 1, 0.0, v).du) / h / (lengths[p + 1] * lengths[p + 1]);
+                    worst_xtt = worst_xtt.max((below - above).length() / (1.0 + above.length()));
+                }
+            }
+            assert!(worst_angle < 1e-9, "{tangents:?}: the normals at the joins differ by {worst_angle} rad");
+            match tangents {
+                Tangents::C2 => assert!(worst_xtt < 1e-3, "C2: X_tt differs by {worst_xtt}"),
+                _ => assert!(worst_xtt > 1e-2, "{tangents:?}: X_tt agrees ({worst_xtt}): the test cannot tell"),
             }
         }
     }

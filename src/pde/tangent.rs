@@ -17,7 +17,7 @@
 //! ([`TangentPlan::fit_into`]) and never from samples, and a blend of fits
 //! carries its tangents with it.
 
-use crate::pde::basis::{Group, UBasis};
+use crate::pde::basis::UBasis;
 use crate::pde::{Combination, CurveFit, Order, SolverOptions, Tangents};
 
 /// Weights below this fraction of a row's largest are dropped: the
@@ -42,12 +42,14 @@ pub struct TangentPlan {
 }
 
 impl TangentPlan {
-    /// Plans the tangents of a chain of `curves` curves (`3 P + 1`, checked
-    /// by the caller) met at the (validated) u-knots by the sixth-order
-    /// `basis`.
-    pub fn new(scheme: Tangents, curves: usize, knots: [f64; 4], basis: &UBasis) -> Self {
-        // The chain's parameter: curve 3p + l at p + u_l.
-        let t: Vec<f64> = (0..curves).map(|c| (c / 3) as f64 + knots[c % 3]).collect();
+    /// Plans the tangents of the chain whose patches have the sixth-order
+    /// `bases` (one per patch, on its knots and with its length: curve
+    /// `3p + l` at `t_p + L_p k_{p,l}` of the chain's parameter t, see
+    /// [`Knots`](crate::pde::Knots)). The tangents are `X_t`; patch p takes
+    /// them as `X_u = L_p X_t` (its bases' ψ_4 and ψ_5 carry `L_p`).
+    pub fn new(scheme: Tangents, bases: &[UBasis]) -> Self {
+        let curves = 3 * bases.len() + 1;
+        let t = chain_parameter(bases);
         let central: TangentRows = (0..curves)
             .step_by(3)
             .map(|c| {
@@ -62,18 +64,18 @@ impl TangentPlan {
                 let slopes = SplineSlopes::new(&t);
                 vec![(0..curves).step_by(3).map(|c| slopes.row(c)).collect()]
             }
-            Tangents::C2 => basis.groups().iter().map(|g| c2_rows(g, curves, &central)).collect(),
+            Tangents::C2 => (0..bases[0].group_count()).map(|g| c2_rows(g, bases, &central)).collect(),
         };
         let combination = Combination::new(curves, &groups);
         Self { scheme, groups, combination }
     }
 
-    /// The plan `options` ask for, for a chain of `curves` curves: none at
-    /// fourth order, whose patches take no tangents.
-    pub fn of(options: &SolverOptions, curves: usize, basis: &UBasis) -> Option<Self> {
+    /// The plan `options` ask for, for a chain whose patches have `bases`:
+    /// none at fourth order, whose patches take no tangents.
+    pub fn of(options: &SolverOptions, bases: &[UBasis]) -> Option<Self> {
         match options.order {
             Order::Fourth => None,
-            Order::Sixth => Some(Self::new(options.tangents, curves, options.u_knots, basis)),
+            Order::Sixth => Some(Self::new(options.tangents, bases)),
         }
     }
 
@@ -99,22 +101,39 @@ impl TangentPlan {
     }
 }
 
-/// The C2 tangents of one group: those for which the group's term has the
-/// same second u-derivative on both sides of every join.
+/// The chain's parameter at each curve: curve `3p + l` at
+/// `t_p + L_p k_{p,l}`, with `t_p` the lengths of the patches before p.
+fn chain_parameter(bases: &[UBasis]) -> Vec<f64> {
+    let mut t = Vec::with_capacity(3 * bases.len() + 1);
+    let mut start = 0.0;
+    for basis in bases {
+        let (knots, length) = (basis.knots(), basis.length());
+        t.extend(knots[..3].iter().map(|k| start + length * k));
+        start += length;
+    }
+    t.push(start);
+    t
+}
+
+/// The C2 tangents of group g: those for which the group's term has the
+/// same second derivative in the chain's parameter on both sides of every
+/// join.
 ///
-/// With the cardinal functions ψ_l of the group (l = 0..3 the values at
-/// the knots, 4 and 5 the slopes at u = 0 and 1), `α_l = ψ_l''(1)` and
-/// `β_l = ψ_l''(0)`, patch q − 1 ends and patch q starts with the same
-/// `X_uu` on shared curve 3q when
-/// `α_4 T_{q−1} + (α_5 − β_4) T_q − β_5 T_{q+1} = Σ_l β_l C_{3q+l} − Σ_l α_l C_{3q−3+l}`
-/// (l = 0..3), for q = 1..P−1. The first and last tangents are the
-/// `central` ones (one-sided parabolas): the chain's ends are no joins.
-/// The system is tridiagonal and diagonally dominant (mode 0 on even
-/// knots: 26 on the diagonal, 2 beside it), so Thomas's algorithm solves
-/// it without pivoting, with the curves' weights as its right-hand sides.
-fn c2_rows(group: &Group, curves: usize, central: &TangentRows) -> TangentRows {
-    let patches = (curves - 1) / 3;
-    let (alpha, beta) = (group.second_derivative(1.0), group.second_derivative(0.0));
+/// With patch p's cardinal functions ψ_l of the group (l = 0..3 the values
+/// at its knots, 4 and 5 the slopes at u = 0 and 1, these times its length
+/// `L_p`: [`UBasis::eval`]), `α_l = ψ_l''(1)` of patch q − 1 and
+/// `β_l = ψ_l''(0)` of patch q, and `X_tt = X_uu / L²`, the two patches
+/// have the same `X_tt` on shared curve 3q when
+/// `a_4 T_{q−1} + (a_5 − b_4) T_q − b_5 T_{q+1} = Σ_l b_l C_{3q+l} − Σ_l a_l C_{3q−3+l}`
+/// (l = 0..3) with `a = α / L_{q−1}²` and `b = β / L_q²`, for q = 1..P−1.
+/// The first and last tangents are the `central` ones (one-sided
+/// parabolas): the chain's ends are no joins. The system is tridiagonal and
+/// diagonally dominant (mode 0 on even knots of equal patches: 26 on the
+/// diagonal, 2 beside it), so Thomas's algorithm solves it without
+/// pivoting, with the curves' weights as its right-hand sides.
+fn c2_rows(g: usize, bases: &[UBasis], central: &TangentRows) -> TangentRows {
+    let patches = bases.len();
+    let curves = 3 * patches + 1;
     let n = patches + 1;
     // A's three diagonals and R, dense in the curves.
     let (mut lower, mut diagonal, mut upper) = (vec![0.0; n], vec![1.0; n], vec![0.0; n]);
@@ -125,6 +144,9 @@ fn c2_rows(group: &Group, curves: usize, central: &TangentRows) -> TangentRows {
         }
     }
     for q in 1..patches {
+        let (before, after) = (&bases[q - 1], &bases[q]);
+        let alpha = before.second_derivative(g, 1.0).map(|x| x / (before.length() * before.length()));
+        let beta = after.second_derivative(g, 0.0).map(|x| x / (after.length() * after.length()));
         (lower[q], diagonal[q], upper[q]) = (alpha[4], alpha[5] - beta[4], -beta[5]);
         for l in 0..4 {
             rhs[q][3 * q + l] += beta[l];
@@ -240,7 +262,14 @@ mod tests {
     }
 
     fn plan(scheme: Tangents, curves: usize, knots: [f64; 4]) -> TangentPlan {
-        TangentPlan::new(scheme, curves, knots, &basis(knots))
+        TangentPlan::new(scheme, &vec![basis(knots); (curves - 1) / 3])
+    }
+
+    /// Four patches of their own knots and lengths.
+    fn uneven() -> Vec<UBasis> {
+        let knots = [[0.0, 0.3, 0.55, 1.0], [0.0, 0.1, 0.35, 1.0], [0.0, 0.45, 0.8, 1.0], [0.0, 0.2, 0.7, 1.0]];
+        let lengths = [1.0, 0.4, 1.7, 0.9];
+        knots.iter().zip(lengths).map(|(&k, length)| basis(k).with_length(length)).collect()
     }
 
     /// Tangent q of the scalar values `y` (one per curve), in group g.
@@ -251,10 +280,6 @@ mod tests {
     /// Tangent q of mode 0 (every group's, but at C2).
     fn tangent(plan: &TangentPlan, q: usize, y: &[f64]) -> f64 {
         tangent_in(plan, 0, q, y)
-    }
-
-    fn chain_parameter(c: usize, knots: [f64; 4]) -> f64 {
-        (c / 3) as f64 + knots[c % 3]
     }
 
     #[test]
@@ -274,8 +299,12 @@ mod tests {
     #[test]
     fn every_scheme_is_exact_for_quadratics_in_the_chain_parameter() {
         let knots = [0.0, 0.3, 0.55, 1.0];
-        for scheme in [Tangents::Central, Tangents::Spline, Tangents::C2] {
-            let plan = plan(scheme, 13, knots);
+        for (scheme, bases) in [Tangents::Central, Tangents::Spline, Tangents::C2]
+            .into_iter()
+            .flat_map(|scheme| [(scheme, vec![basis(knots); 4]), (scheme, uneven())])
+        {
+            let plan = TangentPlan::new(scheme, &bases);
+            let t = chain_parameter(&bases);
             // The spline is exact for lines only (natural ends), the parabola
             // for quadratics, and so C2's mode 0: the quintics then carry the
             // quadratic itself, whose X_uu agrees at every join.
@@ -285,9 +314,9 @@ mod tests {
                 Tangents::Spline => &[(|t| 2.0 + 3.0 * t, |_| 3.0)],
             };
             for (f, df) in cases {
-                let y: Vec<f64> = (0..13).map(|c| f(chain_parameter(c, knots))).collect();
+                let y: Vec<f64> = (0..13).map(|c| f(t[c])).collect();
                 for q in 0..plan.count() {
-                    let (got, want) = (tangent(&plan, q, &y), df(chain_parameter(3 * q, knots)));
+                    let (got, want) = (tangent(&plan, q, &y), df(t[3 * q]));
                     assert!((got - want).abs() < 1e-11, "{scheme:?} tangent {q}: {got} vs {want}");
                 }
             }
@@ -299,7 +328,7 @@ mod tests {
         // Build the Hermite cubics from the slopes and check the second
         // derivative matches at an inner knot and vanishes at the ends.
         let knots = [0.0, 0.3, 0.55, 1.0];
-        let t: Vec<f64> = (0..7).map(|c| chain_parameter(c, knots)).collect();
+        let t = chain_parameter(&[basis(knots), basis(knots)]);
         let y = [0.3, -1.0, 2.0, 0.5, 0.25, 1.5, -0.75];
         let slopes = SplineSlopes::new(&t);
         let m: Vec<f64> = (0..7).map(|c| slopes.row(c).iter().map(|&(k, w)| w * y[k]).sum()).collect();
@@ -327,29 +356,34 @@ mod tests {
     /// Group g's `X_uu` gap across each inner join of a chain of 13 curves
     /// of values y, under `plan`: from patch q − 1's conditions at u = 1
     /// and patch q's at u = 0.
-    fn x_uu_gaps(plan: &TangentPlan, basis: &UBasis, g: usize, y: &[f64]) -> Vec<f64> {
-        let group = &basis.groups()[g];
-        let (end, start) = (group.second_derivative(1.0), group.second_derivative(0.0));
-        let second = |p: usize, at: &[f64; 6]| {
+    fn x_uu_gaps(plan: &TangentPlan, bases: &[UBasis], g: usize, y: &[f64]) -> Vec<f64> {
+        // X_tt = X_uu / L² of patch p at u.
+        let second = |p: usize, u: f64| {
+            let (at, length) = (bases[p].second_derivative(g, u), bases[p].length());
             let t = |q: usize| tangent_in(plan, g, q, y);
-            (0..4).map(|l| at[l] * y[3 * p + l]).sum::<f64>() + at[4] * t(p) + at[5] * t(p + 1)
+            ((0..4).map(|l| at[l] * y[3 * p + l]).sum::<f64>() + at[4] * t(p) + at[5] * t(p + 1)) / (length * length)
         };
-        (1..4).map(|q| (second(q - 1, &end) - second(q, &start)) / (1.0 + second(q, &start).abs())).collect()
+        (1..4).map(|q| (second(q - 1, 1.0) - second(q, 0.0)) / (1.0 + second(q, 0.0).abs())).collect()
     }
 
     #[test]
     fn c2_tangents_give_every_term_the_same_second_derivative_on_both_sides_of_a_join() {
         let knots = [0.0, 0.3, 0.55, 1.0];
-        let basis = basis(knots);
-        let (c2, central) = (plan(Tangents::C2, 13, knots), plan(Tangents::Central, 13, knots));
         let y: Vec<f64> = (0..13).map(|c| ((c * 7919) % 13) as f64 / 3.0 - 2.0).collect();
-        for g in 0..basis.group_count() {
-            let gaps = x_uu_gaps(&c2, &basis, g, &y);
-            assert!(gaps.iter().all(|d| d.abs() < 1e-10), "group {g}: {gaps:?}");
-            // Not by accident: the central tangents leave them apart.
-            let apart = x_uu_gaps(&central, &basis, g, &y).iter().fold(0.0f64, |a, d| a.max(d.abs()));
-            assert!(apart > 1e-2, "group {g}: the central scheme's gap {apart}");
+        // Shared knots, and every patch its own knots and length.
+        for bases in [vec![basis(knots); 4], uneven()] {
+            let c2 = TangentPlan::new(Tangents::C2, &bases);
+            let central = TangentPlan::new(Tangents::Central, &bases);
+            for g in 0..bases[0].group_count() {
+                let gaps = x_uu_gaps(&c2, &bases, g, &y);
+                assert!(gaps.iter().all(|d| d.abs() < 1e-10), "group {g}: {gaps:?}");
+                // Not by accident: the central tangents leave them apart.
+                let apart = x_uu_gaps(&central, &bases, g, &y).iter().fold(0.0f64, |a, d| a.max(d.abs()));
+                assert!(apart > 1e-2, "group {g}: the central scheme's gap {apart}");
+            }
         }
+        let c2 = plan(Tangents::C2, 13, knots);
+        let central = plan(Tangents::Central, 13, knots);
         // The first and last tangents are the central ones; the rest reach every curve.
         assert_eq!(c2.weights(2, 0), central.weights(0, 0));
         assert_eq!(c2.weights(2, 4), central.weights(0, 4));

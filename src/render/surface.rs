@@ -28,7 +28,7 @@ pub struct SurfaceGrid<'a> {
     pub modes: usize,
     pub conditions: usize,
     pub samples: usize,
-    /// `u[((g L + l) nu + i) 2 + d]`.
+    /// `u[(((p G + g) L + l) nu + i) 2 + d]`, G = N + 2.
     pub u: &'a [f32],
     /// `v[((j N) + n − 1) 4 + k]`.
     pub v: &'a [f32],
@@ -66,7 +66,7 @@ impl SurfaceGrid<'_> {
     pub fn validate(&self) -> Result<(), RenderError> {
         let groups = self.modes + 2;
         let wants = [
-            ("u", self.u.len(), groups * self.conditions * self.nu * 2),
+            ("u", self.u.len(), self.patches * groups * self.conditions * self.nu * 2),
             ("v", self.v.len(), self.nv * self.modes * 4),
             ("stencil samples", self.stencil_samples.len(), 4 * self.nv),
             ("stencil weights", self.stencil_weights.len(), 8 * self.nv),
@@ -147,7 +147,7 @@ impl SurfaceTextures {
                 })
             })
             .collect();
-        let u = float_texture(device, queue, "pde-face u table", (nu, groups * grid.conditions), &u)?;
+        let u = float_texture(device, queue, "pde-face u table", (nu, grid.patches * groups * grid.conditions), &u)?;
         let v = float_texture(device, queue, "pde-face v table", (nv, modes), &v)?;
         let stencils = float_texture(device, queue, "pde-face stencils", (nv, 3), &stencils)?;
         let fit_entries = grid.fit_entries() * grid.sources();

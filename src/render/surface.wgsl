@@ -24,7 +24,7 @@ struct Grid {
 }
 
 @group(1) @binding(0) var<uniform> grid: Grid;
-// x: row i, y: g L + l; (U, U_u).
+// x: row i, y: (p G + g) L + l with G = N + 2 groups; (U, U_u): each patch's own.
 @group(1) @binding(1) var u_table: texture_2d<f32>;
 // x: column j, y: n − 1; (cos n v, sin n v, −n sin n v, n cos n v).
 @group(1) @binding(2) var v_table: texture_2d<f32>;
@@ -114,7 +114,7 @@ fn surface_at(p: u32, i: u32, j: u32) -> SurfacePoint {
     for (var l = 0u; l < grid.conditions; l++) {
         let s = condition_source(p, l);
         for (var g = 0u; g < grid.modes + 2u; g++) {
-            let b = textureLoad(u_table, vec2<u32>(i, g * grid.conditions + l), 0).xy;
+            let b = textureLoad(u_table, vec2<u32>(i, (p * (grid.modes + 2u) + g) * grid.conditions + l), 0).xy;
             let t = term(s, g, j, stencil);
             out.position += t.h * b.x;
             out.du += t.h * b.y;
