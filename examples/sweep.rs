@@ -1,6 +1,7 @@
 //! The sweep behind the default solver options (README, "Choosing the
-//! method's options"): order × a × tangent scheme, measured on the built-in
-//! faces and on a few expressions, printed as a Markdown table.
+//! method's options"): order × a × tangent scheme on shared knots, then the
+//! knots' placements at order 6, measured on the built-in faces and on a
+//! few expressions, printed as a Markdown table.
 //!
 //! ```sh
 //! cargo run --release --example sweep                       # creases, X_u at the joins, update time
@@ -13,9 +14,10 @@
 //!   neutral; "worst p95" the largest p95 over the expressions below;
 //! - sample miss: the largest distance from a curve sample to the surface
 //!   at its knot, relative to the face's size;
-//! - X_u gap: the largest `|X_u|` difference between the two patches at a
-//!   join, analytically ([`Surface::eval`]), relative to the face's size;
-//!   analytic p95: the 95th percentile of the angle between their normals;
+//! - X_t gap: the largest `|X_t|` difference between the two patches at a
+//!   join (`X_u` over the patch's length), analytically ([`Surface::eval`]),
+//!   relative to the face's size; analytic p95: the 95th percentile of the
+//!   angle between their normals;
 //! - mediapipe p95: the crease p95 of mediapipe-canonical, neutral;
 //! - bands p95 / p99: [`Mesh::bands`] on james, neutral (mediapipe bands:
 //!   its p95 on mediapipe-canonical);
@@ -30,7 +32,7 @@ use std::time::Instant;
 use pde_face::expr::{Expression, Rig};
 use pde_face::face::{self, FaceModel};
 use pde_face::import::{self, ImportOptions, LandmarkSet, Scan, ScanIndex, Units};
-use pde_face::pde::{Mesh, MeshOptions, Order, SolverOptions, Tangents};
+use pde_face::pde::{Knots, Mesh, MeshOptions, Order, SolverOptions, Tangents};
 
 const EXPRESSIONS: [&str; 5] = ["smile", "mouth-open", "eyes-closed", "surprise", "anger"];
 
@@ -49,13 +51,15 @@ fn mesh(face: &FaceModel, options: &SolverOptions, state: &str) -> Mesh {
 /// normals there (degrees), analytically.
 fn analytic_joins(face: &FaceModel, options: &SolverOptions) -> (f64, f32) {
     let surface = face::surface(face, options).expect("valid options");
+    let length = |p: usize| surface.options().patch_length(p);
     let (mut worst, mut angles) = (0.0f64, Vec::new());
     for p in 0..8 {
         for k in 0..=200 {
             let v = std::f64::consts::PI * k as f64 / 200.0;
             let (below, above) = (surface.eval(p, 1.0, v), surface.eval(p + 1, 0.0, v));
-            worst = worst.max((below.du - above.du).length());
-            angles.push(below.normal().angle_between(above.normal()).to_degrees() as f32);
+            worst = worst.max((below.du / length(p) - above.du / length(p + 1)).length());
+            let (a, b) = (below.normal(), above.normal());
+            angles.push(a.cross(b).length().atan2(a.dot(b)).to_degrees() as f32);
         }
     }
     (worst / face.size(), percentile(angles, 0.95))
@@ -66,7 +70,8 @@ fn sample_miss(face: &FaceModel, options: &SolverOptions) -> f64 {
     let surface = face::surface(face, options).expect("valid options");
     let mut worst = 0.0f64;
     for (j, curve) in face.boundary_curves().iter().enumerate() {
-        let (patch, u) = if j == face::CURVES - 1 { (8, 1.0) } else { (j / 3, (j % 3) as f64 / 3.0) };
+        let (patch, l) = if j == face::CURVES - 1 { (8, 3) } else { (j / 3, j % 3) };
+        let u = surface.options().patch_knots(patch)[l];
         for (m, &sample) in curve.samples().iter().enumerate() {
             let v = pde_face::pde::sample_parameter(m, face::SAMPLES);
             worst = worst.max((surface.eval(patch, u, v).position - sample).length());
@@ -113,13 +118,20 @@ fn main() {
         .zip(scan_dir.as_ref())
         .map(|(f, dir)| Scan::read(&dir.join("james.obj")).expect("james.obj").map_positions(|p| f.frame.apply(p)));
     let index = raw.as_ref().map(ScanIndex::new);
-    println!("| order | tangents | a | crease p50 | p95 | max | worst p95 | X_u gap | analytic p95 | sample miss | mediapipe p95 | bands p95 / p99 | mediapipe bands | scan: mean, p95 (mm) | normals p50 / p95 | update (µs) |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("| order | tangents | a | knots | crease p50 | p95 | max | worst p95 | X_t gap | analytic p95 | sample miss | mediapipe p95 | bands p95 / p99 | mediapipe bands | scan: mean, p95 (mm) | normals p50 / p95 | update (µs) |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut configs = vec![(Order::Fourth, Tangents::Central)];
     configs.extend([Tangents::Central, Tangents::Spline, Tangents::C2].map(|t| (Order::Sixth, t)));
-    for (order, tangents) in configs {
-        for a in [0.1, 0.25, 0.5, 0.75, 1.0] {
-            let options = SolverOptions::default().with_order(order).with_tangents(tangents).with_a(a);
+    let shared = configs
+        .into_iter()
+        .flat_map(|(order, tangents)| [0.1, 0.25, 0.5, 0.75, 1.0].map(|a| (order, tangents, a, Knots::Shared)));
+    let placed = [Knots::Centripetal, Knots::Chord].into_iter().flat_map(|knots| {
+        [Tangents::Central, Tangents::C2].map(|tangents| (Order::Sixth, tangents, 0.5, knots.clone()))
+    });
+    for (order, tangents, a, knots) in shared.chain(placed) {
+        {
+            let options =
+                SolverOptions::default().with_order(order).with_tangents(tangents).with_a(a).with_knots(knots);
             let neutral = mesh(&james, &options, "");
             let (creases, bands) = (neutral.join_creases(), neutral.bands());
             let mp_bands = percentile(mesh(&mediapipe, &options, "").bands(), 0.95);
@@ -138,8 +150,9 @@ fn main() {
             };
             let tangents = if order == Order::Sixth { tangents.name() } else { "–" };
             println!(
-                "| {} | {tangents} | {a} | {:.1}° | {:.1}° | {:.1}° | {worst:.1}° | {:.0e} | {:.1}° | {:.0e} | {mp:.1}° | {:.2}° / {:.2}° | {mp_bands:.2}° | {fit} | {:.0} |",
+                "| {} | {tangents} | {a} | {} | {:.1}° | {:.1}° | {:.1}° | {worst:.1}° | {:.0e} | {:.1}° | {:.0e} | {mp:.1}° | {:.2}° / {:.2}° | {mp_bands:.2}° | {fit} | {:.0} |",
                 order.number(),
+                options.knots.name(),
                 percentile(creases.clone(), 0.5),
                 percentile(creases.clone(), 0.95),
                 percentile(creases, 1.0),

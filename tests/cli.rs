@@ -149,6 +149,8 @@ fn bad_options_are_refused_with_a_reason() {
     assert!(err.contains("\"5\" is not an order") && err.contains("4 (eq. 1 as printed) or 6"), "{err}");
     let err = stderr(&pdeface(&["curves", "--tangents", "linear"]));
     assert!(err.contains("\"linear\" is not a tangent scheme"), "{err}");
+    let err = stderr(&pdeface(&["mesh", "--knots", "even"]));
+    assert!(err.contains("\"even\" is not a placement of the knots"), "{err}");
     let err = stderr(&pdeface(&["import", "--brow-layout", "middle"]));
     assert!(err.contains("'middle'") && err.contains("eyes") && err.contains("ends"), "{err}");
 }
@@ -159,9 +161,15 @@ fn the_order_is_an_option_and_the_papers_configuration_is_its_own_mesh() {
         let doc = json(&pdeface(&[&["mesh", "--nu", "7", "--nv", "9"], args].concat()));
         doc["positions"].as_array().unwrap().clone()
     };
-    let (default, six, paper) = (mesh(&[]), mesh(&["--order", "6", "--a", "0.5"]), mesh(&["--order", "4", "--a", "1"]));
-    assert_eq!(default, six, "the default is order 6 at a = 0.5");
+    let (default, six, paper) = (
+        mesh(&[]),
+        mesh(&["--order", "6", "--a", "0.5", "--knots", "centripetal"]),
+        mesh(&["--order", "4", "--a", "1", "--knots", "shared"]),
+    );
+    assert_eq!(default, six, "the default is order 6 at a = 0.5 on centripetal knots");
     assert_ne!(default, paper);
+    assert_ne!(default, mesh(&["--knots", "shared"]), "the knots are an option");
+    assert_ne!(default, mesh(&["--knots", "chord"]));
     // The same through the library: SolverOptions::paper().
     let james = pde_face::face::builtin("james").unwrap();
     let options = pde_face::pde::MeshOptions::default().with_grid(7, 9);

@@ -6,15 +6,20 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use glam::DVec3;
 use pde_face::face::{self, analytic_test_face, FaceMesher, CURVES, SAMPLES};
-use pde_face::pde::{sample_parameter, GridPlan, GridTables, Mesh, MeshOptions, SolverOptions, Tangents, ENTRY_FLOATS};
+use pde_face::pde::{
+    sample_parameter, GridPlan, GridTables, Knots, Mesh, MeshOptions, SolverOptions, Surface, Tangents, ENTRY_FLOATS,
+};
 
-/// Where curve j (from 0) is met: its patch and u-knot.
-fn patch_and_u(j: usize) -> (usize, f64) {
-    if j == CURVES - 1 {
-        (8, 1.0)
-    } else {
-        (j / 3, (j % 3) as f64 / 3.0)
-    }
+/// Where curve j (from 0) is met: its patch and that patch's u-knot.
+fn patch_and_u(surface: &Surface, j: usize) -> (usize, f64) {
+    let (patch, l) = if j == CURVES - 1 { (8, 3) } else { (j / 3, j % 3) };
+    (patch, surface.options().patch_knots(patch)[l])
+}
+
+/// The angle between two unit vectors, resolved below 1e-8 rad (which the
+/// arccosine of their dot product is not).
+fn angle(a: DVec3, b: DVec3) -> f64 {
+    a.cross(b).length().atan2(a.dot(b))
 }
 
 #[test]
@@ -25,7 +30,7 @@ fn the_surface_meets_every_sample_of_every_curve() {
         let surface = face::surface(&face, &options).unwrap();
         let mut worst = 0.0f64;
         for (j, curve) in face.boundary_curves().iter().enumerate() {
-            let (patch, u) = patch_and_u(j);
+            let (patch, u) = patch_and_u(&surface, j);
             for (m, &sample) in curve.samples().iter().enumerate() {
                 let got = surface.eval(patch, u, sample_parameter(m, SAMPLES)).position;
                 worst = worst.max((got - sample).length());
@@ -42,7 +47,7 @@ fn james_meets_every_sample_at_the_default_and_the_papers_options() {
     for options in [SolverOptions::default(), SolverOptions::paper()] {
         let surface = face::surface(&james, &options).unwrap();
         for (j, curve) in james.boundary_curves().iter().enumerate() {
-            let (patch, u) = patch_and_u(j);
+            let (patch, u) = patch_and_u(&surface, j);
             for (m, &sample) in curve.samples().iter().enumerate() {
                 let miss = (surface.eval(patch, u, sample_parameter(m, SAMPLES)).position - sample).length();
                 assert!(miss <= tolerance, "{options:?}: curve {}, sample {}: {miss:e}", j + 1, m + 1);
@@ -52,19 +57,29 @@ fn james_meets_every_sample_at_the_default_and_the_papers_options() {
 }
 
 /// The sixth order's promise on the default face: the two patches at a
-/// join have the same `X_u` on it (analytically, to 1e-9 of the face's
-/// size), and the mesh shows no fold there (from its positions alone,
-/// `Mesh::join_creases`: median at most 4°, 95th percentile at most 15°;
-/// the paper's configuration folds by 37° and 116°).
+/// join have one normal on it (analytically, to 1e-9 rad: their `X_u` are
+/// the chain's tangent times each patch's length, to 1e-9 of the face's
+/// size, and their `X_v` the shared curve's), also at shared knots, where
+/// the `X_u` are the same; and the mesh shows no fold there (from its
+/// positions alone, `Mesh::join_creases`: median at most 4°, 95th
+/// percentile at most 15°; the paper's configuration folds by 37° and
+/// 116°).
 #[test]
 fn the_default_face_is_smooth_across_its_joins() {
     let james = face::builtin("james").unwrap();
-    let surface = face::surface(&james, &SolverOptions::default()).unwrap();
-    for p in 0..8 {
-        for k in 0..=200 {
-            let v = std::f64::consts::TAU * k as f64 / 200.0;
-            let gap = (surface.eval(p, 1.0, v).du - surface.eval(p + 1, 0.0, v).du).length();
-            assert!(gap <= 1e-9 * james.size(), "X_u at the join of patches {} and {}, v = {v}: {gap:e}", p + 1, p + 2);
+    for options in [SolverOptions::default(), SolverOptions::default().with_knots(Knots::Shared)] {
+        let surface = face::surface(&james, &options).unwrap();
+        let length = |p: usize| surface.options().patch_length(p);
+        for p in 0..8 {
+            for k in 0..=200 {
+                let v = std::f64::consts::TAU * k as f64 / 200.0;
+                let (below, above) = (surface.eval(p, 1.0, v), surface.eval(p + 1, 0.0, v));
+                let gap = (below.du / length(p) - above.du / length(p + 1)).length();
+                let join = format!("{:?} knots, patches {} and {}, v = {v}", options.knots, p + 1, p + 2);
+                assert!(gap <= 1e-9 * james.size(), "X_t at the join of {join}: {gap:e}");
+                let turn = angle(below.normal(), above.normal());
+                assert!(turn <= 1e-9, "the normals at the join of {join}: {turn:e} rad apart");
+            }
         }
     }
     let percentiles = |options: &SolverOptions| {
@@ -82,24 +97,45 @@ fn the_default_face_is_smooth_across_its_joins() {
 
 /// Neither built-in face shows bands: `Mesh::bands`, the normal's second
 /// difference along u, stays low at the default options (measured: james
-/// 1.53° at the 95th percentile and 3.47° at the 99th, mediapipe-canonical
-/// 3.07° at the 95th; with central tangents 1.97°, 5.60° and 3.51°).
+/// 1.20° at the 95th percentile and 2.35° at the 99th, mediapipe-canonical
+/// 1.92° at the 95th; with central tangents 1.55°, 4.09° and 2.29°; at
+/// shared knots, as before issue 31, 1.52°, 3.45° and 2.84°).
+///
+/// And the line across james's forehead is gone: the row of the mesh just
+/// above curve 25 (the brows' upper edge), where patch 9 starts, bent by
+/// 0.92° on average at shared knots, which force the patch to speed up
+/// from the brow's 4 mm between curves to the forehead's 25 mm within a
+/// few rows; on centripetal knots, 0.25°.
 #[test]
 fn the_built_in_faces_show_no_bands() {
-    let bands = |name: &str, options: &SolverOptions| {
+    let mesh = |name: &str, options: &SolverOptions| {
         let face = face::builtin(name).unwrap();
-        let mut b = FaceMesher::new(options, &MeshOptions::default()).unwrap().mesh(&face).unwrap().bands();
+        FaceMesher::new(options, &MeshOptions::default()).unwrap().mesh(&face).unwrap()
+    };
+    let bands = |name: &str, options: &SolverOptions| {
+        let mut b = mesh(name, options).bands();
         b.sort_by(f32::total_cmp);
         let at = |q: f64| b[((b.len() - 1) as f64 * q).round() as usize];
         (at(0.95), at(0.99))
     };
     let (p95, p99) = bands("james", &SolverOptions::default());
-    assert!(p95 <= 1.75 && p99 <= 4.0, "james's bands: {p95}° at the 95th percentile, {p99}° at the 99th");
+    assert!(p95 <= 1.35 && p99 <= 2.7, "james's bands: {p95}° at the 95th percentile, {p99}° at the 99th");
     let (p95, _) = bands("mediapipe-canonical", &SolverOptions::default());
-    assert!(p95 <= 3.3, "mediapipe-canonical's bands: {p95}° at the 95th percentile");
+    assert!(p95 <= 2.2, "mediapipe-canonical's bands: {p95}° at the 95th percentile");
     let central = SolverOptions::default().with_tangents(Tangents::Central);
     let (p95, p99) = bands("james", &central);
-    assert!(p95 > 1.75 && p99 > 4.0, "the measure tells central tangents apart: {p95}°, {p99}°");
+    assert!(p95 > 1.35 && p99 > 2.7, "the measure tells central tangents apart: {p95}°, {p99}°");
+    // Bands are column by column, each the inner rows 1..rows − 1.
+    let forehead = |options: &SolverOptions| {
+        let m = mesh("james", options);
+        let (b, rows) = (m.bands(), m.rows());
+        let row = 8 * (m.nu() - 1) + 1;
+        let column = |j: usize| b[j * (rows - 2) + row - 1];
+        (0..m.nv() - 2).map(column).sum::<f32>() / (m.nv() - 2) as f32
+    };
+    let (now, shared) =
+        (forehead(&SolverOptions::default()), forehead(&SolverOptions::default().with_knots(Knots::Shared)));
+    assert!(now <= 0.4 && shared >= 0.8, "james's forehead row bends by {now}° (shared knots: {shared}°)");
 }
 
 #[test]
@@ -182,7 +218,8 @@ fn the_mesh_grid_is_the_surface_on_its_grid() {
     let surface = face::surface(&face, &SolverOptions::default()).unwrap();
     for p in [0, 4, 8] {
         for (i, j) in [(0, 0), (7, 13), (15, 20), (30, 40)] {
-            let want = surface.eval(p, options.u_at(i), options.v_at(j)).position;
+            // Row i is even in the patch's chart.
+            let want = surface.eval(p, surface.options().local_u(p, options.u_at(i)), options.v_at(j)).position;
             let got = mesh.positions()[mesh.vertex(p, i, j)];
             let err = (0..3).map(|a| (got[a] as f64 - want[a]).abs()).fold(0.0, f64::max);
             assert!(err < 1e-6 * face.size(), "patch {} ({i}, {j}): {got:?} vs {want}", p + 1);
@@ -200,7 +237,7 @@ fn from_tables(t: &GridTables, fit: &[f32], (p, i, j): (usize, usize, usize), dr
         let source = &fit[t.source(p, l) * stride..][..stride];
         let row = |r: usize| DVec3::from_array(std::array::from_fn(|a| source[ENTRY_FLOATS * r + a] as f64));
         for g in (0..modes + 2).filter(|&g| Some(g) != drop) {
-            let at = ((g * t.conditions + l) * t.nu + i) * 2;
+            let at = (((p * (modes + 2) + g) * t.conditions + l) * t.nu + i) * 2;
             let (b, db) = (t.u[at] as f64, t.u[at + 1] as f64);
             let (h, hv) = if g == 0 {
                 (row(0), DVec3::ZERO)
@@ -237,7 +274,7 @@ fn the_grid_tables_and_a_fit_table_give_the_mesh() {
             let mut mesher = FaceMesher::new(&options, &grid).unwrap();
             let mesh = mesher.mesh(&james).unwrap();
             let fit = mesher.mesher().fit(&curves).unwrap();
-            let mut plan = GridPlan::new(CURVES, SAMPLES, &options, &grid).unwrap();
+            let mut plan = GridPlan::new(CURVES, SAMPLES, &james.solver_options(&options), &grid).unwrap();
             let mut table = Vec::new();
             plan.write_fit(&fit, &mut table);
             let t = plan.tables();

@@ -46,10 +46,17 @@ proptest! {
     fn the_surface_meets_every_sample(curves in curve_set(), modes in 0usize..8, a in 0.25f64..3.0) {
         let samples = curves[0].samples().len();
         let options = SolverOptions::default().with_modes(modes.min(samples / 2 - 1)).with_a(a);
-        let surface = Surface::new(&curves, &options).unwrap();
+        // On uneven curves the centripetal knots overshoot more than the
+        // thirds do: at large a and N, past the bound, the options are
+        // refused (and say so) rather than met.
+        let surface = match Surface::new(&curves, &options) {
+            Err(SolveError::Overshoot { .. }) => return Ok(()),
+            other => other.unwrap(),
+        };
         let size = 10.0;
         for (c, curve) in curves.iter().enumerate() {
-            let (p, u) = if c + 1 == curves.len() { (surface.patch_count() - 1, 1.0) } else { (c / 3, (c % 3) as f64 / 3.0) };
+            let (p, l) = if c + 1 == curves.len() { (surface.patch_count() - 1, 3) } else { (c / 3, c % 3) };
+            let u = surface.options().patch_knots(p)[l];
             for (m, &sample) in curve.samples().iter().enumerate() {
                 let got = surface.eval(p, u, sample_parameter(m, samples)).position;
                 prop_assert!((got - sample).length() <= 1e-9 * size, "curve {} sample {}: {} vs {}", c + 1, m + 1, got, sample);
@@ -66,7 +73,7 @@ proptest! {
         nv in 0usize..12,
     ) {
         let samples = curves[0].samples().len();
-        let options = SolverOptions::default().with_modes(modes).with_a(a);
+        let options = SolverOptions::default().with_modes(modes).with_a(a).placed(&curves);
         match Mesher::new(curves.len(), samples, &options, &MeshOptions::default().with_grid(nu, nv)) {
             Ok(mut mesher) => {
                 let mesh = mesher.mesh(&curves).unwrap();

@@ -11,7 +11,7 @@ use std::path::PathBuf;
 
 use pde_face::expr::Expression;
 use pde_face::face::{self, FaceMesher};
-use pde_face::pde::{MeshOptions, SolverOptions};
+use pde_face::pde::{Knots, MeshOptions, SolverOptions};
 use pde_face::render::offscreen::Offscreen;
 use pde_face::render::{Bounds, Camera, MeshData, Style};
 
@@ -109,7 +109,9 @@ fn the_eye_shows_its_iris_and_white_au5_bares_the_white_and_a_blink_shuts_it() {
     let (wide_above, wide_spread) = tone(&wide, px(above));
     let (open_above, _) = tone(&open, px(above));
     assert!(wide_above > 110.0 && wide_spread < 45.0, "AU5: white above the iris: {wide_above}, {wide_spread}");
-    assert!(open_above + 20.0 < wide_above, "at rest the lid covers it: {open_above} against {wide_above}");
+    // (On centripetal knots the skin above the lid rests a little higher:
+    // 116 against 135 there; the white itself reads 150 and more.)
+    assert!(open_above + 15.0 < wide_above, "at rest the lid covers it: {open_above} against {wide_above}");
     let (shut_tone, shut_spread) = tone(&shut, px(pupil));
     assert!(shut_tone > 70.0 && shut_spread > 30.0, "a blink shows skin there: {shut_tone}, spread {shut_spread}");
 }
@@ -251,7 +253,7 @@ fn the_gpu_evaluation_of_the_grid_tables_is_the_cpu_mesh() {
         let mut mesher = FaceMesher::new(&options, &grid_options).unwrap();
         let mesh = mesher.mesh(&james).unwrap();
         let fit = mesher.mesher().fit(&james.boundary_curves()).unwrap();
-        let mut plan = GridPlan::new(CURVES, SAMPLES, &options, &grid_options).unwrap();
+        let mut plan = GridPlan::new(CURVES, SAMPLES, &james.solver_options(&options), &grid_options).unwrap();
         let mut table = Vec::new();
         plan.write_fit(&fit, &mut table);
         let t = plan.tables();
@@ -301,7 +303,8 @@ fn the_evaluated_vertices_are_the_cpu_meshs() {
     let neutral = face::builtin("james").unwrap();
     let tolerance = 1e-5 * neutral.size() as f32;
     let grid_options = MeshOptions::default();
-    let central = SolverOptions::default().with_tangents(Tangents::Central);
+    // (Laid lids make the central tangents vanish on shared knots.)
+    let central = SolverOptions::default().with_tangents(Tangents::Central).with_knots(Knots::Shared);
     let cases = [
         (SolverOptions::default(), "", false),
         (SolverOptions::default(), "smile:0.8, eyes-closed", false),
@@ -309,6 +312,8 @@ fn the_evaluated_vertices_are_the_cpu_meshs() {
         (central, "", true),
     ];
     for (options, expression, laid) in cases {
+        // Every state on its neutral face's knots.
+        let options = neutral.solver_options(&options);
         let mut curves = Expression::parse(expression).unwrap().apply(&neutral).unwrap().boundary_curves();
         if laid {
             // As lids laid onto each other: curves 18 and 20 onto 19 (from 1).
@@ -382,7 +387,7 @@ fn the_surface_drawn_from_its_fit_is_the_cpu_mesh_drawn() {
         let mut mesher = FaceMesher::new(&options, &grid_options).unwrap();
         let mesh = mesher.mesh(&model).unwrap();
         let fit = mesher.mesher().fit(&model.boundary_curves()).unwrap();
-        let mut plan = GridPlan::new(CURVES, SAMPLES, &options, &grid_options).unwrap();
+        let mut plan = GridPlan::new(CURVES, SAMPLES, &neutral.solver_options(&options), &grid_options).unwrap();
         let mut table = Vec::new();
         plan.write_fit(&fit, &mut table);
         let mut camera = Camera::framing(Bounds::of(mesh.positions()).unwrap());

@@ -203,30 +203,20 @@ struct MethodArgs {
     /// neighbours) or "spline" (the C2 cubic spline through every curve).
     #[arg(long, default_value_t = DEFAULT_TANGENTS)]
     tangents: Tangents,
-    /// Where each patch meets its two inner curves: "shared" (every patch at the thirds of its
-    /// u, sharing X_u with its neighbours) or "chord" (each patch at the neutral face's chord
-    /// lengths between its curves, X_u scaled by the patch's length: G1 joins).
-    #[arg(long, value_enum, default_value_t = KnotsArg::Shared)]
-    knots: KnotsArg,
-}
-
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum KnotsArg {
-    Shared,
-    Chord,
-    Centripetal,
+    /// Where each patch meets its two inner curves: "centripetal" (each patch by the square roots
+    /// of the neutral face's distances between its curves, X_u scaled by the patch's length: G1
+    /// joins), "chord" (by the distances themselves) or "shared" (every patch at the thirds of its
+    /// u, sharing X_u with its neighbours: the paper's).
+    #[arg(long, default_value = "centripetal")]
+    knots: Knots,
 }
 
 impl MethodArgs {
     /// The options for faces of the model `neutral` (the chord knots are
     /// its, whatever the expression).
     fn options(&self, neutral: &FaceModel) -> SolverOptions {
-        let knots = match self.knots {
-            KnotsArg::Shared => Knots::Shared,
-            KnotsArg::Chord => Knots::chord(&neutral.boundary_curves()),
-            KnotsArg::Centripetal => Knots::by_chords(&neutral.boundary_curves(), 0.5),
-        };
-        SolverOptions::default().with_order(self.order).with_tangents(self.tangents).with_knots(knots)
+        let options = SolverOptions::default().with_order(self.order).with_tangents(self.tangents);
+        neutral.solver_options(&options.with_knots(self.knots.clone()))
     }
 }
 

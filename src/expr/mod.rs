@@ -277,8 +277,7 @@ pub(crate) fn add_scaled(total: &mut Displacement, t: f64, d: &Displacement) {
 /// gaps and triangles where the bounds prove too little).
 pub(crate) fn moved(neutral: &FaceModel, d: &Displacement) -> Result<FaceModel, ExprError> {
     let curves = neutral.curves().iter().zip(d).map(|(curve, d)| std::array::from_fn(|i| curve[i] + d[i])).collect();
-    let face = FaceModel::with_parts(neutral.meta().clone(), neutral.z_mirror(), curves, *neutral.anatomy())
-        .map_err(ExprError::Invalid)?;
+    let face = FaceModel::moved(neutral, curves).map_err(ExprError::Invalid)?;
     for below in 1..CURVES {
         for point in 1..=POINTS {
             let (was, is) = (
@@ -624,7 +623,7 @@ pub(crate) mod tests {
         let tolerance = 8.0 * f32::EPSILON * james.size() as f32;
         for options in [SolverOptions::default(), SolverOptions::paper()] {
             let mut rig = Rig::new(&james, &options, &mesh_options).unwrap();
-            let mut plan = GridPlan::new(CURVES, SAMPLES, &options, &mesh_options).unwrap();
+            let mut plan = GridPlan::new(CURVES, SAMPLES, &james.solver_options(&options), &mesh_options).unwrap();
             let tables = rig.tables(&mut plan);
             let (mut want, mut got, mut neutral) = (Vec::new(), Vec::new(), Vec::new());
             tables.blend(&rig.check(&Expression::neutral()).unwrap(), &mut neutral);

@@ -19,6 +19,8 @@ use crate::pde::{CurveFit, GridPlan, Mesh, MeshOptions, Mesher, SolveError, Solv
 #[derive(Clone, Debug)]
 pub struct Rig {
     neutral: FaceModel,
+    /// The options as asked for (the mesher's have the knots placed).
+    options: SolverOptions,
     mesher: Mesher,
     neutral_fit: CurveFit,
     displacements: Vec<Displacement>,
@@ -35,7 +37,7 @@ pub struct Rig {
 impl Rig {
     /// Rigs `neutral` for meshes with these options: one fit per control.
     pub fn new(neutral: &FaceModel, options: &SolverOptions, mesh_options: &MeshOptions) -> Result<Self, SolveError> {
-        let mesher = Mesher::new(CURVES, SAMPLES, options, mesh_options)?;
+        let mesher = Mesher::new(CURVES, SAMPLES, &neutral.solver_options(options), mesh_options)?;
         let neutral_fit = mesher.fit(&neutral.boundary_curves())?;
         let (mut displacements, mut poses, mut deltas) = (Vec::new(), Vec::new(), Vec::new());
         for control in Control::all() {
@@ -55,7 +57,17 @@ impl Rig {
         }
         let blend = neutral_fit.clone();
         let guard = Guard::default();
-        Ok(Self { neutral: neutral.clone(), mesher, neutral_fit, displacements, poses, deltas, blend, guard })
+        Ok(Self {
+            neutral: neutral.clone(),
+            options: options.clone(),
+            mesher,
+            neutral_fit,
+            displacements,
+            poses,
+            deltas,
+            blend,
+            guard,
+        })
     }
 
     /// The pose of a checked state: `Σ_c w_c P_c` (as [`Expression::pose`],
@@ -70,6 +82,12 @@ impl Rig {
 
     pub fn neutral(&self) -> &FaceModel {
         &self.neutral
+    }
+
+    /// The solver's options as asked for: [`Rig::mesher`]'s, before the
+    /// knots were placed by the neutral face ([`FaceModel::solver_options`]).
+    pub fn options(&self) -> &SolverOptions {
+        &self.options
     }
 
     pub fn mesher(&self) -> &Mesher {

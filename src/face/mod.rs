@@ -19,19 +19,29 @@ pub use model::{
 pub use parts::{opened, Export, Part, PartPose, Stuff};
 pub use test_face::analytic_test_face;
 
-use crate::pde::{BoundaryCurve, Mesh, MeshOptions, Mesher, SolveError, SolverOptions, Surface};
+use crate::pde::{BoundaryCurve, Knots, Mesh, MeshOptions, Mesher, SolveError, SolverOptions, Surface};
 
 /// Solves and meshes faces again and again with the same options, reusing
-/// its plan and storage (see [`Mesher`]).
+/// its plan and storage (see [`Mesher`]). At centripetal knots each face is
+/// solved on its own model's ([`FaceModel::solver_options`]); the plan is
+/// made again when a face of another model comes.
 #[derive(Clone, Debug)]
 pub struct FaceMesher {
+    options: SolverOptions,
     mesher: Mesher,
     curves: Vec<BoundaryCurve>,
 }
 
 impl FaceMesher {
+    /// A mesher with `options`, checked now (centripetal knots, which each
+    /// face's model places, as shared ones until the first face).
     pub fn new(options: &SolverOptions, mesh_options: &MeshOptions) -> Result<Self, SolveError> {
-        Ok(Self { mesher: Mesher::new(CURVES, SAMPLES, options, mesh_options)?, curves: Vec::new() })
+        let planned = match options.knots {
+            Knots::Centripetal | Knots::Chord => options.clone().with_knots(Knots::Shared),
+            _ => options.clone(),
+        };
+        let mesher = Mesher::new(CURVES, SAMPLES, &planned, mesh_options)?;
+        Ok(Self { options: options.clone(), mesher, curves: Vec::new() })
     }
 
     /// A new mesh of `face`.
@@ -43,6 +53,10 @@ impl FaceMesher {
 
     /// Rewrites `mesh` (from this mesher) with the surface of `face`.
     pub fn update(&mut self, face: &FaceModel, mesh: &mut Mesh) -> Result<(), SolveError> {
+        let placed = face.solver_options(&self.options);
+        if placed.knots != self.mesher.options().knots {
+            self.mesher = Mesher::new(CURVES, SAMPLES, &placed, self.mesher.mesh_options())?;
+        }
         face.boundary_curves_into(&mut self.curves);
         self.mesher.update(&self.curves, mesh)
     }
@@ -52,9 +66,10 @@ impl FaceMesher {
     }
 }
 
-/// The PDE surface of `face`: nine patches, for evaluation point by point.
+/// The PDE surface of `face`: nine patches, for evaluation point by point
+/// (at centripetal knots, its model's: [`FaceModel::solver_options`]).
 pub fn surface(face: &FaceModel, options: &SolverOptions) -> Result<Surface, SolveError> {
-    Surface::new(&face.boundary_curves(), options)
+    Surface::new(&face.boundary_curves(), &face.solver_options(options))
 }
 
 /// The names of the built-in models, the default first. The

@@ -4,7 +4,7 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 use crate::face::anatomy::{Anatomy, AnatomyError, Arch, Eye, Mouth};
-use crate::pde::{BoundaryCurve, MIN_EXTENT, MIN_EXTENT_TO_REACH};
+use crate::pde::{BoundaryCurve, Knots, SolverOptions, MIN_EXTENT, MIN_EXTENT_TO_REACH};
 
 /// Generating curves of a face model.
 pub const CURVES: usize = 28;
@@ -119,6 +119,9 @@ pub struct FaceModel {
     z_mirror: f64,
     curves: Vec<FaceCurve>,
     anatomy: Anatomy,
+    /// The distances between the neutral face's neighbouring curves, which
+    /// place its patches' knots (see [`FaceModel::solver_options`]).
+    gaps: Vec<f64>,
 }
 
 /// An eye as the document writes it.
@@ -185,20 +188,24 @@ impl FaceModel {
     pub fn new(meta: ModelMeta, z_mirror: f64, curves: Vec<FaceCurve>) -> Result<Self, ModelError> {
         let mut model = Self::unplaced(meta, z_mirror, curves)?;
         model.anatomy = Anatomy::placed(&model);
+        // The mean distance between neighbouring curves' points: their closed
+        // curves' (`pde::chain_gaps`), whose mirror half repeats the face's.
+        model.gaps = model
+            .curves
+            .windows(2)
+            .map(|w| w[0].iter().zip(&w[1]).map(|(a, b)| (*b - *a).length()).sum::<f64>() / POINTS as f64)
+            .collect();
         Ok(model)
     }
 
-    /// A model from its parts, validated, with `anatomy` as it is (a
-    /// moved face keeps its neutral face's: the eyes and teeth are fixed
-    /// to the skull and jaw, which expressions turn by a pose).
-    pub(crate) fn with_parts(
-        meta: ModelMeta,
-        z_mirror: f64,
-        curves: Vec<FaceCurve>,
-        anatomy: Anatomy,
-    ) -> Result<Self, ModelError> {
-        let mut model = Self::unplaced(meta, z_mirror, curves)?;
-        model.anatomy = anatomy;
+    /// `neutral` with its face points at `curves`, validated: a moved face
+    /// keeps its neutral face's anatomy (the eyes and teeth are fixed to the
+    /// skull and jaw, which expressions turn by a pose) and knots (so that
+    /// every state is solved on the same ones).
+    pub(crate) fn moved(neutral: &FaceModel, curves: Vec<FaceCurve>) -> Result<Self, ModelError> {
+        let mut model = Self::unplaced(neutral.meta.clone(), neutral.z_mirror, curves)?;
+        model.anatomy = neutral.anatomy;
+        model.gaps = neutral.gaps.clone();
         Ok(model)
     }
 
@@ -213,7 +220,7 @@ impl FaceModel {
                 jaw_hinge: DVec3::ZERO,
             },
         };
-        let model = Self { meta, z_mirror, curves, anatomy: placeholder };
+        let model = Self { meta, z_mirror, curves, anatomy: placeholder, gaps: Vec::new() };
         model.validate()?;
         Ok(model)
     }
@@ -223,6 +230,22 @@ impl FaceModel {
         anatomy.check(&self).map_err(ModelError::Anatomy)?;
         self.anatomy = anatomy;
         Ok(self)
+    }
+
+    /// The knots of its patches at `placement` (centripetal or chord):
+    /// those of its neutral face's curves, whatever its expression; `None`
+    /// for knots shared or given.
+    pub fn knots(&self, placement: &Knots) -> Option<Knots> {
+        placement.place(&self.gaps)
+    }
+
+    /// `options` for the surfaces of this face and of its every state: the
+    /// knots placed by its neutral face's curves ([`FaceModel::knots`]).
+    pub fn solver_options(&self, options: &SolverOptions) -> SolverOptions {
+        match self.knots(&options.knots) {
+            Some(knots) => options.clone().with_knots(knots),
+            None => options.clone(),
+        }
     }
 
     /// The eyes and the mouth behind the surface.
@@ -677,8 +700,9 @@ mod tests {
             .map(|c| BoundaryCurve::new(c.samples().iter().map(|&p| p * (MAX_SAMPLE / far)).collect()))
             .collect();
         let mesh_options = MeshOptions::default();
-        let mesher =
-            |options: &SolverOptions| Mesher::new(curves.len(), curves[0].samples().len(), options, &mesh_options);
+        let mesher = |options: &SolverOptions| {
+            Mesher::new(curves.len(), curves[0].samples().len(), &options.placed(&curves), &mesh_options)
+        };
         let largest = |taken: &dyn Fn(f64) -> bool| {
             let (mut good, mut bad) = (1e-3, 100.0);
             for _ in 0..40 {

@@ -191,6 +191,8 @@ pub fn texture_of(model: &FaceModel, size: u32, colour: impl Fn(DVec3) -> [u8; 3
     Ok(RgbImage::from_fn(size, size, |x, y| {
         let (big_u, big_v) = texel_uv(x, y, size);
         let (p, u, v) = patch_at(big_u, big_v);
+        // U is even in each patch's chart, as the mesh's rows are.
+        let u = surface.options().local_u(p, u);
         with_mouth_interior(colour(surface.eval(p, u, v).position), big_u, big_v)
     }))
 }
@@ -246,7 +248,7 @@ mod tests {
                 continue;
             }
             let (p, u, v) = patch_at(big_u, big_v);
-            let want = index.nearest(surface.eval(p, u, v).position).uv;
+            let want = index.nearest(surface.eval(p, surface.options().local_u(p, u), v).position).uv;
             let got = baked.get_pixel(x, y).0;
             assert!(
                 (got[0] as f64 - want.x * 256.0).abs() <= 2.0,

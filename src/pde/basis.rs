@@ -324,16 +324,17 @@ impl UBasis {
     /// (validated for the chain): one per patch, on its knots and with its
     /// length.
     pub fn chain(options: &SolverOptions, patches: usize) -> Result<Vec<Self>, SolveError> {
-        let shared = Self::new(options.order, options.modes, options.a, options.u_knots)?;
-        (0..patches)
-            .map(|p| match options.knots {
-                Knots::Shared => Ok(shared.clone()),
-                Knots::PerPatch { .. } => {
-                    let basis = Self::new(options.order, options.modes, options.a, options.patch_knots(p))?;
-                    Ok(basis.with_length(options.patch_length(p)))
-                }
-            })
-            .collect()
+        let mut bases: Vec<Self> = Vec::with_capacity(patches);
+        for p in 0..patches {
+            bases.push(match options.knots {
+                Knots::Shared if p > 0 => bases[0].clone(),
+                Knots::Shared => Self::new(options.order, options.modes, options.a, options.u_knots)?,
+                Knots::Centripetal | Knots::Chord => return Err(SolveError::UnplacedKnots),
+                Knots::PerPatch { .. } => Self::new(options.order, options.modes, options.a, options.patch_knots(p))?
+                    .with_length(options.patch_length(p)),
+            });
+        }
+        Ok(bases)
     }
 
     /// This basis for a patch `length` long in the chain's parameter.

@@ -20,11 +20,17 @@ pub enum SolveError {
     #[error("the u-positions {u_knots:?} are invalid: they must be [0, u1, u2, 1] with 0 < u1 < u2 < 1, so that neighbouring patches meet on their shared curve")]
     InvalidUKnots { u_knots: [f64; 4] },
     /// A patch's own knots or length (see [`crate::pde::Knots`]) are invalid.
-    #[error("patch {patch}'s u-positions {u_knots:?} or length {length} are invalid: the positions must be [0, u1, u2, 1] with 0 < u1 < u2 < 1, and the length finite and greater than 0")]
+    #[error("patch {patch}'s u-positions {u_knots:?} or length {length} are invalid: [0, u1, u2, 1] with 0 < u1 < u2 < 1, and a length > 0")]
     InvalidPatchKnots { patch: usize, u_knots: [f64; 4], length: f64 },
     /// Per-patch knots given for another number of patches.
     #[error("{knots} patches' knots and {lengths} lengths were given for a chain of {patches} patches")]
     PatchKnotsCount { knots: usize, lengths: usize, patches: usize },
+    /// A plan was asked for at [`crate::pde::Knots::Centripetal`] or `Chord` before the knots were placed.
+    #[error("the knots are not yet placed by the chain's neutral curves: see SolverOptions::placed")]
+    UnplacedKnots,
+    /// No knot placement has this name.
+    #[error("{given:?} is not a placement of the knots: it is \"centripetal\", \"chord\" or \"shared\"")]
+    UnknownKnots { given: String },
     /// `nu` or `nv` is below 2 or above the bound, or `nu × nv` is.
     #[error("the mesh grid {nu} × {nv} is invalid: each side must be between 2 and {max}, and nu × nv at most {points} points per patch (512 × 512)")]
     InvalidGrid { nu: usize, nv: usize, max: usize, points: usize },

@@ -393,7 +393,8 @@ mod tests {
 
     fn small_mesh() -> Mesh {
         let curves = smooth_chain(7, 46, CurveShape::Wavy);
-        let mut m = Mesher::new(7, 46, &SolverOptions::default(), &MeshOptions::default().with_grid(4, 5)).unwrap();
+        let options = SolverOptions::default().placed(&curves);
+        let mut m = Mesher::new(7, 46, &options, &MeshOptions::default().with_grid(4, 5)).unwrap();
         m.mesh(&curves).unwrap()
     }
 

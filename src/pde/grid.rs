@@ -42,8 +42,8 @@ pub struct GridTables {
     pub conditions: usize,
     /// Samples per curve, S.
     pub samples: usize,
-    /// The u-functions of each patch at its rows: `u[(((p G + g) L + l) nu
-    /// + i) 2 + d]`, d = 0 the value, 1 the u-derivative; groups g = 0..N + 1
+    /// The u-functions of each patch at its rows:
+    /// `u[(((p G + g) L + l) nu + i) 2 + d]`, d = 0 the value, 1 the u-derivative; groups g = 0..N + 1
     /// (G = N + 2) as in the module docs. Row i is even in the patch's chart
     /// (`u_i` is [`SolverOptions::local_u`] of it), and at sixth order the
     /// tangents' functions carry the patch's length.
@@ -296,7 +296,8 @@ mod tests {
     #[test]
     fn the_tables_have_their_documented_shapes_and_sources() {
         let grid = MeshOptions::default().with_grid(5, 7);
-        for (options, sources) in [(SolverOptions::paper(), 10), (SolverOptions::default(), 14)] {
+        let sixth = SolverOptions::default().with_knots(crate::pde::Knots::Shared);
+        for (options, sources) in [(SolverOptions::paper(), 10), (sixth, 14)] {
             let plan = GridPlan::new(10, 46, &options, &grid).unwrap();
             let t = plan.tables();
             let (groups, l) = (options.modes + 2, options.order.conditions());

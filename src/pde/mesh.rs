@@ -786,6 +786,7 @@ mod tests {
     }
 
     fn mesh_with(curves: &[BoundaryCurve], options: &SolverOptions, mesh_options: &MeshOptions) -> (Mesh, Surface) {
+        let options = &options.placed(curves);
         let mut mesher = Mesher::new(curves.len(), 46, options, mesh_options).unwrap();
         (mesher.mesh(curves).unwrap(), Surface::new(curves, options).unwrap())
     }
@@ -825,7 +826,7 @@ mod tests {
     #[test]
     fn grid_lines_and_patch_outlines_join_neighbours() {
         let mesh =
-            Mesher::new(7, 8, &SolverOptions::default(), &MeshOptions::default().with_grid(4, 3)).unwrap().new_mesh();
+            Mesher::new(7, 8, &SolverOptions::paper(), &MeshOptions::default().with_grid(4, 3)).unwrap().new_mesh();
         // 2 patches of 4 rows, welded: 7 rows of 3.
         let lines = mesh.grid_lines();
         assert_eq!(lines.len(), 2 * (7 * 2 + 3 * 6));
@@ -909,7 +910,7 @@ mod tests {
     #[test]
     fn join_creases_are_the_angle_of_the_fold() {
         let mut mesh =
-            Mesher::new(7, 8, &SolverOptions::default(), &MeshOptions::default().with_grid(3, 3)).unwrap().new_mesh();
+            Mesher::new(7, 8, &SolverOptions::paper(), &MeshOptions::default().with_grid(3, 3)).unwrap().new_mesh();
         // Hand-worked: a plane does not fold; two planes meeting at a right
         // angle along the join fold by 90°.
         for r in 0..5 {
@@ -941,8 +942,10 @@ mod tests {
             curves[c] = BoundaryCurve::new(samples);
         }
         let mo = MeshOptions::default();
-        // Central tangents vanish where the curves meet (C2's reach further and do not).
-        let (mesh, surface) = mesh_with(&curves, &SolverOptions::default().with_tangents(Tangents::Central), &mo);
+        // Central tangents on shared knots vanish where the curves meet
+        // (C2's reach further and do not).
+        let central = SolverOptions::default().with_knots(Knots::Shared).with_tangents(Tangents::Central);
+        let (mesh, surface) = mesh_with(&curves, &central, &mo);
         let (p, nu) = (6, mo.nu);
         let tangents: Vec<f64> = (0..mo.nv).map(|j| surface.eval(p, 0.0, mo.v_at(j)).du.length()).collect();
         let longest = tangents.iter().fold(0.0f64, |a, &b| a.max(b));
@@ -1000,7 +1003,8 @@ mod tests {
     #[test]
     fn a_failed_update_leaves_the_mesh_as_it_was() {
         let curves = smooth_chain(28, 46, CurveShape::Wavy);
-        let mut mesher = Mesher::new(28, 46, &SolverOptions::default(), &MeshOptions::default()).unwrap();
+        let mut mesher =
+            Mesher::new(28, 46, &SolverOptions::default().placed(&curves), &MeshOptions::default()).unwrap();
         let mut mesh = mesher.mesh(&curves).unwrap();
         let before = mesh.clone();
         let mut bad = curves.clone();
@@ -1013,15 +1017,18 @@ mod tests {
     #[test]
     fn meshing_a_fit_is_meshing_its_curves_and_other_fits_are_refused() {
         let curves = smooth_chain(28, 46, CurveShape::Wavy);
-        let mut mesher = Mesher::new(28, 46, &SolverOptions::default(), &MeshOptions::default()).unwrap();
+        let mut mesher =
+            Mesher::new(28, 46, &SolverOptions::default().placed(&curves), &MeshOptions::default()).unwrap();
         let direct = mesher.mesh(&curves).unwrap();
         let mut mesh = mesher.new_mesh();
         mesher.update_fitted(&mesher.fit(&curves).unwrap(), &mut mesh).unwrap();
         assert_eq!(mesh, direct);
-        let other = Mesher::new(28, 46, &SolverOptions::default().with_modes(5), &MeshOptions::default()).unwrap();
+        let five = SolverOptions::default().with_modes(5).placed(&curves);
+        let other = Mesher::new(28, 46, &five, &MeshOptions::default()).unwrap();
         let err = mesher.update_fitted(&other.fit(&curves).unwrap(), &mut mesh).unwrap_err();
         assert_eq!(err, SolveError::ModesMismatch { expected: 3, modes: 5 });
-        let short = Mesher::new(10, 46, &SolverOptions::default(), &MeshOptions::default()).unwrap();
+        let short =
+            Mesher::new(10, 46, &SolverOptions::default().placed(&curves[..10]), &MeshOptions::default()).unwrap();
         let err = mesher.update_fitted(&short.fit(&curves[..10]).unwrap(), &mut mesh).unwrap_err();
         assert!(matches!(err, SolveError::PlanMismatch { curves: 10, .. }));
         assert_eq!(mesh, direct);

@@ -43,7 +43,7 @@ pub use glb::{write_glb, write_glb_parts, GlbMaterial, GlbPart, GlbTexture, Gltf
 pub use grid::{GridPlan, GridTables, SparseTable, ENTRY_FLOATS};
 pub use mesh::{push_run, Mesh, Mesher, VANISHING_TANGENT};
 pub use options::{
-    Knots, MeshOptions, Order, SolverOptions, Tangents, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV,
+    chain_gaps, Knots, MeshOptions, Order, SolverOptions, Tangents, DEFAULT_A, DEFAULT_MODES, DEFAULT_NU, DEFAULT_NV,
     DEFAULT_ORDER, DEFAULT_TANGENTS, DEFAULT_U_KNOTS, DEFAULT_V_RANGE, MAX_GRID, MAX_GRID_POINTS,
 };
 pub use spline::Stencil;

@@ -209,8 +209,16 @@ pub struct SolverOptions {
 pub enum Knots {
     /// Every patch at the options' `u_knots`, one unit of t long: the
     /// patches share `X_u` (C1 in t). The paper's configuration.
-    #[default]
     Shared,
+    /// By the centripetal parameter of the chain's reference curves (for a
+    /// face, its neutral face: [`Knots::centripetal`]), placed by
+    /// [`SolverOptions::placed`] before a plan is made. The default (chosen
+    /// by measurement: README, "Choosing the method's options").
+    #[default]
+    Centripetal,
+    /// By the chord lengths of the chain's reference curves
+    /// ([`Knots::chord`]), placed as [`Knots::Centripetal`] is.
+    Chord,
     /// Patch p at `knots[p]`, `lengths[p]` long.
     PerPatch { knots: Vec<[f64; 4]>, lengths: Vec<f64> },
 }
@@ -218,34 +226,89 @@ pub enum Knots {
 impl Knots {
     /// The knots of a chain by its chord lengths: the length between
     /// neighbouring curves is the mean distance between their samples
-    /// (each at least a thousandth of the chain's mean, so that curves that
-    /// touch still get distinct knots); patch p's knots are its curves'
-    /// cumulative lengths over its own, and its length is its own over the
-    /// patches' mean (so that t has the size of the patches' count).
-    /// For `3 P + 1` curves of equal sample counts (see
+    /// ([`chain_gaps`]; each at least a thousandth of the chain's mean, so
+    /// that curves that touch still get distinct knots); patch p's knots
+    /// are its curves' cumulative lengths over its own, and its length is
+    /// its own over the patches' mean (so that t has the size of the
+    /// patches' count). For `3 P + 1` curves of equal sample counts (see
     /// [`validate_curves`](crate::pde::validate_curves)).
     pub fn chord(curves: &[crate::pde::BoundaryCurve]) -> Knots {
-        Knots::by_chords(curves, 1.0)
+        Knots::from_gaps(&chain_gaps(curves), |g| g)
     }
 
-    /// As [`Knots::chord`], with each gap raised to the power `exponent`
-    /// first: 1 the chord lengths, ½ the centripetal parameter of spline
-    /// interpolation, 0 even (the thirds, every patch one long).
-    pub fn by_chords(curves: &[crate::pde::BoundaryCurve], exponent: f64) -> Knots {
-        let gaps: Vec<f64> = curves
-            .windows(2)
-            .map(|w| {
-                let (a, b) = (w[0].samples(), w[1].samples());
-                a.iter().zip(b).map(|(a, b)| (*b - *a).length()).sum::<f64>() / a.len().max(1) as f64
-            })
-            .collect();
+    /// As [`Knots::chord`], by the square root of each length: the
+    /// centripetal parameter of spline interpolation.
+    pub fn centripetal(curves: &[crate::pde::BoundaryCurve]) -> Knots {
+        Knots::from_gaps(&chain_gaps(curves), f64::sqrt)
+    }
+
+    /// The knots this placement ([`Knots::Centripetal`] or [`Knots::Chord`])
+    /// gives a chain whose neighbouring curves are `gaps` apart
+    /// ([`chain_gaps`]); `None` for knots shared or given.
+    pub fn place(&self, gaps: &[f64]) -> Option<Knots> {
+        match self {
+            Knots::Centripetal => Some(Knots::from_gaps(gaps, f64::sqrt)),
+            Knots::Chord => Some(Knots::from_gaps(gaps, |g| g)),
+            Knots::Shared | Knots::PerPatch { .. } => None,
+        }
+    }
+
+    /// The knots by the lengths `measure` makes of `gaps` (`3 P` of them).
+    fn from_gaps(gaps: &[f64], measure: fn(f64) -> f64) -> Knots {
         let mean = gaps.iter().sum::<f64>() / gaps.len().max(1) as f64;
-        let gaps: Vec<f64> = gaps.iter().map(|g| g.max(1e-3 * mean).powf(exponent)).collect();
+        let gaps: Vec<f64> = gaps.iter().map(|g| measure(g.max(1e-3 * mean))).collect();
         let totals: Vec<f64> = gaps.chunks_exact(3).map(|g| g.iter().sum()).collect();
         let patch_mean = totals.iter().sum::<f64>() / totals.len().max(1) as f64;
         let knots = gaps.chunks_exact(3).zip(&totals).map(|(g, t)| [0.0, g[0] / t, (g[0] + g[1]) / t, 1.0]).collect();
         Knots::PerPatch { knots, lengths: totals.iter().map(|t| t / patch_mean).collect() }
     }
+}
+
+impl Knots {
+    /// The placements by name, as the CLI and the JS API take them.
+    pub const NAMES: [&'static str; 3] = ["centripetal", "chord", "shared"];
+
+    /// The placement called `name` exactly: "centripetal", "chord" or "shared".
+    pub fn from_name(name: &str) -> Option<Knots> {
+        match name {
+            "centripetal" => Some(Knots::Centripetal),
+            "chord" => Some(Knots::Chord),
+            "shared" => Some(Knots::Shared),
+            _ => None,
+        }
+    }
+
+    /// The placement's name: "centripetal", "chord", "shared", or "given"
+    /// for knots given patch by patch.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Knots::Centripetal => "centripetal",
+            Knots::Chord => "chord",
+            Knots::Shared => "shared",
+            Knots::PerPatch { .. } => "given",
+        }
+    }
+}
+
+impl std::str::FromStr for Knots {
+    type Err = SolveError;
+
+    /// The placement called `text` exactly, or [`SolveError::UnknownKnots`].
+    fn from_str(text: &str) -> Result<Self, SolveError> {
+        Knots::from_name(text).ok_or_else(|| SolveError::UnknownKnots { given: text.into() })
+    }
+}
+
+/// The distance between each pair of neighbouring curves of a chain: the
+/// mean distance between their samples of the same index.
+pub fn chain_gaps(curves: &[crate::pde::BoundaryCurve]) -> Vec<f64> {
+    curves
+        .windows(2)
+        .map(|w| {
+            let (a, b) = (w[0].samples(), w[1].samples());
+            a.iter().zip(b).map(|(a, b)| (*b - *a).length()).sum::<f64>() / a.len().max(1) as f64
+        })
+        .collect()
 }
 
 impl Default for SolverOptions {
@@ -256,7 +319,7 @@ impl Default for SolverOptions {
             modes: DEFAULT_MODES,
             a: DEFAULT_A,
             u_knots: DEFAULT_U_KNOTS,
-            knots: Knots::Shared,
+            knots: Knots::Centripetal,
         }
     }
 }
@@ -266,7 +329,19 @@ impl SolverOptions {
     /// order 4, with a = 1, N = 3 and the default knots. Always reachable,
     /// whatever the defaults are.
     pub fn paper() -> Self {
-        Self { order: Order::Fourth, a: 1.0, ..Self::default() }
+        Self { order: Order::Fourth, a: 1.0, knots: Knots::Shared, ..Self::default() }
+    }
+
+    /// These options with the knots placed for the chain whose reference
+    /// curves are `reference` (for a face, its neutral face): at
+    /// [`Knots::Centripetal`] or [`Knots::Chord`] theirs, otherwise as
+    /// they are. Every state of the chain is then solved on the same knots,
+    /// so the surface stays linear in its curves.
+    pub fn placed(&self, reference: &[crate::pde::BoundaryCurve]) -> Self {
+        match self.knots.place(&chain_gaps(reference)) {
+            Some(knots) => self.clone().with_knots(knots),
+            None => self.clone(),
+        }
     }
 
     /// These options at `order`.
@@ -306,9 +381,13 @@ impl SolverOptions {
     }
 
     /// Patch p's knots, `[0, u1, u2, 1]`.
+    ///
+    /// # Panics
+    /// At [`Knots::Centripetal`], not yet [`placed`](SolverOptions::placed).
     pub fn patch_knots(&self, p: usize) -> [f64; 4] {
         match &self.knots {
             Knots::Shared => self.u_knots,
+            Knots::Centripetal | Knots::Chord => panic!("the knots are not placed"),
             Knots::PerPatch { knots, .. } => knots[p],
         }
     }
@@ -317,6 +396,7 @@ impl SolverOptions {
     pub fn patch_length(&self, p: usize) -> f64 {
         match &self.knots {
             Knots::Shared => 1.0,
+            Knots::Centripetal | Knots::Chord => panic!("the knots are not placed"),
             Knots::PerPatch { lengths, .. } => lengths[p],
         }
     }
@@ -330,6 +410,7 @@ impl SolverOptions {
     pub fn local_u(&self, p: usize, chart_u: f64) -> f64 {
         match &self.knots {
             Knots::Shared => chart_u,
+            Knots::Centripetal | Knots::Chord => panic!("the knots are not placed"),
             Knots::PerPatch { knots, .. } => piecewise(&self.u_knots, &knots[p], chart_u),
         }
     }
@@ -338,6 +419,7 @@ impl SolverOptions {
     pub fn chart_u(&self, p: usize, u: f64) -> f64 {
         match &self.knots {
             Knots::Shared => u,
+            Knots::Centripetal | Knots::Chord => panic!("the knots are not placed"),
             Knots::PerPatch { knots, .. } => piecewise(&knots[p], &self.u_knots, u),
         }
     }
@@ -361,7 +443,7 @@ impl SolverOptions {
         }
         if let Knots::PerPatch { knots, lengths } = &self.knots {
             for (p, (&k, &length)) in knots.iter().zip(lengths).enumerate() {
-                if !valid_knots(k) || !(length.is_finite() && length > 0.0) {
+                if !(valid_knots(k) && length.is_finite() && length > 0.0) {
                     return Err(SolveError::InvalidPatchKnots { patch: p + 1, u_knots: k, length });
                 }
             }
@@ -377,6 +459,7 @@ impl SolverOptions {
             Knots::PerPatch { knots, lengths } if knots.len() != patches || lengths.len() != patches => {
                 Err(SolveError::PatchKnotsCount { knots: knots.len(), lengths: lengths.len(), patches })
             }
+            Knots::Centripetal | Knots::Chord => Err(SolveError::UnplacedKnots),
             _ => Ok(()),
         }
     }
@@ -555,7 +638,7 @@ mod tests {
         }
         assert_eq!((o.local_u(1, 1.0 / 3.0), o.local_u(1, 1.0)), (0.1, 1.0), "exact at the knots");
         assert_eq!((o.local_u(0, 0.3), o.patch_length(1), o.patch_knots(1)[2]), (0.3, 1.6, 0.35));
-        let shared = SolverOptions::default().with_u_knots([0.0, 0.2, 0.5, 1.0]);
+        let shared = SolverOptions::default().with_knots(Knots::Shared).with_u_knots([0.0, 0.2, 0.5, 1.0]);
         assert_eq!((shared.local_u(4, 0.3), shared.chart_u(4, 0.3), shared.patch_length(4)), (0.3, 0.3, 1.0));
     }
 

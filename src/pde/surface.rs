@@ -87,9 +87,11 @@ pub struct Surface {
 impl Surface {
     /// Solves the surface through `curves` (validated: see [`SolveError`]; a
     /// and N such that the surface would overshoot its curves a hundredfold
-    /// are refused as a mesher refuses them).
+    /// are refused as a mesher refuses them). Centripetal knots not yet
+    /// placed are placed from `curves` themselves ([`SolverOptions::placed`]).
     pub fn new(curves: &[BoundaryCurve], options: &SolverOptions) -> Result<Self, SolveError> {
         let samples = validate_curves(curves)?;
+        let options = &options.placed(curves);
         let patches = (curves.len() - 1) / 3;
         options.validate_chain(patches, samples)?;
         let bases = UBasis::chain(options, patches)?;
@@ -248,7 +250,8 @@ mod tests {
             (below - above).length() / (1.0 + above.length())
         };
         for tangents in [Tangents::C2, Tangents::Central] {
-            let s = Surface::new(&curves, &SolverOptions::default().with_tangents(tangents)).unwrap();
+            let shared = SolverOptions::default().with_knots(Knots::Shared);
+            let s = Surface::new(&curves, &shared.with_tangents(tangents)).unwrap();
             let worst = (0..8)
                 .flat_map(|p| (0..=40).map(move |k| (p, std::f64::consts::TAU * k as f64 / 40.0)))
                 .map(|(p, v)| gap(&s, p, v))

@@ -19,7 +19,9 @@ use crate::face::{CURVES, SAMPLES};
 use crate::pde::{write_glb, write_glb_parts, GlbTexture, MeshArrays};
 #[cfg(feature = "cpu-mesh")]
 use crate::pde::{write_obj, write_obj_parts};
-use crate::pde::{GridPlan, GridTables, Mesh, MeshOptions, Order, SolverOptions, DEFAULT_ORDER, DEFAULT_TANGENTS};
+use crate::pde::{
+    GridPlan, GridTables, Knots, Mesh, MeshOptions, Order, SolverOptions, DEFAULT_ORDER, DEFAULT_TANGENTS,
+};
 
 /// A distinct number for each face made, so that a view can tell faces apart.
 fn next_id() -> u64 {
@@ -258,8 +260,11 @@ impl Face {
     /// Re-rigs the face for other solver and mesh parameters (Fourier modes
     /// N, the PDE's a, points per patch nu × nv, and the PDE's order, 4 or
     /// 6, default 6, with at order 6 its tangent scheme, "c2" by default,
-    /// "central" or "spline"), keeping the expression. On an error nothing
-    /// changes.
+    /// "central" or "spline"; and where each patch meets its inner curves,
+    /// "centripetal" by default, "chord" or "shared"), keeping the
+    /// expression. On an error nothing changes.
+    // The JS API's positional parameters, each optional after nv.
+    #[allow(clippy::too_many_arguments)]
     #[wasm_bindgen(js_name = setParameters)]
     pub fn set_parameters(
         &mut self,
@@ -269,6 +274,7 @@ impl Face {
         nv: f64,
         order: Option<f64>,
         tangents: Option<String>,
+        knots: Option<String>,
     ) -> Result<(), JsError> {
         let (modes, nu, nv) = (whole("modes", modes)? as usize, whole("nu", nu)? as usize, whole("nv", nv)? as usize);
         let order = match order {
@@ -276,7 +282,9 @@ impl Face {
             Some(n) => Order::try_from(whole("order", n)?).map_err(js_error)?,
         };
         let tangents = tangents.map_or(Ok(DEFAULT_TANGENTS), |name| name.parse()).map_err(js_error)?;
-        let options = SolverOptions::default().with_order(order).with_tangents(tangents).with_modes(modes).with_a(a);
+        let knots = knots.map_or(Ok(Knots::default()), |name| name.parse()).map_err(js_error)?;
+        let options = SolverOptions::default().with_order(order).with_tangents(tangents).with_knots(knots);
+        let options = options.with_modes(modes).with_a(a);
         self.rerig(&options, &MeshOptions::default().with_grid(nu, nv))
     }
 
@@ -305,6 +313,12 @@ impl Face {
     #[wasm_bindgen(getter)]
     pub fn tangents(&self) -> String {
         self.rig.mesher().options().tangents.name().to_string()
+    }
+
+    /// Where each patch meets its inner curves: "centripetal", "chord" or "shared".
+    #[wasm_bindgen(getter)]
+    pub fn knots(&self) -> String {
+        self.rig.options().knots.name().to_string()
     }
 
     /// Fourier modes N.

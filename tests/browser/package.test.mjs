@@ -118,6 +118,14 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glT
         writeFileSync('textured.glb', face.toGlb(readFileSync('node_modules/pde-face/assets/james.jpg'), 'image/jpeg'));
         return true;
       })(),
+      // Issue 31: each patch's knots are an option; the default is centripetal.
+      knots: (() => {
+        const before = [face.knots, face.mesh().positions[3 * 1000 + 1]];
+        face.setParameters(3, 0.5, 31, 41, 6, 'c2', 'shared');
+        const shared = [face.knots, face.mesh().positions[3 * 1000 + 1]];
+        face.setParameters(3, 0.5, 31, 41);
+        return { before, shared, after: [face.knots, face.mesh().positions[3 * 1000 + 1]] };
+      })(),
       glbError: (() => { try { meshToGlb(positions, normals, uvs.subarray(2), indices, 'x'); } catch (e) { return e.message; } })(),
       // Issue 17: refused, each with a message naming what was wrong, fast,
       // and the same face still works after each.
@@ -127,6 +135,7 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glT
         () => face.setParameters(3, 1, 4097, 4097),
         () => face.setParameters(NaN, 1, 31, 41),
         () => face.setParameters(3, 1, 31, 41, 6.5),
+        () => face.setParameters(3, 1, 31, 41, 6, 'c2', 'even'),
         () => face.setOrder(-4),
         () => face.setExpression('a'.repeat(1 << 20)),
         () => face.setExpression('smile:' + '9'.repeat(4000)),
@@ -183,7 +192,11 @@ test('Node: import "pde-face" gives the solver: a mesh as typed arrays, OBJ, glT
   assert.equal(r.glb, 'glTF');
   assert.ok(r.glbOf, 'meshToGlb of the face\'s arrays is its surface-only toGlb');
   assert.match(r.glbError, /texture coordinates/);
-  const wanted = [/nu must be a whole number/, /nu must be a whole number/, /at most 262144 points per patch/, /modes must be a whole number/, /order must be a whole number/, /order must be a whole number/, /1048576 characters long/, /intensity of smile/, /at most 1048576 bytes/, /must be a string/, /must be given as a string/];
+  assert.equal(r.knots.before[0], 'centripetal');
+  assert.equal(r.knots.shared[0], 'shared');
+  assert.notEqual(r.knots.shared[1], r.knots.before[1], 'shared knots move the mesh');
+  assert.deepEqual(r.knots.after, r.knots.before, 'back to the default');
+  const wanted = [/nu must be a whole number/, /nu must be a whole number/, /at most 262144 points per patch/, /modes must be a whole number/, /order must be a whole number/, /"even" is not a placement of the knots/, /order must be a whole number/, /1048576 characters long/, /intensity of smile/, /at most 1048576 bytes/, /must be a string/, /must be given as a string/];
   r.refused.forEach((o, k) => {
     assert.match(o.message ?? 'accepted', wanted[k], `refused call ${k}`);
     assert.ok(o.message.length < 300, `refused call ${k}: a ${o.message.length}-character message`);

@@ -432,7 +432,7 @@ export class PdeFaceElement extends ElementBase {
       this.#copy = { face: 'text' in source ? Face.fromJson(source.text) : new Face(source.name), source, options: '' };
     }
     const copy = this.#copy;
-    const options = [face.modes, face.a, face.nu, face.nv, face.order, face.tangents];
+    const options = [face.modes, face.a, face.nu, face.nv, face.order, face.tangents, face.knots];
     if (copy.options !== options.join()) {
       copy.face.setParameters(...options);
       copy.options = options.join();

@@ -61,13 +61,15 @@ export declare class WidgetFace {
    * numbers (31.5 or 2³² + 2 is refused, not rounded or wrapped); nu and nv run from 2 to 4097, at most
    * 512 × 512 points per patch in all.
    */
-  setParameters(modes: number, a: number, nu: number, nv: number, order?: 4 | 6, tangents?: 'c2' | 'central' | 'spline'): void;
+  setParameters(modes: number, a: number, nu: number, nv: number, order?: 4 | 6, tangents?: 'c2' | 'central' | 'spline', knots?: 'centripetal' | 'chord' | 'shared'): void;
   /** Re-rigs at order 4 with the paper's configuration (a = 1), or at order 6 with the default (a = 0.5), keeping N, nu × nv and the expression. */
   setOrder(order: 4 | 6): void;
   /** The PDE's order: 4 (eq. 1 as printed) or 6 (tangent-continuous joins, the default). */
   readonly order: number;
   /** At order 6, how the tangents at the joins are estimated. */
   readonly tangents: 'c2' | 'central' | 'spline';
+  /** Where each patch meets its inner curves: by the neutral face's distances between them (their square roots, "centripetal", the default, or themselves, "chord"), or at the thirds of every patch ("shared", the paper's). */
+  readonly knots: 'centripetal' | 'chord' | 'shared';
   /** Fourier modes N. */
   readonly modes: number;
   /** The PDE's parameter a. */
