@@ -47,7 +47,11 @@ for (const backend of ['webgpu', 'webgl2']) {
       const r = document.getElementById('grid').getBoundingClientRect();
       return { x: r.left + scrollX, y: r.top + scrollY, width: r.width, height: r.height };
     });
-    const shot = (options = {}) => page.screenshot({ fullPage: true, clip: box, ...options });
+    // A page's screenshot waits for the compositor's next frame, which a
+    // busy SwiftShader with 32 faces can hold back past Playwright's 30 s
+    // (a fresh clone's run: the first shot timed out on both backends, the
+    // same page passing here in 5 s a frame); the bound is the waits' own.
+    const shot = (options = {}) => page.screenshot({ fullPage: true, clip: box, timeout: 120000, ...options });
     await page.evaluate(() => presented());
     const first = await shot();
     const marks = await page.evaluate(() => marks());
