@@ -380,25 +380,30 @@ impl SolverOptions {
         self
     }
 
+    /// Patch p's own knots and length, `None` at [`Knots::Shared`].
+    ///
+    /// # Panics
+    /// At [`Knots::Centripetal`] or [`Knots::Chord`], not yet
+    /// [`placed`](SolverOptions::placed).
+    fn own(&self, p: usize) -> Option<([f64; 4], f64)> {
+        match &self.knots {
+            Knots::Shared => None,
+            Knots::Centripetal | Knots::Chord => panic!("the knots are not placed"),
+            Knots::PerPatch { knots, lengths } => Some((knots[p], lengths[p])),
+        }
+    }
+
     /// Patch p's knots, `[0, u1, u2, 1]`.
     ///
     /// # Panics
-    /// At [`Knots::Centripetal`], not yet [`placed`](SolverOptions::placed).
+    /// At knots not yet [`placed`](SolverOptions::placed).
     pub fn patch_knots(&self, p: usize) -> [f64; 4] {
-        match &self.knots {
-            Knots::Shared => self.u_knots,
-            Knots::Centripetal | Knots::Chord => panic!("the knots are not placed"),
-            Knots::PerPatch { knots, .. } => knots[p],
-        }
+        self.own(p).map_or(self.u_knots, |(knots, _)| knots)
     }
 
     /// Patch p's length `L_p` in the chain's parameter.
     pub fn patch_length(&self, p: usize) -> f64 {
-        match &self.knots {
-            Knots::Shared => 1.0,
-            Knots::Centripetal | Knots::Chord => panic!("the knots are not placed"),
-            Knots::PerPatch { lengths, .. } => lengths[p],
-        }
+        self.own(p).map_or(1.0, |(_, length)| length)
     }
 
     /// Patch p's own u at its chart's `chart_u`: the map, linear between
@@ -408,20 +413,12 @@ impl SolverOptions {
     /// curves whatever the knots); the PDE is solved in u. The identity at
     /// [`Knots::Shared`].
     pub fn local_u(&self, p: usize, chart_u: f64) -> f64 {
-        match &self.knots {
-            Knots::Shared => chart_u,
-            Knots::Centripetal | Knots::Chord => panic!("the knots are not placed"),
-            Knots::PerPatch { knots, .. } => piecewise(&self.u_knots, &knots[p], chart_u),
-        }
+        self.own(p).map_or(chart_u, |(knots, _)| piecewise(&self.u_knots, &knots, chart_u))
     }
 
     /// The chart's u of patch p's own `u`: [`SolverOptions::local_u`]'s inverse.
     pub fn chart_u(&self, p: usize, u: f64) -> f64 {
-        match &self.knots {
-            Knots::Shared => u,
-            Knots::Centripetal | Knots::Chord => panic!("the knots are not placed"),
-            Knots::PerPatch { knots, .. } => piecewise(&knots[p], &self.u_knots, u),
-        }
+        self.own(p).map_or(u, |(knots, _)| piecewise(&knots, &self.u_knots, u))
     }
 
     /// The decay rate of the remainder term, `w = a (N + 1)` (below eq. 6).
