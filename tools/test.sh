@@ -9,30 +9,42 @@ ensure_wasm_bindgen
 ensure_npm_deps
 ensure_browser_and_gpu
 
-echo "== format and lints"
+# Each stage says how long the one before it took, so a slow CI run shows
+# where its minutes went (the whole run must stay well under CI's limit).
+stage_name="setup"
+stage_start=$SECONDS
+stage() {
+  echo "   ($stage_name: $((SECONDS - stage_start)) s)"
+  stage_name="$1"
+  stage_start=$SECONDS
+  echo "== $1"
+}
+trap 'echo "   ($stage_name: $((SECONDS - stage_start)) s; all: $SECONDS s)"' EXIT
+
+stage "format and lints"
 cargo fmt --check
 cargo clippy --all-targets --quiet -- -D warnings
 for features in "" web webgpu webgl "webgl,cpu-mesh"; do
   cargo clippy --lib --target wasm32-unknown-unknown --no-default-features --features "$features" --quiet -- -D warnings
 done
 
-echo "== the benchmarks build"
+stage "the benchmarks build"
 cargo bench --no-run --quiet
 
 # The wasm runner takes no --quiet. Only the test targets that have wasm
 # tests: the others are native-only (CLI, proptest, source checks).
-echo "== wasm tests under Node (variant: solver)"
+stage "wasm tests under Node (variant: solver)"
 # With simd128, as the variants are built: its kernels (src/pde/gemm.rs) are tested too.
 features="$(python3 tools/variant.py solver features)"
 RUSTFLAGS="-C target-feature=+simd128" cargo test --target wasm32-unknown-unknown --no-default-features --features "$features" --lib --test face_surface
 
-echo "== the wasm variants and the npm package (sizes against wasm-pack.toml's budgets)"
+stage "the wasm variants and the npm package (sizes against wasm-pack.toml's budgets)"
 python3 tools/build.py
 
-echo "== browser tests in headless Chromium (WebGPU and WebGL2), the demo page, the packed tarball"
+stage "browser tests in headless Chromium (WebGPU and WebGL2), the demo page, the packed tarball"
 node --test --test-concurrency=1 tests/browser/
 
-echo "== native tests (unit, integration, CLI, properties, reference images, doc)"
+stage "native tests (unit, integration, CLI, properties, reference images, doc)"
 cargo test --quiet
 # The library as the widget's wasm has it: no default features (so no
 # exact-json: model numbers read through serde_json's faster parse).
@@ -40,8 +52,8 @@ cargo test --quiet --lib --no-default-features
 
 # Issue 31's bar (6 of 6 from the front at p >= 0.5, neutral, 4 of 6 at
 # 20 degrees) is not met yet: the table is printed, and not asserted.
-echo "== the expression judge: face-api's classifier reads james (a report: issue 31's bar is not met yet)"
+stage "the expression judge: face-api's classifier reads james (a report: issue 31's bar is not met yet)"
 node tools/judge-expressions.mjs --cli target/debug/pdeface
 
-echo "== hostile input, fuzzed: 100 000 cases per target, optimised with overflow checks"
+stage "hostile input, fuzzed: 100 000 cases per target, optimised with overflow checks"
 PDE_FACE_FUZZ_CASES=100000 cargo test --profile fuzz --quiet --test hostile_input
