@@ -200,7 +200,9 @@ const AU7: &[Bump] = &[Bump {
 /// ARKit's noseSneerLeft and noseSneerRight are its sides): the nose's
 /// wing and the skin beside it (curves 10–15 about point 10) up by 0.3 of
 /// the lip-to-nose height (6.3 mm on james), most at the wing, the upper
-/// lip with them by less; both sides' bumps meet over the midline. FACS at
+/// lip with them by about half (curve 8 at 0.45: at 0.2 the lip stayed put
+/// and the face read as a glare, not a sneer); both sides' bumps meet over
+/// the midline. FACS at
 /// E: the nose wrinkled along its sides and root (its creases), the
 /// nostril wings raised, the upper lip drawn up, the infraorbital triangle
 /// pushed up and the brows' inner ends pulled down, which narrows the eye:
@@ -212,7 +214,7 @@ const AU7: &[Bump] = &[Bump {
 /// no one read it as anything.
 const AU9: &[Bump] = &[
     Bump {
-        curves: &[(8, 0.2), (9, 0.4), (10, 0.65), (11, 0.9), (12, 1.0), (13, 0.9), (14, 0.7), (15, 0.4), (16, 0.15)],
+        curves: &[(8, 0.45), (9, 0.6), (10, 0.75), (11, 0.9), (12, 1.0), (13, 0.9), (14, 0.7), (15, 0.4), (16, 0.15)],
         centre: 10.0,
         inward: 3.0,
         outward: 4.0,
@@ -450,14 +452,15 @@ pub const ACTION_UNITS: &[ActionUnit] = &[
     au(2, "outer brow raiser", Sides::Each, Design::Bumps(AU2)).creasing(&[(Crease::Forehead, 0.5)]),
     au(4, "brow lowerer", Sides::Each, Design::Bumps(AU4)).creasing(&[(Crease::Brows, 1.0)]),
     au(5, "upper lid raiser", Sides::Each, Design::Bumps(AU5)),
-    // FACS: AU6 and AU9 push the lower lid up and narrow the eye from below.
+    // FACS: AU6 and AU9 push the lower lid up and narrow the eye from below;
+    // AU9 deepens the nasolabial furrow as much as AU12 does or more.
     au(6, "cheek raiser", Sides::Each, Design::Bumps(AU6))
         .creasing(&[(Crease::CrowsFeet, 1.0), (Crease::Nasolabial, 0.4)])
         .narrowing(0.3),
     au(7, "lid tightener", Sides::Each, Design::Bumps(AU7)),
     au(9, "nose wrinkler", Sides::Each, Design::Bumps(AU9))
-        .creasing(&[(Crease::Nose, 1.0), (Crease::Nasolabial, 0.5)])
-        .narrowing(0.4),
+        .creasing(&[(Crease::Nose, 1.0), (Crease::Nasolabial, 1.0)])
+        .narrowing(0.6),
     au(10, "upper lip raiser", Sides::Each, Design::Bumps(AU10)).creasing(&[(Crease::Nasolabial, 0.6)]),
     au(12, "lip corner puller", Sides::Each, Design::Bumps(AU12)).creasing(&[(Crease::Nasolabial, 0.7)]),
     au(14, "dimpler", Sides::Each, Design::Bumps(AU14)).creasing(&[(Crease::Nasolabial, 0.2)]),

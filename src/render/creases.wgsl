@@ -77,7 +77,7 @@ fn crease_depth(c: Creases, big: vec2<f32>, px: f32) -> f32 {
             for (var k = 0; k < 3; k++) {
                 let line = 0.25 + 0.25 * f32(k) + 0.08 * (s - 0.5) * (s - 0.5) * 4.0;
                 let d = (t - line) * (c.nose.y - c.nose.x) * cm.x;
-                dark += c.weights.z * 0.32 * crease_fade(s) * crease_line(d, 0.07, px);
+                dark += c.weights.z * 0.5 * crease_fade(s) * crease_line(d, 0.08, px);
             }
         }
     }
