@@ -12,7 +12,7 @@ ensure_browser_and_gpu
 # Each stage says how long the one before it took, so a slow CI run shows
 # where its minutes went (the whole run must stay well under CI's limit).
 stage_name="setup"
-stage_start=$SECONDS
+stage_start=0
 stage() {
   echo "   ($stage_name: $((SECONDS - stage_start)) s)"
   stage_name="$1"

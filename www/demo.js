@@ -13,7 +13,7 @@ const unitsBox = document.getElementById('units');
 const backend = new URLSearchParams(location.search).get('backend');
 if (backend) face.setAttribute('backend', backend);
 // The state in the URL's hash: #model=…&expression=…&camera=yaw,pitch,zoom&overlay=…, and the
-// method's parameters that differ from the defaults (order, tangents, modes, a, nu, nv).
+// method's parameters that differ from the defaults (order, tangents, knots, modes, a, nu, nv).
 const shared = new URLSearchParams(location.hash.slice(1));
 if (shared.get('model')) face.setAttribute('model', shared.get('model'));
 if (shared.get('expression')) face.setAttribute('expression', shared.get('expression'));
@@ -476,7 +476,7 @@ function showMeshSize() {
   document.getElementById('mesh-size').textContent = `${face.face.vertexCount.toLocaleString('en')} vertices in 9 patches`;
 }
 
-const PARAMETERS = ['order', 'tangents', 'modes', 'a', 'nu', 'nv'];
+const PARAMETERS = ['order', 'tangents', 'knots', 'modes', 'a', 'nu', 'nv'];
 /** The method's parameters as the controls show them (strings, as in the hash). */
 function parameters() {
   return Object.fromEntries(PARAMETERS.map((id) => [id, document.getElementById(id).value]));
@@ -490,26 +490,27 @@ function showParameters(f) {
   document.getElementById('tangents').disabled = f.order !== 6;
 }
 
-/** Re-rigs the face for the order, tangents, N, a, nu × nv shown; a bad set keeps the face and says why. */
+/** Re-rigs the face for the order, tangents, knots, N, a, nu × nv shown; a bad set keeps the face and says why. */
 function applyParameters() {
   const p = parameters();
   try {
-    face.face.setParameters(Number(p.modes), Number(p.a), Number(p.nu), Number(p.nv), Number(p.order), p.tangents);
+    face.face.setParameters(Number(p.modes), Number(p.a), Number(p.nu), Number(p.nv), Number(p.order), p.tangents, p.knots);
     face.setExpression(face.face.expression); // draws the new mesh
     showMeshSize();
     status.textContent = '';
   } catch (e) {
-    status.textContent = `The parameters order ${p.order}, N ${p.modes}, a ${p.a}, ${p.nu} × ${p.nv}: ${e.message}`;
+    status.textContent = `The parameters order ${p.order}, ${p.knots} knots, N ${p.modes}, a ${p.a}, ${p.nu} × ${p.nv}: ${e.message}`;
   }
   showParameters(face.face);
 }
-for (const id of ['tangents', 'modes', 'a', 'nu', 'nv']) document.getElementById(id).addEventListener('change', applyParameters);
-// Another order takes that order's configuration (the paper's a = 1 at order 4), keeping N and the grid.
+for (const id of ['tangents', 'knots', 'modes', 'a', 'nu', 'nv']) document.getElementById(id).addEventListener('change', applyParameters);
+// Another order takes that order's configuration (the paper's a = 1 and shared knots at order 4), keeping N and the grid.
 document.getElementById('order').addEventListener('change', (e) => {
   try {
     face.face.setOrder(Number(e.target.value));
     document.getElementById('a').value = String(face.face.a);
     document.getElementById('tangents').value = face.face.tangents;
+    document.getElementById('knots').value = face.face.knots;
   } catch (error) {
     status.textContent = `order ${e.target.value}: ${error.message}`;
   }

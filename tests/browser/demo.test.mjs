@@ -170,14 +170,22 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.equal(await page.evaluate(() => document.getElementById('face').getAttribute('look-at')), 'pointer');
     await page.selectOption('#look-at', '');
     assert.equal(await page.evaluate(() => document.getElementById('face').getAttribute('look-at')), '');
-    // The order: 4 takes the paper's configuration (a = 1) into the controls and the hash; 6 the default again.
+    // The knots: chord re-rigs the face and goes into the hash; centripetal (the default) leaves it.
+    await page.selectOption('#knots', 'chord');
+    await page.waitForFunction(() => document.getElementById('face').face.knots === 'chord' && /knots=chord/.test(location.hash));
+    await page.selectOption('#knots', 'centripetal');
+    await page.waitForFunction(() => document.getElementById('face').face.knots === 'centripetal' && !/knots=/.test(location.hash));
+    // The order: 4 takes the paper's configuration (a = 1, shared knots) into the controls and the hash; 6 the default again.
     await page.selectOption('#order', '4');
     await page.waitForFunction(() => document.getElementById('face').face.order === 4);
-    assert.deepEqual(await page.evaluate(() => [document.getElementById('face').face.a, document.getElementById('a').value, document.getElementById('tangents').disabled]), [1, '1', true]);
-    await page.waitForFunction(() => /order=4/.test(location.hash) && /[#&]a=1(&|$)/.test(location.hash));
+    assert.deepEqual(
+      await page.evaluate(() => [document.getElementById('face').face.a, document.getElementById('a').value, document.getElementById('tangents').disabled, document.getElementById('face').face.knots, document.getElementById('knots').value]),
+      [1, '1', true, 'shared', 'shared'],
+    );
+    await page.waitForFunction(() => /order=4/.test(location.hash) && /[#&]a=1(&|$)/.test(location.hash) && /knots=shared/.test(location.hash));
     await page.selectOption('#order', '6');
-    await page.waitForFunction(() => document.getElementById('face').face.order === 6 && !/order=|[#&]a=/.test(location.hash));
-    assert.equal(await page.evaluate(() => document.getElementById('face').face.a), 0.5);
+    await page.waitForFunction(() => document.getElementById('face').face.order === 6 && !/order=|[#&]a=|knots=/.test(location.hash));
+    assert.deepEqual(await page.evaluate(() => [document.getElementById('face').face.a, document.getElementById('knots').value]), [0.5, 'centripetal']);
     // Another built-in model keeps the parameters shown (nu 21), then back to james at 31.
     await page.selectOption('#model', 'mediapipe-canonical');
     await page.waitForFunction(() => document.getElementById('face').face.name === 'mediapipe-canonical');
