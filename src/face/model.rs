@@ -4,7 +4,7 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 use crate::face::anatomy::{Anatomy, AnatomyError, Arch, Eye, Mouth};
-use crate::pde::{BoundaryCurve, Knots, SolverOptions, MIN_EXTENT, MIN_EXTENT_TO_REACH};
+use crate::pde::{chain_gaps, BoundaryCurve, Knots, SolverOptions, MIN_EXTENT, MIN_EXTENT_TO_REACH};
 
 /// Generating curves of a face model.
 pub const CURVES: usize = 28;
@@ -188,13 +188,9 @@ impl FaceModel {
     pub fn new(meta: ModelMeta, z_mirror: f64, curves: Vec<FaceCurve>) -> Result<Self, ModelError> {
         let mut model = Self::unplaced(meta, z_mirror, curves)?;
         model.anatomy = Anatomy::placed(&model);
-        // The mean distance between neighbouring curves' points: their closed
-        // curves' (`pde::chain_gaps`), whose mirror half repeats the face's.
-        model.gaps = model
-            .curves
-            .windows(2)
-            .map(|w| w[0].iter().zip(&w[1]).map(|(a, b)| (*b - *a).length()).sum::<f64>() / POINTS as f64)
-            .collect();
+        // The face's points give their closed curves' gaps: the mirror half
+        // repeats the face's.
+        model.gaps = chain_gaps(&model.curves);
         Ok(model)
     }
 

@@ -38,6 +38,12 @@ impl BoundaryCurve {
     }
 }
 
+impl AsRef<[DVec3]> for BoundaryCurve {
+    fn as_ref(&self) -> &[DVec3] {
+        &self.samples
+    }
+}
+
 /// The parameter of sample m of S: `v_m = 2π (m + ½) / S`.
 pub fn sample_parameter(m: usize, samples: usize) -> f64 {
     TAU * (m as f64 + 0.5) / samples as f64

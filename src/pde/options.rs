@@ -2,6 +2,8 @@
 
 use std::f64::consts::PI;
 
+use glam::DVec3;
+
 use crate::pde::SolveError;
 
 /// Default order of the PDE: the sixth, whose joins are tangent-continuous
@@ -300,12 +302,14 @@ impl std::str::FromStr for Knots {
 }
 
 /// The distance between each pair of neighbouring curves of a chain: the
-/// mean distance between their samples of the same index.
-pub fn chain_gaps(curves: &[crate::pde::BoundaryCurve]) -> Vec<f64> {
+/// mean distance between their samples of the same index. Curves are
+/// anything that is a slice of samples (a [`BoundaryCurve`](crate::pde::BoundaryCurve),
+/// an array of points).
+pub fn chain_gaps<C: AsRef<[DVec3]>>(curves: &[C]) -> Vec<f64> {
     curves
         .windows(2)
         .map(|w| {
-            let (a, b) = (w[0].samples(), w[1].samples());
+            let (a, b) = (w[0].as_ref(), w[1].as_ref());
             a.iter().zip(b).map(|(a, b)| (*b - *a).length()).sum::<f64>() / a.len().max(1) as f64
         })
         .collect()
