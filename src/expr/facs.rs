@@ -263,8 +263,10 @@ const AU10: &[Bump] = &[Bump {
 /// of the mouth (a pout); here the bump is centred on the corner and falls to
 /// zero at the midline, so the lip line curves up into a smile.
 /// At E the corner goes 0.45 of the lip-to-nose height up (9.5 mm on
-/// james), 0.2 out and 0.15 back.
-const AU12: &[Bump] = &[corner(CORNER_CURVES, [0.2, 0.45, -0.15])];
+/// james), 0.35 out (7.4 mm: a broad smile widens the mouth about as much
+/// as it lifts the corners; at 0.2 the smile read as a smirk, narrow and
+/// curled) and 0.2 back.
+const AU12: &[Bump] = &[corner(CORNER_CURVES, [0.35, 0.45, -0.2])];
 
 /// AU14, dimpler: the corner pulled back and a little in, the lips
 /// tightened there.

@@ -556,6 +556,10 @@ pub(crate) mod tests {
         let d = |n: &str, j: usize, i: usize| Expression::parse(n).unwrap().displacement(&james)[j - 1][i - 1];
         assert!(d("au12-right", 7, 6).y > 0.4 && d("au12-right", 7, 6).x < 0.0, "the right corner goes up and out");
         assert!(d("au12-left", 7, 18).x > 0.0);
+        // A broad smile widens the mouth about as much as it lifts the corners.
+        assert!(-d("au12-right", 7, 6).x > 0.7 * d("au12-right", 7, 6).y, "{}", d("au12-right", 7, 6));
+        // AU9 draws the upper lip up with the nose's wing (2.8 mm at point 10).
+        assert!(d("au9-right", 8, 10).y > 0.2, "{}", d("au9-right", 8, 10));
         assert!(d("au15", 7, 6).y < -0.3, "the corner goes down");
         assert!(d("au1", 24, 10).y > 0.3 && d("au2", 24, 4).y > 0.3 && d("au4", 24, 9).y < -0.2);
         // AU1 and AU2 together raise the brow evenly from its outer part to
