@@ -43,7 +43,9 @@ for (const backend of ['webgpu', 'webgl2']) {
       return;
     }
     const cycles = async (n) => {
+      const t0 = Date.now();
       const done = await page.evaluate(([rounds, batch, a]) => cycle(rounds, batch, a), [n / BATCH, BATCH, attrs]);
+      const t1 = Date.now();
       assert.equal(done.event, 'done', JSON.stringify(done));
       // The GPU frees what the last faces let go of in a few polls (stage.js),
       // more on a busy machine: wait for the census to come back to the bare
@@ -55,6 +57,7 @@ for (const backend of ['webgpu', 'webgl2']) {
         const live = await page.evaluate(() => gpuCensus.live());
         assert.deepEqual(live, bare.live, `two minutes after ${n} faces went, the GPU still holds more than the bare page`);
       }
+      t.diagnostic(`${n} faces made and removed in ${((t1 - t0) / 1000).toFixed(1)} s, all freed ${((Date.now() - t1) / 1000).toFixed(1)} s later${settled ? '' : ' (the stage still polling)'}; slowest rounds [ms, round] ${JSON.stringify(done.slowest)}`);
       return done;
     };
     // The allocator's high-water mark settles over the first couple of

@@ -132,8 +132,9 @@ window.cycle = async (rounds, batch, attrs) => {
     await new Promise((resolve) => setTimeout(resolve, 0));
     times.push(performance.now() - t0);
   }
+  const slowest = times.map((ms, round) => [Math.round(ms), round]).sort((a, b) => b[0] - a[0]).slice(0, 8);
   times.sort((a, b) => a - b);
-  return { event: 'done', roundMs: times[times.length >> 1] };
+  return { event: 'done', roundMs: times[times.length >> 1], slowest };
 };
 
 /** What a page of faces holds: the wasm instance's memory for `backend`, the faces on its shared GPU and their textures there. */
