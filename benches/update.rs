@@ -46,7 +46,8 @@ fn expression(c: &mut Criterion) {
         c.bench_function(&format!("expression blend order {order} 31x41"), |b| {
             b.iter(|| rig.update(&state, &mut mesh).unwrap())
         });
-        let mut grid = GridPlan::new(CURVES, SAMPLES, &options, &mesh_options).unwrap();
+        // The GPU reader's plan at james's own knots, as the widget makes it.
+        let mut grid = GridPlan::new(CURVES, SAMPLES, &james.solver_options(&options), &mesh_options).unwrap();
         let (tables, mut table) = (rig.tables(&mut grid), Vec::new());
         c.bench_function(&format!("expression check order {order} 31x41"), |b| b.iter(|| rig.check(&state).unwrap()));
         c.bench_function(&format!("expression fit table order {order} 31x41"), |b| {

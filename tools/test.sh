@@ -28,11 +28,12 @@ for features in "" web webgpu webgl "webgl,cpu-mesh"; do
   cargo clippy --lib --target wasm32-unknown-unknown --no-default-features --features "$features" --quiet -- -D warnings
 done
 
-# In the fuzz stage's profile (optimised, no LTO), whose dependencies that
-# stage then reuses: `cargo bench` itself builds with LTO, which took 7 of
-# CI's minutes for no more than a check that they compile and link.
-stage "the benchmarks build"
-cargo build --benches --profile fuzz --quiet
+# Each benchmark run once (criterion's test mode), so that one that no
+# longer runs fails here. In the fuzz stage's profile (optimised, no LTO),
+# whose dependencies that stage then reuses: `cargo bench` itself builds
+# with LTO, which took 7 of CI's minutes.
+stage "the benchmarks run once each"
+cargo test --benches --profile fuzz --quiet
 
 # The wasm runner takes no --quiet. Only the test targets that have wasm
 # tests: the others are native-only (CLI, proptest, source checks).
