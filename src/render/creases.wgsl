@@ -98,7 +98,11 @@ fn crease_depth(c: Creases, big: vec2<f32>, px: f32) -> f32 {
                 d = min(d, crease_segment(p, prev, next));
                 prev = next;
             }
-            dark += fold_w * (0.3 * crease_line(d, 0.1, px) + 0.15 * crease_line(d, 0.35, px));
+            // A fine line in a broad furrow, the cheek's bulge over it
+            // shading it: FACS at E, AU6, 9, 10 and 12 deepen the furrow.
+            // At 0.15 the furrow's shade was lost in james's stubble, and
+            // his smile read as neutral turned 20° (0.68; at 0.4, happy 0.83).
+            dark += fold_w * (0.3 * crease_line(d, 0.1, px) + 0.4 * crease_line(d, 0.35, px));
         }
         if (feet_w > 0.0) {
             let corner = c.fold_2.zw * cm;
