@@ -6,12 +6,17 @@
 // reads as issue 31's "Done when" asks.
 //
 //   tools/judge-expressions [--model NAME|FILE] [--cli PATH] [--yaw DEG]
-//                           [--keep DIR] [--json] [--assert] [--expression E …]
+//                           [--keep DIR] [--json] [--assert [--except STATE …]]
+//                           [--expression E …]
 //
 // The pictures are `pdeface render --size 512 --background '#808080'`,
 // textured (a transparent background changes the scores: the decoder fills
 // it in). An --expression replaces the seven states with those given (for
 // trying a design), each read front and turned.
+//
+// --except STATE names an emotion whose front reading is known to miss the
+// bar: --assert still prints the miss, as not met, but does not fail on it
+// (and says so when it stops missing), so that the rest of the bar is held.
 import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, rmSync, mkdirSync, existsSync } from 'node:fs';
 import { createRequire } from 'node:module';
@@ -39,7 +44,7 @@ const FRONT_P = 0.5;
 const TURNED_AT_LEAST = 4;
 
 function parseArgs(argv) {
-  const args = { model: 'james', cli: null, yaw: 20, keep: null, json: false, assert: false, expressions: [] };
+  const args = { model: 'james', cli: null, yaw: 20, keep: null, json: false, assert: false, except: [], expressions: [] };
   for (let k = 0; k < argv.length; k++) {
     const a = argv[k];
     const value = () => {
@@ -52,6 +57,7 @@ function parseArgs(argv) {
     else if (a === '--keep') args.keep = value();
     else if (a === '--json') args.json = true;
     else if (a === '--assert') args.assert = true;
+    else if (a === '--except') args.except.push(value());
     else if (a === '--expression') args.expressions.push(value());
     else if (a === '--help' || a === '-h') {
       console.log(readFileSync(fileURLToPath(import.meta.url), 'utf8').split('\nimport')[0].replace(/^\/\/ ?/gm, ''));
@@ -59,6 +65,13 @@ function parseArgs(argv) {
     } else throw new Error(`unknown argument ${a} (see --help)`);
   }
   if (!Number.isFinite(args.yaw)) throw new Error('--yaw must be a number of degrees');
+  const emotions = STATES.slice(1).map(([name]) => name);
+  for (const e of args.except) {
+    if (!emotions.includes(e)) throw new Error(`--except ${e}: not one of the six emotions (${emotions.join(', ')})`);
+  }
+  if (args.except.length && (!args.assert || args.expressions.length)) {
+    throw new Error('--except goes with --assert on the seven states');
+  }
   return args;
 }
 
@@ -171,28 +184,42 @@ async function main() {
     }
   }
   if (args.assert) {
-    const failures = verdict(rows, args.yaw);
+    const all = verdict(rows, args.yaw);
+    const excepted = all.filter((f) => args.except.includes(f.state));
+    const failures = all.filter((f) => !args.except.includes(f.state));
+    const bar = `front 6/6 at p ≥ ${FRONT_P}, neutral, ≥ ${TURNED_AT_LEAST}/6 at ${args.yaw}°`;
+    for (const f of excepted) console.error(`judge-expressions: NOT MET (excepted by --except ${f.state}): ${f.line}`);
+    for (const e of args.except.filter((e) => !excepted.some((f) => f.state === e))) {
+      console.error(`judge-expressions: ${e} now reads as itself from the front: drop --except ${e}`);
+    }
     if (failures.length) {
-      console.error(`judge-expressions: ${args.model} does not read as issue 31 asks:\n  ${failures.join('\n  ')}`);
+      console.error(`judge-expressions: ${args.model} does not read as issue 31 asks:\n  ${failures.map((f) => f.line).join('\n  ')}`);
       process.exit(1);
     }
-    console.error(`judge-expressions: ${args.model} reads as asked (front 6/6 at p ≥ ${FRONT_P}, neutral, ≥ ${TURNED_AT_LEAST}/6 at ${args.yaw}°)`);
+    if (excepted.length) {
+      const names = excepted.map((f) => f.state).join(', ');
+      console.error(`judge-expressions: ${args.model} meets the rest of the bar (${bar}); not met: ${names} from the front`);
+    } else {
+      console.error(`judge-expressions: ${args.model} reads as asked (${bar})`);
+    }
   }
 }
 
-/// What keeps the table from issue 31's bar, one line each (none: it passes).
+/// What keeps the table from issue 31's bar: the state at fault (null for
+/// the turned count) and a line saying why (none: it passes).
 function verdict(rows, yaw) {
   const failures = [];
   const reads = (r) => r.top === r.expected;
   for (const r of rows.filter((r) => r.yaw === 0 && r.expected)) {
     if (r.state === 'neutral' ? !reads(r) : !(reads(r) && r.p_expected >= FRONT_P)) {
-      failures.push(`${r.state}, front: read as ${r.top} ${r.p_top.toFixed(3)}, p(${r.expected}) ${(r.p_expected ?? 0).toFixed(3)}`);
+      const line = `${r.state}, front: read as ${r.top} ${r.p_top.toFixed(3)}, p(${r.expected}) ${(r.p_expected ?? 0).toFixed(3)}`;
+      failures.push({ state: r.state, line });
     }
   }
   const turned = rows.filter((r) => r.yaw === yaw && r.expected && r.state !== 'neutral');
   const good = turned.filter(reads).length;
   if (good < TURNED_AT_LEAST) {
-    failures.push(`at ${yaw}°, ${good} of ${turned.length} read as themselves (at least ${TURNED_AT_LEAST} asked)`);
+    failures.push({ state: null, line: `at ${yaw}°, ${good} of ${turned.length} read as themselves (at least ${TURNED_AT_LEAST} asked)` });
   }
   return failures;
 }

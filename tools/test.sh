@@ -54,10 +54,12 @@ cargo test --quiet
 # exact-json: model numbers read through serde_json's faster parse).
 cargo test --quiet --lib --no-default-features
 
-# Issue 31's bar (6 of 6 from the front at p >= 0.5, neutral, 4 of 6 at
-# 20 degrees) is not met yet: the table is printed, and not asserted.
-stage "the expression judge: face-api's classifier reads james (a report: issue 31's bar is not met yet)"
-node tools/judge-expressions.mjs --cli target/debug/pdeface
+# Issue 31's bar: 6 of 6 from the front at p >= 0.5, neutral as neutral,
+# 4 of 6 at 20 degrees. All of it is asserted but disgust from the front,
+# which the classifier has never read on james (issue 31's note): that miss
+# is printed as not met, and the judge says so when it stops missing.
+stage "the expression judge: face-api's classifier reads james (issue 31's bar, disgust from the front excepted)"
+node tools/judge-expressions.mjs --cli target/debug/pdeface --assert --except disgust
 
 stage "hostile input, fuzzed: 100 000 cases per target, optimised with overflow checks"
 PDE_FACE_FUZZ_CASES=100000 cargo test --profile fuzz --quiet --test hostile_input
