@@ -49,6 +49,8 @@ for (const r of rows) {
   console.log(`${r.where.padEnd(28)}${f(r.resolve_us)}${ratio(r.resolve_us, native.resolve_us)} ${f(r.blend_mesh_us).padStart(10)}${ratio(r.blend_mesh_us, native.blend_us)}${f(r.blend_us)}`);
 }
 console.log('\n(native "blend+mesh" is criterion\'s blend; in wasm, "blend" is the rig\'s check alone: the fits are blended and the mesh made when asked for; the webgpu build has no CPU mesher, hence no re-solve or mesh)');
+console.log(`\na tracker's frame, ARKit's 52 weights at 0.1 (setWeights: the names looked up, the rig's check), median µs:`);
+for (const r of rows.filter((r) => r.weights_us !== undefined)) console.log(`${r.where.padEnd(28)}${f(r.weights_us)}`);
 console.log(`\na new face (the model read, the rig's fits and tables made), median ms:`);
 for (const r of rows.filter((r) => r.load_ms !== undefined)) console.log(`${r.where.padEnd(28)}${f(r.load_ms)}`);
 console.log(`\nthe CPU's share of an expression change as a view uploads it (setExpression + View.prepare), median µs:`);

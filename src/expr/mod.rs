@@ -174,20 +174,42 @@ impl Expression {
                 Some((n, v)) => (n.trim(), Some(v.trim())),
                 None => (item, None),
             };
-            let name = Name::by_name(name)
-                .ok_or_else(|| ExprError::UnknownControl { name: short(name), suggestions: nearest(name) })?;
+            let name = known(name)?;
             let intensity = match number {
                 None => 1.0,
                 Some(v) => parse_intensity(v)
                     .ok_or_else(|| ExprError::BadNumber { name: name.as_str().into(), text: short(v) })?,
             };
             check_intensity(name.as_str(), intensity)?;
-            if state.items.iter().any(|(n, _)| *n == name) {
-                return Err(ExprError::Repeated { name: name.as_str().into() });
-            }
-            state.items.push((name, intensity));
+            state.add(name, intensity)?;
         }
         Ok(state)
+    }
+
+    /// The state of a tracker's weights, names with numbers (`[("jawOpen",
+    /// 0.4), ("au12", 1.0)]`): [`Expression::parse`]'s names and refusals
+    /// without its grammar. A name unknown or given twice, or a number
+    /// outside [0, 1] (NaN and the infinities included), is an error naming
+    /// it; a weight of 0 is kept, at 0.
+    pub fn from_weights<'a>(weights: impl IntoIterator<Item = (&'a str, f64)>) -> Result<Self, ExprError> {
+        let mut state = Expression::neutral();
+        for (name, intensity) in weights {
+            let name = known(name)?;
+            if !(0.0..=1.0).contains(&intensity) {
+                return Err(ExprError::OutOfRange { name: name.as_str().into(), value: intensity });
+            }
+            state.add(name, intensity)?;
+        }
+        Ok(state)
+    }
+
+    /// Adds `name` at `intensity` (checked), refusing a name already here.
+    fn add(&mut self, name: Name, intensity: f64) -> Result<(), ExprError> {
+        if self.items.iter().any(|(n, _)| *n == name) {
+            return Err(ExprError::Repeated { name: name.as_str().into() });
+        }
+        self.items.push((name, intensity));
+        Ok(())
     }
 
     /// The weight of each control in this state,
@@ -376,6 +398,11 @@ fn parse_intensity(text: &str) -> Option<f64> {
         }
     }
     text.parse::<f64>().ok()
+}
+
+/// The name `name` spells (ignoring case), or the error that suggests the nearest.
+fn known(name: &str) -> Result<Name, ExprError> {
+    Name::by_name(name).ok_or_else(|| ExprError::UnknownControl { name: short(name), suggestions: nearest(name) })
 }
 
 fn check_intensity(name: &str, value: f64) -> Result<(), ExprError> {
@@ -844,6 +871,26 @@ pub(crate) mod tests {
         assert!(matches!(err("paper-smile, Paper-Smile:0.2"), ExprError::Repeated { .. }));
         assert!(matches!(err("paper-smile,,paper-frown"), ExprError::EmptyItem { item: 2 }));
         assert!(matches!(Expression::neutral().with(name("smile"), f64::NAN), Err(ExprError::BadNumber { .. })));
+    }
+
+    #[test]
+    fn a_trackers_weights_are_the_state_their_string_parses_to_with_the_same_refusals() {
+        let weights = [("jawOpen", 0.4), ("mouthSmileLeft", 1.0), ("AU2-LEFT", 0.0), ("browInnerUp", 0.25)];
+        let state = Expression::from_weights(weights).unwrap();
+        assert_eq!(state, Expression::parse("jawOpen:0.4, mouthSmileLeft, au2-left:0, browInnerUp:0.25").unwrap());
+        assert_eq!(Expression::from_weights([]).unwrap(), Expression::neutral());
+        let err = |name: &str, value: f64| Expression::from_weights([("smile", 0.5), (name, value)]).unwrap_err();
+        assert!(err("jawOpne", 0.4).to_string().contains("did you mean jawOpen"), "{}", err("jawOpne", 0.4));
+        assert!(matches!(err("", 0.4), ExprError::UnknownControl { .. }));
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -0.01, 1.01] {
+            let e = err("jawOpen", bad);
+            assert!(matches!(e, ExprError::OutOfRange { ref name, .. } if name == "jawOpen"), "{bad}: {e}");
+        }
+        assert_eq!(
+            err("jawOpen", f64::NAN).to_string(),
+            "the intensity of jawOpen is NaN; intensities run from 0 to 1"
+        );
+        assert!(matches!(err("SMILE", 0.2), ExprError::Repeated { ref name } if name == "smile"));
     }
 
     #[test]

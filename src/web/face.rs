@@ -2,7 +2,7 @@
 //! mesh kept in wasm memory. JS reads the mesh as typed arrays, never one
 //! vertex at a time.
 
-use js_sys::{Float32Array, Uint32Array};
+use js_sys::{Array, Float32Array, Uint32Array};
 #[cfg(feature = "cpu-mesh")]
 use js_sys::{Object, Reflect};
 use wasm_bindgen::prelude::*;
@@ -130,6 +130,29 @@ fn expression_text(spec: &js_sys::JsString) -> Result<String, JsError> {
     Ok(String::from(spec))
 }
 
+/// The most weights [`Face::set_weights`] takes: one of each name there is
+/// is fewer, so more is a mistake, answered before anything is read.
+const MAX_WEIGHTS: u32 = 1024;
+
+/// The state of a tracker's `names` and `values` (see [`Face::set_weights`]).
+fn weights(names: &JsValue, values: &JsValue) -> Result<Expression, String> {
+    let (Some(names), Some(values)) = (names.dyn_ref::<Array>(), values.dyn_ref::<Array>()) else {
+        return Err("names and values must be arrays (of strings, and of numbers)".into());
+    };
+    let n = names.length();
+    if n != values.length() || n > MAX_WEIGHTS {
+        return Err(format!("{n} names and {} values: as many of each, at most {MAX_WEIGHTS}", values.length()));
+    }
+    let mut weights = Vec::with_capacity(n as usize);
+    for k in 0..n {
+        match (names.get(k).as_string(), values.get(k).as_f64()) {
+            (Some(name), Some(value)) => weights.push((name, value)),
+            _ => return Err(format!("names[{k}] must be a string and values[{k}] a number")),
+        }
+    }
+    Expression::from_weights(weights.iter().map(|(n, v)| (n.as_str(), *v))).map_err(|e| e.to_string())
+}
+
 /// The expression in `spec`, with where it went wrong.
 fn parse(spec: &str) -> Result<Expression, JsError> {
     Expression::parse(spec).map_err(|e| JsError::new(&format!("the expression {}: {e}", quoted(spec))))
@@ -198,10 +221,19 @@ impl Face {
     pub fn set_expression(&mut self, spec: js_sys::JsString) -> Result<(), JsError> {
         let spec = expression_text(&spec)?;
         let state = parse(&spec)?;
-        self.show(&state).map_err(|e| JsError::new(&format!("the expression {}: {e}", quoted(&spec))))?;
-        self.target = state;
-        self.morph = None;
-        Ok(())
+        self.set_state(state).map_err(|e| JsError::new(&format!("the expression {}: {e}", quoted(&spec))))
+    }
+
+    /// Sets the expression at once from a tracker's weights (stopping a
+    /// morph): `names[k]` (ARKit, FACS, VRM or everyday names) at
+    /// `values[k]` in [0, 1], two arrays of the same length (at most 1024),
+    /// with `setExpression`'s checks and no string to write or parse. On an
+    /// error (an unknown or repeated name, a value that is not a number in
+    /// [0, 1], a state whose curves would cross) nothing changes.
+    #[wasm_bindgen(js_name = setWeights)]
+    pub fn set_weights(&mut self, names: &JsValue, values: &JsValue) -> Result<(), JsError> {
+        let state = weights(names, values).map_err(|e| JsError::new(&format!("the weights: {e}")))?;
+        self.set_state(state).map_err(|e| JsError::new(&format!("the weights: {e}")))
     }
 
     /// Starts a morph from what is shown now to `spec`, over `duration`
@@ -629,6 +661,15 @@ impl Face {
 
     /// Shows `state`: the rig checks it (its fit, table or mesh follow when
     /// asked for). On an error nothing changes.
+    /// Makes `state` the expression asked for and shows it at once, ending
+    /// a morph; on an error nothing changes.
+    fn set_state(&mut self, state: Expression) -> Result<(), ExprError> {
+        self.show(&state)?;
+        self.target = state;
+        self.morph = None;
+        Ok(())
+    }
+
     fn show(&mut self, state: &Expression) -> Result<(), ExprError> {
         self.weights = self.rig.check(state)?;
         self.shown = state.clone();
@@ -767,6 +808,62 @@ mod tests {
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     use super::*;
+
+    /// A JS array of `items`.
+    fn array<T: Copy>(items: &[T], js: impl Fn(T) -> JsValue) -> JsValue {
+        JsValue::from(items.iter().map(|&x| js(x)).collect::<Array>())
+    }
+
+    fn message(e: JsError) -> String {
+        js_sys::Error::from(JsValue::from(e)).message().into()
+    }
+
+    #[test]
+    fn a_trackers_weights_set_the_state_and_bad_ones_change_nothing() {
+        let mut face = Face::new(None).unwrap_or_else(|_| panic!("james loads"));
+        let names = array(&["jawOpen", "mouthSmileLeft", "AU2-left"], JsValue::from_str);
+        let values = array(&[0.4, 1.0, 0.0], JsValue::from_f64);
+        face.set_weights(&names, &values).unwrap_or_else(|e| panic!("{}", message(e)));
+        let asked = Expression::parse("jawOpen:0.4, mouthSmileLeft, au2-left:0").unwrap();
+        assert_eq!(face.expression(), asked.to_string());
+        assert_eq!(face.shown(), &asked);
+        // Again, with a generation moved for the view.
+        let generation = face.versions().2;
+        face.set_weights(&names, &array(&[0.5, 0.25, 1.0], JsValue::from_f64))
+            .unwrap_or_else(|e| panic!("{}", message(e)));
+        assert_eq!(face.expression(), "jawOpen:0.5, mouthSmileLeft:0.25, au2-left");
+        assert!(face.versions().2 > generation);
+        let good = face.expression();
+        let one = array(&["jawOpen"], JsValue::from_str);
+        let many = array(&vec!["jawOpen"; 2000], JsValue::from_str);
+        let bad: &[(JsValue, JsValue, &str)] = &[
+            (JsValue::from_str("jawOpen"), array(&[0.4], JsValue::from_f64), "names and values must be arrays"),
+            (one.clone(), JsValue::from_str("0.4"), "names and values must be arrays"),
+            (one.clone(), JsValue::from(Float32Array::from(&[0.4f32][..])), "names and values must be arrays"),
+            (one.clone(), array(&[0.1, 0.2], JsValue::from_f64), "1 names and 2 values: as many of each"),
+            (array(&[1.0], JsValue::from_f64), array(&[0.4], JsValue::from_f64), "names[0] must be a string"),
+            (one.clone(), array(&["0.4"], JsValue::from_str), "values[0] a number"),
+            (one.clone(), array(&[f64::NAN], JsValue::from_f64), "the intensity of jawOpen is NaN"),
+            (one.clone(), array(&[f64::INFINITY], JsValue::from_f64), "the intensity of jawOpen is inf"),
+            (one.clone(), array(&[1.5], JsValue::from_f64), "intensities run from 0 to 1"),
+            (array(&["jawOpne"], JsValue::from_str), array(&[0.4], JsValue::from_f64), "did you mean jawOpen"),
+            (
+                array(&["smile", "SMILE"], JsValue::from_str),
+                array(&[0.4, 0.5], JsValue::from_f64),
+                "smile is given twice",
+            ),
+            (
+                many.clone(),
+                array(&vec![0.0; 2000], JsValue::from_f64),
+                "2000 names and 2000 values: as many of each, at most 1024",
+            ),
+        ];
+        for (names, values, says) in bad {
+            let e = message(face.set_weights(names, values).expect_err(says));
+            assert!(e.starts_with("the weights: ") && e.contains(says), "{e}");
+            assert_eq!(face.expression(), good, "{says}: the state changed");
+        }
+    }
 
     #[test]
     fn a_face_drawn_from_its_fit_table_is_never_meshed() {

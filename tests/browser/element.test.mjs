@@ -94,6 +94,37 @@ for (const backend of ['webgpu', 'webgl2']) {
       assert.match(bad.message, /smiel/);
       assert.equal(bad.kept, 'smile');
 
+      // A tracker's weights by name (issue 32): drawn and announced as the
+      // state their string is; bad ones throw and keep the face.
+      const weighted = await page.evaluate(async (box) => {
+        last.setExpression('');
+        const before = await grab();
+        const events = [];
+        const listen = (e) => events.push(e.detail.expression);
+        last.addEventListener('expression-change', listen);
+        last.setWeights({ mouthSmileLeft: 1, mouthSmileRight: 1, jawOpen: 0 });
+        const smiled = await grab();
+        last.removeEventListener('expression-change', listen);
+        const refused = [];
+        for (const w of [{ jawOpne: 0.4 }, { jawOpen: NaN }, { jawOpen: 1.5 }, { jawOpen: '0.4' }, null, [0.4]]) {
+          try {
+            last.setWeights(w);
+            refused.push(null);
+          } catch (e) {
+            refused.push(e.message);
+          }
+        }
+        const kept = last.face.expression;
+        last.setExpression('smile');
+        return { events, mouth: regionDiff(before, smiled, box, [0.25, 0.62, 0.75, 0.85]), refused, kept };
+      }, shape.box);
+      t.diagnostic(`setWeights: the mouth changed by ${weighted.mouth.toFixed(2)}; refused: ${JSON.stringify(weighted.refused)}`);
+      assert.deepEqual(weighted.events, ['mouthSmileLeft, mouthSmileRight, jawOpen:0']);
+      assert.ok(weighted.mouth > 2, `the weights' smile changed the mouth by only ${weighted.mouth}`);
+      const says = [/did you mean jawOpen/, /jawOpen is NaN/, /intensities run from 0 to 1/, /values\[0\] a number/, /takes an object/, /takes an object/];
+      says.forEach((re, k) => assert.match(String(weighted.refused[k]), re));
+      assert.equal(weighted.kept, 'mouthSmileLeft, mouthSmileRight, jawOpen:0', 'a refused weight changes nothing');
+
       // The CPU mesh of the state shown, and its OBJ, from the solver build
       // (the WebGPU build draws from the fit table and has no CPU mesher).
       const meshed = await page.evaluate(async () => {

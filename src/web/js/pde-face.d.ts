@@ -96,6 +96,8 @@ export declare class PdeFaceElement extends HTMLElement {
   readonly face: WidgetFace | null;
   readonly view: View | null;
   setExpression(spec: string): void;
+  /** Sets the expression at once from weights by name, `{ jawOpen: 0.4 }`; throws, keeping the face, for a bad name or value. */
+  setWeights(weights: Readonly<Record<string, number>>): void;
   /** Resolves on arrival (or when another change takes over); rejects, keeping the face, for a bad spec or options. */
   animateTo(spec: string, options?: AnimateOptions): Promise<void>;
   toBlob(type?: string, quality?: number): Promise<Blob>;

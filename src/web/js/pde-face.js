@@ -335,6 +335,22 @@ export class PdeFaceElement extends ElementBase {
   }
 
   /**
+   * Sets the expression at once from a tracker's weights, `{ jawOpen: 0.4, mouthSmileLeft: 0.8 }`: ARKit,
+   * FACS, VRM or everyday names, each with a number in [0, 1], without writing a string. Throws an Error
+   * (and keeps the face) for an unknown name, a value that is not a number in [0, 1], or a state whose
+   * curves would cross.
+   */
+  setWeights(weights) {
+    this.#requireFace();
+    if (weights === null || typeof weights !== 'object' || Array.isArray(weights)) {
+      throw new TypeError('<pde-face>: setWeights takes an object of names and numbers, like { jawOpen: 0.4 }');
+    }
+    const names = Object.keys(weights);
+    const values = Object.values(weights);
+    this.#show(() => this.#face.setWeights(names, values));
+  }
+
+  /**
    * Morphs to `spec` over `duration` ms with a CSS easing. Resolves when it
    * arrives (or when another change takes over); rejects at once, keeping
    * the face, when `spec` or the options are bad.
@@ -696,8 +712,13 @@ export class PdeFaceElement extends ElementBase {
 
   /** Sets the face's expression at once (timed), ends a morph, tells listeners; throws for a bad `spec`. */
   #setShown(spec) {
+    this.#show(() => this.#face.setExpression(spec));
+  }
+
+  /** Runs `set`, a change of the face's state at once, then as `#setShown`; throws what `set` throws. */
+  #show(set) {
     const t0 = performance.now();
-    this.#face.setExpression(spec);
+    set();
     this.#prepare();
     record(this.#updateTimes, t0);
     this.#settle();

@@ -48,6 +48,12 @@ export declare class WidgetFace {
   readonly vertexCount: number;
   /** Sets the expression at once; throws (and changes nothing) for a bad string (at most 16 KiB) or a state whose curves would cross. */
   setExpression(spec: string): void;
+  /**
+   * Sets the expression at once from a tracker's weights: `names[k]` (ARKit, FACS, VRM or everyday) at
+   * `values[k]`, a number in [0, 1]; throws (and changes nothing) for an unknown or repeated name, a value
+   * that is not a number in [0, 1], arrays of different lengths (or over 1024), or a state whose curves would cross.
+   */
+  setWeights(names: readonly string[], values: readonly number[]): void;
   /** Morphs to `spec` over `duration` seconds with a CSS easing, from time `now` (s, the clock given to `tick`: finite, within ±1e12). */
   animateTo(spec: string, duration: number, easing: string, now: number): void;
   /** Idle blinking on or off, seeded. */

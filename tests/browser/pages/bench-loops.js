@@ -42,9 +42,15 @@ export function measure(Face) {
   // A change of weights alone: the rig checks the state (includes parsing
   // the string). The fits are blended and the mesh made when something asks.
   const blend_us = time(() => face.setExpression(STATE));
-  if (typeof face.positions !== 'function') return { load_ms, blend_us };
+  // A tracker's frame (issue 32: at most 20 µs in Chromium): ARKit's 52
+  // weights by name, as setWeights takes them, checked by the rig likewise.
+  const arkit = Face.expressionNames().filter((n) => n.source === 'arkit').map((n) => n.name);
+  const frame = arkit.map(() => 0.1);
+  const weights_us = time(() => face.setWeights(arkit, frame));
+  if (typeof face.positions !== 'function') return { load_ms, blend_us, weights_us };
   return {
     load_ms,
+    weights_us,
     // Curves → Fourier coefficients → mesh (the solver route).
     resolve_us: time(() => face.solve()),
     blend_us,
