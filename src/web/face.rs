@@ -232,8 +232,8 @@ impl Face {
     /// [0, 1], a state whose curves would cross) nothing changes.
     #[wasm_bindgen(js_name = setWeights)]
     pub fn set_weights(&mut self, names: &JsValue, values: &JsValue) -> Result<(), JsError> {
-        let state = weights(names, values).map_err(|e| JsError::new(&format!("the weights: {e}")))?;
-        self.set_state(state).map_err(|e| JsError::new(&format!("the weights: {e}")))
+        let set = weights(names, values).and_then(|state| self.set_state(state).map_err(|e| e.to_string()));
+        set.map_err(|e| JsError::new(&format!("the weights: {e}")))
     }
 
     /// Starts a morph from what is shown now to `spec`, over `duration`
