@@ -7,9 +7,12 @@
 //! and re-solving, against blending the rig's precomputed fits; and the
 //! change as a GPU reader of the surface takes it (issue 19): the check
 //! of the moved curves and the rig's blend of fit tables, no fit, no mesh.
+//!
+//! And a tracker's frame (issue 32): ARKit's 52 weights read by name and
+//! checked, as `setWeights` takes them, and their fit table.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use pde_face::expr::{Expression, Rig};
+use pde_face::expr::{arkit_names, Expression, Rig};
 use pde_face::face::{self, analytic_test_face, FaceMesher};
 use pde_face::face::{CURVES, SAMPLES};
 use pde_face::pde::{GridPlan, MeshOptions, Order, SolverOptions};
@@ -59,5 +62,20 @@ fn expression(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, update, expression);
+fn tracker(c: &mut Criterion) {
+    let james = face::builtin("james").unwrap();
+    let (options, mesh_options) = (SolverOptions::default(), MeshOptions::default());
+    let mut rig = Rig::new(&james, &options, &mesh_options).unwrap();
+    let mut grid = GridPlan::new(CURVES, SAMPLES, &james.solver_options(&options), &mesh_options).unwrap();
+    let (tables, mut table) = (rig.tables(&mut grid), Vec::new());
+    // Every name a little, as a face at rest reads to a tracker.
+    let names: Vec<&str> = arkit_names().collect();
+    let frame = || Expression::from_weights(names.iter().map(|&n| (n, 0.1))).unwrap();
+    c.bench_function("tracker frame weights and check (52 ARKit names)", |b| b.iter(|| rig.check(&frame()).unwrap()));
+    c.bench_function("tracker frame fit table (52 ARKit names)", |b| {
+        b.iter(|| tables.blend(&rig.check(&frame()).unwrap(), &mut table))
+    });
+}
+
+criterion_group!(benches, update, expression, tracker);
 criterion_main!(benches);

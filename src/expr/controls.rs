@@ -68,7 +68,7 @@ struct ControlDef {
     shape: Shape,
     /// The control whose weight caps this one's (ARKit's mouthClose, a
     /// corrective of jawOpen, is at most the jaw's opening).
-    cap: Option<&'static str>,
+    cap: Option<Control>,
     /// The creases it shows (its action unit's).
     creases: &'static [(Crease, f64)],
     /// How far it raises the lower lid (its action unit's).
@@ -157,7 +157,7 @@ fn table() -> &'static [ControlDef] {
         t.push(def("lip-shrug-upper", shrug, None, middle, Shape::Bumps(LIP_SHRUG_UPPER)));
         let close = "the lips held together over an open jaw (ARKit's mouthClose), at most as far as au26 opens it";
         t.push(ControlDef {
-            cap: Some("au26"),
+            cap: t.iter().position(|d| d.name == "au26").map(|k| Control(k as u16)),
             ..def("mouth-close", close, None, middle, Shape::MouthClose(MOUTH_CLOSE_UNDOES))
         });
         t
@@ -206,7 +206,7 @@ impl Control {
 
     /// The control whose weight caps this one's in a state, if any.
     pub fn cap(self) -> Option<Control> {
-        self.def().cap.map(|name| Control::by_name(name).expect("a cap is a control"))
+        self.def().cap
     }
 
     /// Its displacement of `neutral`'s face points at intensity 1.

@@ -42,6 +42,12 @@ struct Plan {
     /// The points, `(curve, point)` from 0, whose moved place the items
     /// below read, by index.
     points: Vec<(usize, usize)>,
+    /// The displacements that are not zero of the points above, by their
+    /// index there: control `controls[c]`'s are `terms[starts[c]..
+    /// starts[c + 1]]`. A tracker's state names most controls, and moves
+    /// each point by few of them.
+    terms: Vec<(usize, DVec3)>,
+    starts: Vec<usize>,
     /// Gaps at risk: the points below and above.
     crossings: Vec<[usize; 2]>,
     /// Facing mouth triangles at risk: their corners, and the neutral's
@@ -69,10 +75,13 @@ impl Guard {
         if !weights.iter().all(|&(_, w)| (0.0..=1.0).contains(&w)) {
             return false;
         }
-        // A plan for more controls serves too (the others' weights are 0);
-        // the one used goes last, and the one used longest ago goes first.
+        // A plan for more controls serves too (the others' weights are 0),
+        // the one with the fewest terms best; the one used goes last, and
+        // the one used longest ago goes first.
         let covers = |plan: &Plan| weights.iter().all(|(c, _)| plan.controls.binary_search(c).is_ok());
-        let plan = match self.plans.iter().position(covers) {
+        let cheapest =
+            self.plans.iter().enumerate().rev().filter(|(_, p)| covers(p)).min_by_key(|(_, p)| p.terms.len());
+        let plan = match cheapest.map(|(k, _)| k) {
             Some(k) => self.plans.remove(k),
             None => {
                 if self.plans.len() == PLANS {
@@ -94,18 +103,31 @@ impl Guard {
             return false;
         }
         // Each point as the whole check makes it: the sum from zero in the
-        // weights' order, then added to the neutral point.
+        // weights' order (the controls', as the plan's terms are), then
+        // added to the neutral point. The terms the whole check adds and
+        // these skip (zero displacements, and controls the state leaves
+        // at zero) are zeros, which change no sum.
         self.moved.clear();
-        self.moved.extend(plan.points.iter().map(|&(j, i)| {
-            let mut total = DVec3::ZERO;
-            for &(c, w) in weights {
-                total += displacements[c.index()][j][i] * w;
+        self.moved.resize(plan.points.len(), DVec3::ZERO);
+        let mut given = weights.iter().peekable();
+        for (c, terms) in plan.controls.iter().zip(plan.starts.windows(2)) {
+            let Some(&(_, w)) = given.next_if(|(d, _)| d == c) else { continue };
+            for &(k, d) in &plan.terms[terms[0]..terms[1]] {
+                // `+= d * w` by component, as glam computes it: at the
+                // webgpu build's opt-level z its operator is a call, and
+                // this loop is most of a tracker's frame.
+                let p = &mut self.moved[k];
+                (p.x, p.y, p.z) = (p.x + d.x * w, p.y + d.y * w, p.z + d.z * w);
             }
-            neutral.curves()[j][i] + total
-        }));
+        }
+        for (p, &(j, i)) in self.moved.iter_mut().zip(&plan.points) {
+            *p = neutral.curves()[j][i] + *p;
+        }
         let p = &self.moved;
+        // The facing area's z as `facing_area` makes it, without its length.
+        let facing = |a: DVec3, b: DVec3, c: DVec3| (b - a).cross(c - a).z;
         plan.crossings.iter().all(|&[below, above]| p[above].y - p[below].y > 0.0)
-            && plan.folds.iter().all(|&([a, b, c], front)| facing_area(p[a], p[b], p[c]).0 / front >= -FOLD)
+            && plan.folds.iter().all(|&([a, b, c], front)| facing(p[a], p[b], p[c]) / front >= -FOLD)
     }
 }
 
@@ -113,8 +135,15 @@ impl Plan {
     fn new(neutral: &FaceModel, displacements: &[Displacement], controls: Vec<Control>) -> Self {
         let ds: Vec<&Displacement> = controls.iter().map(|c| &displacements[c.index()]).collect();
         let at = |j: usize, i: usize| neutral.curves()[j][i];
-        let mut plan =
-            Plan { model_safe: model_safe(neutral, &ds), controls, points: vec![], crossings: vec![], folds: vec![] };
+        let mut plan = Plan {
+            model_safe: model_safe(neutral, &ds),
+            controls,
+            points: vec![],
+            terms: vec![],
+            starts: vec![],
+            crossings: vec![],
+            folds: vec![],
+        };
         // Each point once in `points`: its index there, by curve and point.
         let mut index = vec![usize::MAX; CURVES * POINTS];
         let mut point = |plan: &mut Plan, j: usize, i: usize| {
@@ -172,6 +201,12 @@ impl Plan {
                 }
             }
         }
+        for d in &ds {
+            plan.starts.push(plan.terms.len());
+            let moving = plan.points.iter().enumerate().filter(|(_, &(j, i))| d[j][i] != DVec3::ZERO);
+            plan.terms.extend(moving.map(|(k, &(j, i))| (k, d[j][i])));
+        }
+        plan.starts.push(plan.terms.len());
         plan
     }
 }

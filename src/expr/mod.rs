@@ -677,15 +677,21 @@ pub(crate) mod tests {
     /// check's verdict and error on states that pass and states that are
     /// refused, on every built-in face; and it is taken: many states pass
     /// by it alone.
-    #[test]
-    fn the_rigs_quick_check_is_the_whole_check() {
+    /// A xorshift stream of numbers from a fixed seed: the same states on
+    /// every run and every target.
+    fn numbers() -> impl FnMut() -> usize {
         let mut seed = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = move || {
+        move || {
             seed ^= seed << 13;
             seed ^= seed >> 7;
             seed ^= seed << 17;
             seed as usize
-        };
+        }
+    }
+
+    #[test]
+    fn the_rigs_quick_check_is_the_whole_check() {
+        let mut next = numbers();
         let controls: Vec<Control> = Control::all().collect();
         for model in face::BUILTIN_MODELS {
             let neutral = face::builtin(model).unwrap();
@@ -699,7 +705,7 @@ pub(crate) mod tests {
                 let items: Vec<String> = picked
                     .iter()
                     .map(|control| {
-                        let w = if next() % 4 == 0 { 1.0 } else { (next() % 1001) as f64 / 1000.0 };
+                        let w = if next().is_multiple_of(4) { 1.0 } else { (next() % 1001) as f64 / 1000.0 };
                         format!("{}:{w}", control.name())
                     })
                     .collect();
@@ -711,6 +717,42 @@ pub(crate) mod tests {
                 refused += usize::from(whole.is_err());
             }
             assert!(refused >= 20 && quick >= 500, "{model}: {refused} refused, {quick} passed quickly, of {states}");
+        }
+    }
+
+    /// A tracker's frame names every ARKit blendshape, most of them
+    /// small: the quick pass takes such frames too, with the whole check's
+    /// verdict, and refuses what the whole check refuses.
+    #[test]
+    fn a_trackers_frames_of_every_name_pass_quickly_as_the_whole_check_does() {
+        let mut next = numbers();
+        let names: Vec<&str> = names::arkit_names().collect();
+        for model in face::BUILTIN_MODELS {
+            let neutral = face::builtin(model).unwrap();
+            let grid = MeshOptions::default().with_grid(5, 7);
+            let mut rig = Rig::new(&neutral, &SolverOptions::default(), &grid).unwrap();
+            let (mut quick, mut refused, frames) = (0, 0, 300);
+            for frame in 0..frames {
+                // Up to a tenth on most names, and up to all of it on a few.
+                let scale = [0.1, 0.4, 1.0][frame % 3];
+                let weights: Vec<(&str, f64)> = names
+                    .iter()
+                    .map(|&n| {
+                        let high = next().is_multiple_of(8);
+                        (n, if high { 1.0 } else { scale } * (next() % 1001) as f64 / 1000.0)
+                    })
+                    .collect();
+                let state = Expression::from_weights(weights.iter().copied()).unwrap();
+                let whole = state.apply(&neutral).map(|_| ()).map_err(|e| e.to_string());
+                quick += usize::from(rig.passes_quickly(&state));
+                let checked = rig.check(&state).map(|_| ()).map_err(|e| e.to_string());
+                assert_eq!(checked, whole, "{model}: {state}");
+                refused += usize::from(whole.is_err());
+            }
+            // The analytic test face is no one's face: its bounds with every
+            // control at once prove too little, and it takes the whole check.
+            let wanted = if *model == "analytic-test-face" { 0 } else { frames * 9 / 10 };
+            assert!(refused > 0 && quick >= wanted, "{model}: {refused} refused, {quick} passed quickly, of {frames}");
         }
     }
 
@@ -871,6 +913,21 @@ pub(crate) mod tests {
         assert!(matches!(err("paper-smile, Paper-Smile:0.2"), ExprError::Repeated { .. }));
         assert!(matches!(err("paper-smile,,paper-frown"), ExprError::EmptyItem { item: 2 }));
         assert!(matches!(Expression::neutral().with(name("smile"), f64::NAN), Err(ExprError::BadNumber { .. })));
+    }
+
+    /// ARKit's mouthClose, a corrective of jawOpen, is held to the jaw's
+    /// opening: with none it is nothing.
+    #[test]
+    fn the_mouths_closing_is_at_most_the_jaws_opening() {
+        let close = Control::by_name("mouth-close").unwrap();
+        assert_eq!(close.cap(), Control::by_name("au26"));
+        let weight = |text: &str| {
+            let w = Expression::parse(text).unwrap().weights();
+            w.iter().find(|(c, _)| *c == close).map_or(0.0, |&(_, w)| w)
+        };
+        assert_eq!(weight("mouthClose:0.8, jawOpen:0.3"), 0.3);
+        assert_eq!(weight("mouthClose:0.2, jawOpen:0.3"), 0.2);
+        assert_eq!(weight("mouthClose:0.8"), 0.0);
     }
 
     #[test]

@@ -6,7 +6,6 @@
 //! A name means a sum of controls with weights; at intensity t each control
 //! moves by t times its weight. Names that share controls add up.
 
-use std::collections::HashMap;
 use std::sync::OnceLock;
 
 use crate::expr::controls::{Control, Side};
@@ -203,15 +202,26 @@ pub fn arkit_names() -> impl Iterator<Item = &'static str> {
 #[derive(Default)]
 struct Table {
     defs: Vec<NameDef>,
-    index: HashMap<String, Name>,
+    /// Each name lowered, and its entry: sorted, for a binary search (a
+    /// few hundred names: as quick as a hash map's SipHash, and no hash
+    /// map's code in the wasm).
+    index: Vec<(String, Name)>,
 }
 
 impl Table {
     fn add(&mut self, name: String, source: Source, meaning: Vec<(Control, f64)>, note: &'static str) {
         let key = name.to_ascii_lowercase();
-        assert!(!self.index.contains_key(&key), "the name {name} is defined twice");
-        self.index.insert(key, Name(self.defs.len() as u16));
+        let Err(at) = self.index.binary_search_by(|(k, _)| k.as_str().cmp(&key)) else {
+            panic!("the name {name} is defined twice")
+        };
+        self.index.insert(at, (key, Name(self.defs.len() as u16)));
         self.defs.push(NameDef { name, source, meaning, note });
+    }
+
+    /// The entry of a lowered name.
+    fn find(&self, key: &str) -> Option<Name> {
+        let at = self.index.binary_search_by(|(k, _)| k.as_str().cmp(key)).ok()?;
+        Some(self.index[at].1)
     }
 }
 
@@ -262,7 +272,7 @@ fn table() -> &'static Table {
         for &(name, source, parts, note) in NAMED {
             let mut meaning: Vec<(Control, f64)> = Vec::new();
             for &(part, weight) in parts {
-                let part = t.index.get(part).unwrap_or_else(|| panic!("{name} refers to the unknown name {part}"));
+                let part = t.find(part).unwrap_or_else(|| panic!("{name} refers to the unknown name {part}"));
                 for &(c, w) in &t.defs[part.0 as usize].meaning {
                     merge(&mut meaning, c, w * weight);
                 }
@@ -281,6 +291,9 @@ pub(crate) fn merge(meaning: &mut Vec<(Control, f64)>, control: Control, weight:
     }
 }
 
+/// The longest a name may be, in bytes (a test holds every name to it).
+const LONGEST: usize = 64;
+
 impl Name {
     /// Every name, controls first, then the action units' names, then the
     /// rest in the order of the table above.
@@ -290,7 +303,13 @@ impl Name {
 
     /// The name, ignoring case.
     pub fn by_name(name: &str) -> Option<Name> {
-        table().index.get(&name.to_ascii_lowercase()).copied()
+        // Lowered on the stack (a tracker looks up every name of every
+        // frame); a name longer than any known one is none of them.
+        let mut lowered = [0; LONGEST];
+        let lowered = lowered.get_mut(..name.len())?;
+        lowered.copy_from_slice(name.as_bytes());
+        lowered.make_ascii_lowercase();
+        table().find(std::str::from_utf8(lowered).ok()?)
     }
 
     /// The name of a control.
@@ -358,6 +377,18 @@ mod tests {
         assert_eq!(meaning("surprise").iter().find(|m| m.0 == "au5-left").unwrap().1, 0.4, "5B");
         assert_eq!(meaning("noseSneerLeft"), [("au9-left", 1.0)]);
         assert_eq!(meaning("brow-raise-smile").len(), 8);
+    }
+
+    #[test]
+    fn every_name_is_found_by_itself_in_any_case() {
+        for name in Name::all() {
+            let text = name.as_str();
+            assert!(text.len() <= LONGEST, "{text}");
+            assert_eq!(Name::by_name(text), Some(name));
+            assert_eq!(Name::by_name(&text.to_ascii_uppercase()), Some(name));
+        }
+        assert_eq!(Name::by_name(&"a".repeat(LONGEST + 1)), None);
+        assert_eq!(Name::by_name(""), None);
     }
 
     #[test]
