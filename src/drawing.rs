@@ -81,10 +81,13 @@ pub fn anatomy(model: &FaceModel, pose: &Pose, u_knots: &[f64; 4]) -> render::An
 }
 
 /// [`anatomy`], with the eyes' rest gaze turned towards `look`, a point in
-/// the model's frame, where there is one ([`Eye::towards`](crate::face::Eye::towards));
-/// the pose's gaze turns them from there.
+/// the viewer's frame (the model's, before the head's pose carries it),
+/// where there is one ([`Eye::towards`](crate::face::Eye::towards)); the
+/// pose's gaze turns them from there.
 pub fn anatomy_looking(model: &FaceModel, pose: &Pose, u_knots: &[f64; 4], look: Option<DVec3>) -> render::Anatomy {
     let a = model.anatomy();
+    let (head, head_inverse) = (pose.head_transform(a), pose.head_transform_inverse(a));
+    let look = look.map(|t| head_inverse.transform_point3(t));
     let opening = |o: Opening, shut: f64, raise: f64| render::Opening {
         u: o.u.map(|x| x as f32),
         v: o.v.map(|x| x as f32),
@@ -120,6 +123,8 @@ pub fn anatomy_looking(model: &FaceModel, pose: &Pose, u_knots: &[f64; 4], look:
         mouth_light: mouth_light(model, pose) as f32,
         creases: creases(model, pose, u_knots),
         tongue_floor: curve_u(3, u_knots) as f32,
+        head: head.as_mat4(),
+        head_inverse: head_inverse.as_mat4(),
     }
 }
 
@@ -193,5 +198,24 @@ mod tests {
         let (still, turned) = (look(far, &rest)[1], look(far, &left)[1]);
         let turn = turned.x.atan2(turned.z) - still.x.atan2(still.z);
         assert!((turn - left.gaze[1][0]).abs() < 1e-6 && turn.abs() > 0.1, "turned by {turn}");
+    }
+
+    /// The point looked at is the viewer's: a turned head's eyes, carried
+    /// by its transform, still point at it; the anatomy carries the pose's
+    /// head transform.
+    #[test]
+    fn a_turned_heads_eyes_look_at_the_viewers_point() {
+        let james = face::builtin("james").unwrap();
+        let pose = Expression::parse("au51:0.4, au54:0.3, au55:0.2").unwrap().pose(&james);
+        let head = pose.head_transform(james.anatomy());
+        let eyes = &james.anatomy().eyes;
+        let target = DVec3::new(3.0, 2.0, 45.0);
+        let a = anatomy_looking(&james, &pose, &DEFAULT_U_KNOTS, Some(target));
+        assert!(a.head.abs_diff_eq(head.as_mat4(), 1e-6) && head != glam::DMat4::IDENTITY);
+        for (k, e) in a.eyes.iter().enumerate() {
+            let (centre, gaze) = (head.transform_point3(eyes[k].centre), head.transform_vector3(e.gaze.as_dvec3()));
+            let want = (target - centre).normalize();
+            assert!(gaze.angle_between(want) < 1e-5, "eye {k}: {gaze} against {want}");
+        }
     }
 }

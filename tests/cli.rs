@@ -278,6 +278,38 @@ fn the_expression_list_gives_facs_numbers_sides_and_other_names() {
     assert!(doc["names"].as_array().unwrap().iter().any(|n| n["name"] == "happiness" && n["source"] == "emfacs"));
 }
 
+/// Issue 32: the head's codes (AU51-58) turn the drawn face; a mesh is
+/// the face at rest, written with a note that says so.
+#[test]
+fn the_heads_pose_is_drawn_and_a_mesh_is_written_at_rest_with_a_note() {
+    let list = String::from_utf8(pdeface(&["expressions"]).stdout).unwrap();
+    let au51 = list.lines().find(|l| l.split_whitespace().next() == Some("au51")).unwrap_or_default();
+    assert!(au51.contains("AU51") && au51.contains("head turn left"), "{au51}");
+    let obj = |spec: &str| pdeface(&["mesh", "--expression", spec, "--format", "obj", "--surface-only"]);
+    let (rest, turned) = (obj("smile"), obj("smile, au51:0.5, au53"));
+    assert!(turned.status.success() && turned.stdout == rest.stdout, "the same mesh");
+    assert!(String::from_utf8_lossy(&turned.stderr).contains("at rest"), "{}", String::from_utf8_lossy(&turned.stderr));
+    assert!(!String::from_utf8_lossy(&rest.stderr).contains("at rest"));
+    let png = std::env::temp_dir().join(format!("pdeface-head-{}.png", std::process::id()));
+    let draw = |spec: &str| {
+        let out = pdeface(&["render", "--expression", spec, "--size", "128", "-o", png.to_str().unwrap()]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        image::open(&png).unwrap().to_rgba8()
+    };
+    let (front, aside) = (draw(""), draw("au51:0.5"));
+    // Turned to its left, the face's dark features (eyes, nostrils, lips:
+    // the middle of the picture, away from the hair at its edges) move to
+    // the viewer's right, as the head's front does.
+    let features = |img: &image::RgbaImage| {
+        let dark = |p: &image::Rgba<u8>| p[3] > 0 && p.0[..3].iter().map(|&c| c as u32).sum::<u32>() < 240;
+        let middle = |x: u32, y: u32| (32..96).contains(&x) && (40..110).contains(&y);
+        let xs: Vec<u32> = img.enumerate_pixels().filter(|p| middle(p.0, p.1) && dark(p.2)).map(|p| p.0).collect();
+        xs.iter().sum::<u32>() as f64 / xs.len() as f64
+    };
+    assert!(features(&aside) > features(&front) + 3.0, "{} against {}", features(&aside), features(&front));
+    std::fs::remove_file(&png).unwrap();
+}
+
 #[test]
 fn render_writes_a_png_and_finds_a_model_files_texture_beside_it() {
     let (dir, model) = james_in_a_folder("render");

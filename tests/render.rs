@@ -116,6 +116,37 @@ fn the_eye_shows_its_iris_and_white_au5_bares_the_white_and_a_blink_shuts_it() {
     assert!(shut_tone > 70.0 && shut_spread > 30.0, "a blink shows skin there: {shut_tone}, spread {shut_spread}");
 }
 
+/// Issue 32: the head's pose carries the whole face, the eyes with it:
+/// turned 20° to its left and 10° up (AU51 at 0.5, AU53 at 0.4), the pupil
+/// is dark and the white beside it light where the head's transform takes
+/// them, and the neutral face shows neither there (they moved).
+#[test]
+fn a_turned_head_carries_the_eyes_where_its_transform_says() {
+    let james = face::builtin("james").unwrap();
+    let eye = james.anatomy().eyes[0];
+    let state = Expression::parse("au51:0.5, au53:0.4").unwrap();
+    let pose = state.pose(&james);
+    assert!((pose.head[0].to_degrees() - 20.0).abs() < 1e-9 && (pose.head[1].to_degrees() - 10.0).abs() < 1e-9);
+    let head = pose.head_transform(james.anatomy());
+    let rim = (eye.iris_radius / eye.radius).asin();
+    let at = |yaw: f64| head.transform_point3(eye.centre + eye.radius * glam::DVec3::new(yaw.sin(), 0.0, yaw.cos()));
+    let (turned, camera) = render_at("au51:0.5, au53:0.4", 0.0, 512, true);
+    let (neutral, _) = render_at("", 0.0, 512, true);
+    let px = |p| pixel_of(&camera, 512, p);
+    let (pupil, beside) = (px(at(0.0)), px(at(-(rim + 0.35))));
+    let (pupil_tone, _) = tone(&turned, pupil);
+    let (white, white_spread) = tone(&turned, beside);
+    assert!(pupil_tone < 40.0, "the turned pupil is dark at {pupil:?}: {pupil_tone}");
+    // (Turned from the key light, the white reads 140 rather than 150.)
+    assert!(white > 125.0 && white_spread < 30.0, "the white beside it at {beside:?}: {white}, {white_spread}");
+    let rest = px(eye.centre + eye.radius * glam::DVec3::Z);
+    assert!(
+        pupil.0.abs_diff(rest.0) > 20 && pupil.1 < rest.1 - 5,
+        "the pupil moved right and up: {rest:?} to {pupil:?}"
+    );
+    assert!(tone(&neutral, pupil).0 > 60.0, "the neutral face has no pupil there");
+}
+
 /// Issue 31: parted lips show the teeth and a dark mouth behind them; at
 /// rest the lips meet in a dark line, with no tooth showing.
 #[test]

@@ -28,6 +28,7 @@ const GROUPS = [
   ['Nose and cheeks', [6, 9]],
   ['Mouth', [10, 12, 14, 15, 16, 17, 20, 23, 24, 25]],
   ['Jaw', [26, 27, 30]],
+  ['Head', [51, 52, 53, 54, 55, 56, 57, 58]],
 ];
 // The paper's expressions and its combinations (as expression strings).
 const PAPER_PRESETS = [

@@ -677,6 +677,10 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Mesh { model, grid, format, surface_only, mtl, output } => {
             let (neutral, expression) = model.load_parts()?;
+            let head = expression.pose(&neutral);
+            if head.head != [0.0; 3] || head.head_forward != 0.0 {
+                eprintln!("pdeface: note: the head's pose (AU51-58) is drawn by `render`; the mesh is written at rest");
+            }
             let face = model.apply(&neutral, &expression)?;
             let mesh = grid.mesh(&neutral, &face)?;
             let anatomy = neutral.anatomy();

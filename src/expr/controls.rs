@@ -54,6 +54,12 @@ enum Shape {
         pitch: f64,
         lids: &'static [Bump],
     },
+    Head {
+        yaw: f64,
+        pitch: f64,
+        roll: f64,
+        forward: f64,
+    },
     /// The lips held together over the jaw `Jaw` opens: its lower lip's
     /// parting undone.
     MouthClose(Jaw),
@@ -120,6 +126,7 @@ fn table() -> &'static [ControlDef] {
                 Design::Jaw(j, lips) => Shape::Jaw(j, lips),
                 Design::JawShift(bumps) => Shape::JawShift(bumps),
                 Design::Gaze { yaw, pitch, lids } => Shape::Gaze { yaw, pitch, lids },
+                Design::Head { yaw, pitch, roll, forward } => Shape::Head { yaw, pitch, roll, forward },
                 Design::Same(_) => continue,
             };
             let n = unit.number;
@@ -283,6 +290,10 @@ impl Control {
                 let mut pose = still;
                 pose.gaze[eye] = [yaw.to_radians(), pitch.to_radians()];
                 (bumps(lids), pose)
+            }
+            Shape::Head { yaw, pitch, roll, forward } => {
+                let head = [yaw, pitch, roll].map(f64::to_radians);
+                (zero(), Pose { head, head_forward: forward, ..still })
             }
             Shape::MouthClose(opening) => (crate::expr::designed::mouth_close(neutral, &opening), still),
         }

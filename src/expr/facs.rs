@@ -56,6 +56,16 @@ pub enum Design {
         pitch: f64,
         lids: &'static [Bump],
     },
+    /// The head turned as a whole ([`Pose::head`](crate::expr::Pose::head)):
+    /// `yaw` degrees towards the face's left, `pitch` up, `roll` the crown
+    /// towards the face's left, and `forward` cm towards the viewer. The
+    /// curves stay as they are: a renderer carries the face.
+    Head {
+        yaw: f64,
+        pitch: f64,
+        roll: f64,
+        forward: f64,
+    },
 }
 
 /// The face point whose movement a [`Design::JawShift`] gives the lower
@@ -445,6 +455,19 @@ const AU30: &[Bump] = &[Bump {
 const GAZE_SIDEWAYS: f64 = 30.0;
 const GAZE_VERTICAL: f64 = 25.0;
 
+/// AU51–58, head movements, at E (ours: FACS scores them by how far from
+/// the camera's straight-on view, with no degrees): a turn of 40° (20° is
+/// AU51 at C−), 25° up or down, a tilt of 25°, and 2.5 cm forward or back,
+/// near what a person does at ease without turning the shoulders.
+const HEAD_TURN: f64 = 40.0;
+const HEAD_NOD: f64 = 25.0;
+const HEAD_TILT: f64 = 25.0;
+const HEAD_FORWARD: f64 = 2.5;
+
+const fn head(yaw: f64, pitch: f64, roll: f64, forward: f64) -> Design {
+    Design::Head { yaw, pitch, roll, forward }
+}
+
 /// The action units, by number.
 pub const ACTION_UNITS: &[ActionUnit] = &[
     // FACS: AU1+2 wrinkle the forehead across, AU4 between the brows,
@@ -486,6 +509,16 @@ pub const ACTION_UNITS: &[ActionUnit] = &[
     au(45, "blink", Sides::Middle, Design::Same(43)),
     // A wink is AU43 on one side.
     au(46, "wink", Sides::Each, Design::Same(43)),
+    // The head as a whole, about its pivot in the neck: left and right are
+    // the face's own (AU51 turns the nose towards the face's left).
+    au(51, "head turn left", Sides::Middle, head(HEAD_TURN, 0.0, 0.0, 0.0)),
+    au(52, "head turn right", Sides::Middle, head(-HEAD_TURN, 0.0, 0.0, 0.0)),
+    au(53, "head up", Sides::Middle, head(0.0, HEAD_NOD, 0.0, 0.0)),
+    au(54, "head down", Sides::Middle, head(0.0, -HEAD_NOD, 0.0, 0.0)),
+    au(55, "head tilt left", Sides::Middle, head(0.0, 0.0, HEAD_TILT, 0.0)),
+    au(56, "head tilt right", Sides::Middle, head(0.0, 0.0, -HEAD_TILT, 0.0)),
+    au(57, "head forward", Sides::Middle, head(0.0, 0.0, 0.0, HEAD_FORWARD)),
+    au(58, "head back", Sides::Middle, head(0.0, 0.0, 0.0, -HEAD_FORWARD)),
     // Each eye on its own side: `au61-right` turns the face's right eye
     // towards the face's left.
     au(61, "eyes turn left", Sides::Each, Design::Gaze { yaw: GAZE_SIDEWAYS, pitch: 0.0, lids: &[] }),

@@ -1,7 +1,7 @@
 //! What an expression moves beside the curves (ours, issue 31): the eyes
 //! turning in their sockets, the jaw turning about its hinge (carrying the
-//! lower teeth and the tongue), the tongue put out, and how far the lids
-//! are shut. A few numbers, linear in the controls' weights as the curves'
+//! lower teeth and the tongue), the tongue put out, how far the lids are
+//! shut, and the head's own turn about its pivot in the neck (issue 32). A few numbers, linear in the controls' weights as the curves'
 //! displacement is: a state's pose is `Σ_c w_c P_c`.
 
 use glam::{DMat4, DVec3};
@@ -77,7 +77,21 @@ pub struct Pose {
     /// How deep each family of creases shows (see [`CREASES`]), 0 none,
     /// 1 full (a sum past 1 is drawn as 1).
     pub creases: [f64; CREASES],
+    /// The head's turn, radians, `[yaw, pitch, roll]`: yaw turns the nose
+    /// towards the face's left (+x), pitch lifts it (+y), roll tips the
+    /// crown towards the face's left. See [`Pose::head_transform`].
+    pub head: [f64; 3],
+    /// How far the head moves forward (+z, towards the viewer), cm.
+    pub head_forward: f64,
 }
+
+/// Where the head turns, from the jaw's hinge (ours: FACS and the paper
+/// place no pivot), in heights from the eyes' centres down to the lower
+/// teeth's edge: the top of the neck, below the hinge by 0.4 of it and
+/// behind it by 0.15 (james: 2.9 cm down, 1.1 cm back, level with the base of the nose), near the joints of the skull
+/// with the spine, about which a head nods and turns.
+const PIVOT_BELOW: f64 = 0.4;
+const PIVOT_BEHIND: f64 = 0.15;
 
 impl Pose {
     /// `self += w · other`.
@@ -98,6 +112,48 @@ impl Pose {
         for (a, b) in self.creases.iter_mut().zip(other.creases) {
             *a += w * b;
         }
+        for (a, b) in self.head.iter_mut().zip(other.head) {
+            *a += w * b;
+        }
+        self.head_forward += w * other.head_forward;
+    }
+
+    /// The point the head turns about (see [`PIVOT_BELOW`]): on the
+    /// midline, below and behind the jaw's hinge by fractions of the
+    /// height `h` from the eyes' centres down to the lower incisal edge.
+    pub fn head_pivot(anatomy: &crate::face::Anatomy) -> DVec3 {
+        let hinge = anatomy.mouth.jaw_hinge;
+        let eyes = 0.5 * (anatomy.eyes[0].centre.y + anatomy.eyes[1].centre.y);
+        let h = eyes - anatomy.mouth.lower_teeth.edge.y;
+        DVec3::new(0.0, hinge.y - PIVOT_BELOW * h, hinge.z - PIVOT_BEHIND * h)
+    }
+
+    /// The head's rigid transform, which carries the whole face (skin,
+    /// eyes, teeth) from the model's frame to the viewer's: a turn about
+    /// the pivot `c` ([`Pose::head_pivot`]), then the forward move `f`:
+    /// `p ↦ c + f ẑ + R_y(ψ) R_x(−θ) R_z(−φ) (p − c)` for yaw ψ, pitch θ,
+    /// roll φ (the order of a yaw-pitch-roll head pose: the roll about the
+    /// face's own axis, the yaw last, about the vertical).
+    pub fn head_transform(&self, anatomy: &crate::face::Anatomy) -> DMat4 {
+        let c = Pose::head_pivot(anatomy);
+        let [yaw, pitch, roll] = self.head;
+        DMat4::from_translation(c + DVec3::Z * self.head_forward)
+            * DMat4::from_rotation_y(yaw)
+            * DMat4::from_rotation_x(-pitch)
+            * DMat4::from_rotation_z(-roll)
+            * DMat4::from_translation(-c)
+    }
+
+    /// [`Pose::head_transform`]'s inverse (a rigid transform's, so no
+    /// general inverse): `p ↦ c + R_z(φ) R_x(θ) R_y(−ψ) (p − c − f ẑ)`.
+    pub fn head_transform_inverse(&self, anatomy: &crate::face::Anatomy) -> DMat4 {
+        let c = Pose::head_pivot(anatomy);
+        let [yaw, pitch, roll] = self.head;
+        DMat4::from_translation(c)
+            * DMat4::from_rotation_z(roll)
+            * DMat4::from_rotation_x(pitch)
+            * DMat4::from_rotation_y(-yaw)
+            * DMat4::from_translation(-c - DVec3::Z * self.head_forward)
     }
 
     /// Whether it differs from the neutral pose.
@@ -174,5 +230,34 @@ mod tests {
         assert!((ahead - DVec3::new(0.0, -(0.3f64).sin(), 0.3f64.cos())).length() < 1e-12);
         let back = pose.jaw_transform_inverse(edge) * m;
         assert!(back.abs_diff_eq(DMat4::IDENTITY, 1e-12), "{back}");
+    }
+
+    /// The head's turn by hand: a point 1 cm in front of the pivot goes
+    /// to (sin ψ, 0, cos ψ) for a yaw, up by sin θ for a pitch, and a point
+    /// above it towards +x for a roll; the pivot moves only forward.
+    #[test]
+    fn the_head_turns_about_its_pivot_by_hand() {
+        let james = crate::face::builtin("james").unwrap();
+        let a = james.anatomy();
+        let c = Pose::head_pivot(a);
+        assert!(c.y < a.mouth.jaw_hinge.y && c.z < a.mouth.jaw_hinge.z && c.x == 0.0, "{c}");
+        let head =
+            |head: [f64; 3], forward: f64| Pose { head, head_forward: forward, ..Pose::default() }.head_transform(a);
+        let at = |m: DMat4, d: DVec3| m.transform_point3(c + d) - c;
+        let (yaw, pitch, roll) = (0.4f64, 0.3f64, 0.2f64);
+        assert!((at(head([yaw, 0.0, 0.0], 0.0), DVec3::Z) - DVec3::new(yaw.sin(), 0.0, yaw.cos())).length() < 1e-12);
+        assert!(
+            (at(head([0.0, pitch, 0.0], 0.0), DVec3::Z) - DVec3::new(0.0, pitch.sin(), pitch.cos())).length() < 1e-12
+        );
+        assert!((at(head([0.0, 0.0, roll], 0.0), DVec3::Y) - DVec3::new(roll.sin(), roll.cos(), 0.0)).length() < 1e-12);
+        assert!((at(head([yaw, pitch, roll], 2.0), DVec3::ZERO) - DVec3::new(0.0, 0.0, 2.0)).length() < 1e-12);
+        // Rigid: lengths and handedness kept.
+        let m = head([yaw, pitch, roll], 2.0);
+        assert!((m.determinant() - 1.0).abs() < 1e-12);
+        assert!((m.transform_vector3(DVec3::new(1.0, 2.0, 3.0)).length() - 14f64.sqrt()).abs() < 1e-12);
+        let back =
+            Pose { head: [yaw, pitch, roll], head_forward: 2.0, ..Pose::default() }.head_transform_inverse(a) * m;
+        assert!(back.abs_diff_eq(DMat4::IDENTITY, 1e-12), "{back}");
+        assert_eq!(Pose::default().head_transform(a), DMat4::IDENTITY);
     }
 }

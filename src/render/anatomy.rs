@@ -86,6 +86,11 @@ pub struct Anatomy {
     pub tongue_floor: f32,
     /// The creases the expression shows on the skin.
     pub creases: Creases,
+    /// The head's pose: the model's frame to the viewer's, a rigid
+    /// transform that carries all of the above and the skin (the identity
+    /// for a head at rest), and back.
+    pub head: Mat4,
+    pub head_inverse: Mat4,
 }
 
 impl Anatomy {
@@ -94,7 +99,9 @@ impl Anatomy {
     /// than drawn as garbage.
     pub fn validate(&self) -> Result<(), RenderError> {
         let uniforms = AnatomyUniforms::new(Some(self));
-        if !bytemuck::cast_slice::<_, f32>(std::slice::from_ref(&uniforms)).iter().all(|x| x.is_finite()) {
+        let numbers = bytemuck::cast_slice::<_, f32>(std::slice::from_ref(&uniforms)).iter();
+        let head = [self.head, self.head_inverse].map(|m| m.to_cols_array());
+        if !numbers.chain(head.iter().flatten()).all(|x| x.is_finite()) {
             return Err(RenderError::Anatomy("a number is not finite".into()));
         }
         let openings = self.eyes.iter().map(|e| &e.opening).chain([&self.mouth]);
@@ -104,9 +111,11 @@ impl Anatomy {
         let teeth = [&self.upper_teeth, &self.lower_teeth]
             .iter()
             .all(|t| t.half_width > 0.0 && t.depth > 0.0 && t.height > 0.0);
-        if !(climbs && lenses && eyes && teeth && self.creases.scale.iter().all(|&x| x > 0.0)) {
+        // The head's pose and its inverse undo each other.
+        let rigid = (self.head * self.head_inverse).abs_diff_eq(Mat4::IDENTITY, 1e-3);
+        if !(climbs && lenses && eyes && teeth && rigid && self.creases.scale.iter().all(|&x| x > 0.0)) {
             return Err(RenderError::Anatomy(
-                "an opening's rows do not climb or its lens is not positive, or an eyeball, a row of teeth or the creases' scale is out of range".into(),
+                "an opening's rows do not climb or its lens is not positive, or an eyeball, a row of teeth, the creases' scale or the head's pose is out of range".into(),
             ));
         }
         Ok(())

@@ -91,7 +91,7 @@ fn lit(n: vec3<f32>) -> vec3<f32> {
     let key_l = normalize(u.key.xyz);
     let fill_l = normalize(u.fill.xyz);
     let diffuse = wrapped(n, key_l, 0.3) * u.key.w + wrapped(n, fill_l, 0.3) * u.fill.w;
-    let ambient = mix(vec3<f32>(0.55, 0.42, 0.36), vec3<f32>(0.92, 0.95, 1.0), 0.5 + 0.5 * n.y) * u.shading.x;
+    let ambient = mix(vec3<f32>(0.55, 0.42, 0.36), vec3<f32>(0.92, 0.95, 1.0), 0.5 + 0.5 * dot(n, u.sky.xyz)) * u.shading.x;
     return diffuse + ambient;
 }
 

@@ -22,6 +22,8 @@ struct Uniforms {
     shading: vec4<f32>,
     // rgb: the colour used without a texture (linear).
     base: vec4<f32>,
+    // xyz: the world's up, in the model's frame (the head may be turned).
+    sky: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> u: Uniforms;
@@ -99,7 +101,7 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     let diffuse = wrapped(n, key_l, wrap) * u.key.w + wrapped(n, fill_l, wrap) * u.fill.w;
     let sky = vec3<f32>(0.92, 0.95, 1.0);
     let ground = vec3<f32>(0.55, 0.42, 0.36);
-    let ambient = mix(ground, sky, 0.5 + 0.5 * n.y) * u.shading.x;
+    let ambient = mix(ground, sky, 0.5 + 0.5 * dot(n, u.sky.xyz)) * u.shading.x;
 
     let h = normalize(key_l + v);
     let n_dot_h = max(dot(n, h), 0.0);

@@ -30,7 +30,7 @@ mod wgsl;
 use std::rc::Rc;
 
 use bytemuck::{Pod, Zeroable};
-use glam::Vec3;
+use glam::{Mat4, Vec3};
 use wgpu::util::DeviceExt;
 
 pub use anatomy::{Anatomy, Eyeball, Opening, Teeth, PUPIL};
@@ -243,13 +243,21 @@ struct Uniforms {
     fill: [f32; 4],
     shading: [f32; 4],
     base: [f32; 4],
+    sky: [f32; 4],
 }
 
 impl Uniforms {
     /// The lights are fixed to the camera, as in a portrait studio: the key
     /// from the viewer's upper left, the fill from the right, both from the
     /// viewer's side, so that any orbit shows a lit face.
-    fn new(camera: &Camera, aspect: f32, style: &Style) -> Uniforms {
+    ///
+    /// `head` carries the model's frame into the viewer's, and back (the
+    /// head's pose, [`Anatomy::head`]). The shaders work in the model's
+    /// frame, so the camera, the lights and the sky come into it by the
+    /// inverse, and the projection takes the head's transform first: a
+    /// rigid map keeps every dot product, so this draws exactly the face
+    /// carried by `head`.
+    fn new(camera: &Camera, aspect: f32, style: &Style, [head, back_to_model]: [Mat4; 2]) -> Uniforms {
         let eye = camera.eye();
         let back = (eye - camera.target).normalize_or(Vec3::Z);
         let right = Vec3::Y.cross(back).normalize_or(Vec3::X);
@@ -257,13 +265,15 @@ impl Uniforms {
         let key = (-0.45 * right + 0.55 * up + 0.7 * back).normalize();
         let fill = (0.7 * right + 0.1 * up + 0.7 * back).normalize();
         let base = style.base.map(srgb_to_linear);
+        let into = |v: Vec3| back_to_model.transform_vector3(v).normalize_or(v);
         Uniforms {
-            view_proj: camera.view_proj(aspect).to_cols_array_2d(),
-            eye: eye.extend(LIFT).to_array(),
-            key: key.extend(style.key).to_array(),
-            fill: fill.extend(style.fill).to_array(),
+            view_proj: (camera.view_proj(aspect) * head).to_cols_array_2d(),
+            eye: back_to_model.transform_point3(eye).extend(LIFT).to_array(),
+            key: into(key).extend(style.key).to_array(),
+            fill: into(fill).extend(style.fill).to_array(),
             shading: [style.ambient, style.specular, style.wrap, if style.textured { 1.0 } else { 0.0 }],
             base: [base[0], base[1], base[2], 1.0],
+            sky: into(Vec3::Y).extend(0.0).to_array(),
         }
     }
 }
@@ -639,7 +649,8 @@ impl Renderer {
         let (width, height) = (target.width(), target.height());
         let copy = target.format() != self.gpu.format;
         self.ensure_targets(width, height, copy);
-        let uniforms = Uniforms::new(camera, width as f32 / height as f32, style);
+        let head = self.anatomy_shown.map_or([Mat4::IDENTITY; 2], |a| [a.head, a.head_inverse]);
+        let uniforms = Uniforms::new(camera, width as f32 / height as f32, style, head);
         self.gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
         let targets = self.targets.as_ref().expect("made just above");
         let [r, g, b, a] = style.background;
@@ -856,6 +867,35 @@ pub fn linear_to_srgb(c: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A head's pose in the uniforms draws the face it carries: a model
+    /// point projects where its carried point does, and its distance to
+    /// the eye, its normal's angles to the lights and to the sky are those
+    /// of the carried point and normal.
+    #[test]
+    fn the_uniforms_of_a_turned_head_shade_the_carried_face() {
+        let mut camera = Camera::framing(Bounds { centre: Vec3::new(0.0, 0.0, 4.0), radius: 12.0 });
+        camera.set_angles_deg(15.0, -10.0);
+        let head = Mat4::from_translation(Vec3::new(0.0, -4.0, 2.0))
+            * Mat4::from_euler(glam::EulerRot::YXZ, 0.35, -0.2, 0.1)
+            * Mat4::from_translation(Vec3::new(0.0, 4.0, 0.0));
+        let style = Style::default();
+        let (rest, turned) = (
+            Uniforms::new(&camera, 1.5, &style, [Mat4::IDENTITY; 2]),
+            Uniforms::new(&camera, 1.5, &style, [head, head.inverse()]),
+        );
+        let v = |a: [f32; 4]| Vec3::new(a[0], a[1], a[2]);
+        let (p, n) = (Vec3::new(1.0, 2.0, 9.0), Vec3::new(0.3, -0.4, 0.8).normalize());
+        let (hp, hn) = (head.transform_point3(p), head.transform_vector3(n));
+        let clip = |u: &Uniforms, q: Vec3| Mat4::from_cols_array_2d(&u.view_proj) * q.extend(1.0);
+        assert!((clip(&turned, p) - clip(&rest, hp)).length() < 1e-4);
+        assert!(((v(turned.eye) - p).length() - (v(rest.eye) - hp).length()).abs() < 1e-4);
+        for (a, b) in [(turned.key, rest.key), (turned.fill, rest.fill), (turned.sky, rest.sky)] {
+            assert!((n.dot(v(a)) - hn.dot(v(b))).abs() < 1e-5, "{a:?} {b:?}");
+            assert_eq!(a[3], b[3]);
+        }
+        assert_eq!(v(rest.sky), Vec3::Y);
+    }
 
     #[test]
     fn srgb_transfer_round_trips_and_matches_known_values() {
