@@ -677,16 +677,16 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Mesh { model, grid, format, surface_only, mtl, output } => {
             let (neutral, expression) = model.load_parts()?;
-            let head = expression.pose(&neutral);
-            if head.head != [0.0; 3] || head.head_forward != 0.0 {
+            let pose = expression.pose(&neutral);
+            if pose.head != [0.0; 3] || pose.head_forward != 0.0 {
                 eprintln!("pdeface: note: the head's pose (AU51-58) is drawn by `render`; the mesh is written at rest");
             }
             let face = model.apply(&neutral, &expression)?;
             let mesh = grid.mesh(&neutral, &face)?;
             let anatomy = neutral.anatomy();
             let export = (!surface_only).then(|| {
-                let pose = expression.pose(&neutral).parts(anatomy);
-                face::Export::new(anatomy, &pose, mesh.uvs(), mesh.indices(), &grid.options(&neutral).0.u_knots)
+                let parts = pose.parts(anatomy);
+                face::Export::new(anatomy, &parts, mesh.uvs(), mesh.indices(), &grid.options(&neutral).0.u_knots)
             });
             let MeshArgs { nu, nv, modes, a, ref method } = grid;
             let order = match method.order {

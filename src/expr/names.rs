@@ -211,17 +211,19 @@ struct Table {
 impl Table {
     fn add(&mut self, name: String, source: Source, meaning: Vec<(Control, f64)>, note: &'static str) {
         let key = name.to_ascii_lowercase();
-        let Err(at) = self.index.binary_search_by(|(k, _)| k.as_str().cmp(&key)) else {
-            panic!("the name {name} is defined twice")
-        };
+        let Err(at) = self.search(&key) else { panic!("the name {name} is defined twice") };
         self.index.insert(at, (key, Name(self.defs.len() as u16)));
         self.defs.push(NameDef { name, source, meaning, note });
     }
 
+    /// Where a lowered name is in the index, or would go.
+    fn search(&self, key: &str) -> Result<usize, usize> {
+        self.index.binary_search_by(|(k, _)| k.as_str().cmp(key))
+    }
+
     /// The entry of a lowered name.
     fn find(&self, key: &str) -> Option<Name> {
-        let at = self.index.binary_search_by(|(k, _)| k.as_str().cmp(key)).ok()?;
-        Some(self.index[at].1)
+        Some(self.index[self.search(key).ok()?].1)
     }
 }
 

@@ -1,7 +1,8 @@
 //! What an expression moves beside the curves (ours, issue 31): the eyes
 //! turning in their sockets, the jaw turning about its hinge (carrying the
 //! lower teeth and the tongue), the tongue put out, how far the lids are
-//! shut, and the head's own turn about its pivot in the neck (issue 32). A few numbers, linear in the controls' weights as the curves'
+//! shut, and the head's own turn about its pivot in the neck (issue 32).
+//! A few numbers, linear in the controls' weights as the curves'
 //! displacement is: a state's pose is `Σ_c w_c P_c`.
 
 use glam::{DMat4, DVec3};
@@ -88,8 +89,9 @@ pub struct Pose {
 /// Where the head turns, from the jaw's hinge (ours: FACS and the paper
 /// place no pivot), in heights from the eyes' centres down to the lower
 /// teeth's edge: the top of the neck, below the hinge by 0.4 of it and
-/// behind it by 0.15 (james: 2.9 cm down, 1.1 cm back, level with the base of the nose), near the joints of the skull
-/// with the spine, about which a head nods and turns.
+/// behind it by 0.15 (james: 2.9 cm down, 1.1 cm back, level with the
+/// base of the nose), near the joints of the skull with the spine, about
+/// which a head nods and turns.
 const PIVOT_BELOW: f64 = 0.4;
 const PIVOT_BEHIND: f64 = 0.15;
 
